@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.22)
+project(endure VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(ENDURE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(ENDURE_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(ENDURE_WERROR "Treat warnings as errors" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+
+# Warnings for everything we compile. Floating point: the Robotarium kinematics must match the
+# Python reference bit for bit, so no FMA contraction and no fast-math anywhere (robotarium-model.md §11).
+add_library(endure_options INTERFACE)
+target_compile_options(endure_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion -ffp-contract=off -fno-fast-math)
+if(ENDURE_WERROR)
+  target_compile_options(endure_options INTERFACE -Werror)
+endif()
+
+# Version string baked into every run record, so a row of results names the binary that made it.
+execute_process(COMMAND git describe --always --dirty --tags
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ENDURE_GIT_DESCRIBE
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT ENDURE_GIT_DESCRIBE)
+  set(ENDURE_GIT_DESCRIBE "unknown")
+endif()
+
+add_subdirectory(src/endure)
+add_subdirectory(apps/endure)
+
+if(ENDURE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(ENDURE_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+# The endure command-line tool: arguments -> library calls -> exit code.
+# Each subcommand lives in its own cmd_<name>.cpp, listed here explicitly.
+add_executable(endure_cli
+  main.cpp
+)
+set_target_properties(endure_cli PROPERTIES OUTPUT_NAME endure)
+target_link_libraries(endure_cli PRIVATE endure CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -1,0 +1,13 @@
+# The endure library. Each module lists its own sources in <module>/sources.cmake (explicitly,
+# never globbed); modules only include modules above them in docs/architecture.md.
+set(ENDURE_SOURCES "")
+foreach(module core scenario world motion safety energy comms policy sim metrics io experiments)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake OPTIONAL)
+endforeach()
+
+add_library(endure STATIC ${ENDURE_SOURCES})
+target_include_directories(endure PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(endure PUBLIC endure_options fmt::fmt
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_compile_definitions(endure PRIVATE ENDURE_VERSION="${PROJECT_VERSION}"
+  ENDURE_GIT_DESCRIBE="${ENDURE_GIT_DESCRIBE}")

@@ -1,0 +1,3 @@
+# Sources of the comms module, listed explicitly.
+list(APPEND ENDURE_SOURCES
+)

@@ -1,0 +1,6 @@
+# Sources of the core module, listed explicitly (paths relative to src/endure).
+list(APPEND ENDURE_SOURCES
+  core/errors.cpp
+  core/geometry.cpp
+  core/rng.cpp
+)

@@ -1,0 +1,3 @@
+# Sources of the energy module, listed explicitly.
+list(APPEND ENDURE_SOURCES
+)

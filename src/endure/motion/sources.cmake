@@ -1,0 +1,3 @@
+# Sources of the motion module, listed explicitly.
+list(APPEND ENDURE_SOURCES
+)

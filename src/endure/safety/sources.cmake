@@ -1,0 +1,3 @@
+# Sources of the safety module, listed explicitly.
+list(APPEND ENDURE_SOURCES
+)

@@ -1,0 +1,40 @@
+// Scenario: an immutable, validated scenario. Built only through make_scenario(), which runs
+// validate() and throws InputError listing every problem. The simulation never sees a ScenarioDef.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "endure/core/errors.hpp"
+#include "endure/scenario/scenario_def.hpp"
+
+namespace endure {
+
+/// Every problem in a def, each with its key path (e.g. "sites.stations[1].position_m").
+/// `file` is copied into each problem. Empty when the def is valid.
+std::vector<InputProblem> validate(const ScenarioDef& def, const std::string& file = "");
+
+class Scenario {
+ public:
+  const ScenarioDef& def() const { return def_; }
+  /// Resolved parameters of robot i: defaults with its overrides applied.
+  const RobotParamsDef& robot(std::size_t i) const { return robot_params_[i]; }
+  std::size_t robot_count() const { return robot_params_.size(); }
+  /// Stable 64-bit hash of every field of the def (the scenario's identity in results).
+  std::uint64_t hash() const { return hash_; }
+  /// hash() as 16 lower-case hex digits.
+  std::string hash_hex() const;
+
+ private:
+  friend Scenario make_scenario(ScenarioDef def, const std::string& file);
+  Scenario() = default;
+  ScenarioDef def_;
+  std::vector<RobotParamsDef> robot_params_;
+  std::uint64_t hash_ = 0;
+};
+
+/// Validates `def` and freezes it. Throws InputError (naming `file`) if validate() finds problems.
+Scenario make_scenario(ScenarioDef def, const std::string& file = "");
+
+}  // namespace endure

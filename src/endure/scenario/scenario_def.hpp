@@ -1,0 +1,152 @@
+// ScenarioDef: the plain, fully defaulted description of a scenario, exactly as a TOML file or
+// `--set key=value` gives it. Field names are the TOML keys (design.md: one name end to end).
+// Defaults are the paper scenario (paper-spec.md, "The default scenario"); validate() checks a
+// def and Scenario (scenario.hpp) is the immutable, checked result the simulation runs on.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "endure/core/vec2.hpp"
+
+namespace endure {
+
+/// Arena rectangle (m). Robotarium testbed by default (robotarium-model.md §1).
+struct ArenaDef {
+  double x_min_m = -1.6;
+  double x_max_m = 1.6;
+  double y_min_m = -1.0;
+  double y_max_m = 1.0;
+};
+
+/// Per-robot physical and energy parameters (paper eqs. 3-4; units: percent of battery).
+/// `robots` gives the defaults for every robot, `robots.overrides` changes single robots.
+struct RobotParamsDef {
+  double battery_capacity_pct = 100.0;  ///< E_max
+  double initial_energy_pct = 100.0;    ///< E_0
+  double max_speed_mps = 0.2;           ///< linear speed cap, on top of the wheel limits
+  double static_drain_pct = 0.1;        ///< alpha: drain every iteration while alive
+  double move_drain_pct_per_m = 2.0;    ///< beta: drain per metre travelled
+  double carry_drain_pct = 0.1;         ///< gamma: drain every iteration while carrying
+  double charge_pct = 0.5;              ///< delta: gain every iteration while charging
+};
+
+/// One robot whose parameters differ from the defaults (heterogeneous teams). Unset fields
+/// keep the default.
+struct RobotOverrideDef {
+  std::int64_t robot = 0;  ///< robot index, 0-based
+  std::optional<double> battery_capacity_pct;
+  std::optional<double> initial_energy_pct;
+  std::optional<double> max_speed_mps;
+  std::optional<double> static_drain_pct;
+  std::optional<double> move_drain_pct_per_m;
+  std::optional<double> carry_drain_pct;
+  std::optional<double> charge_pct;
+};
+
+struct RobotsDef {
+  std::int64_t count = 5;
+  /// Random initial poses are at least this far apart (m), inside the arena shrunk by it.
+  double min_spacing_m = 0.2;
+  /// Explicit initial poses [x, y, theta]; when empty, poses are drawn from the seed.
+  std::vector<Pose> initial_poses;
+  RobotParamsDef params;  ///< TOML: the keys directly under [robots]
+  std::vector<RobotOverrideDef> overrides;
+};
+
+struct TreasureDef {
+  Vec2 position_m;
+  double value = 1.0;
+  double respawn_s = 0.0;  ///< delay before the site offers a treasure again after a pick-up
+};
+
+struct BinDef {
+  Vec2 position_m;
+};
+
+struct StationDef {
+  Vec2 position_m;
+};
+
+struct SitesDef {
+  double arrival_radius_m = 0.1;
+  std::vector<TreasureDef> treasures;
+  std::vector<BinDef> bins;
+  std::vector<StationDef> stations;
+};
+
+struct DiscObstacleDef {
+  Vec2 center_m;
+  double radius_m = 0.1;
+};
+
+struct PolygonObstacleDef {
+  std::vector<Vec2> vertices_m;  ///< simple polygon, either orientation
+};
+
+struct ObstaclesDef {
+  std::vector<DiscObstacleDef> discs;
+  std::vector<PolygonObstacleDef> polygons;
+  /// Robots keep at least this clearance (m) from obstacle boundaries, in planning and barrier.
+  double clearance_m = 0.1;
+};
+
+/// Communication: a disc graph (paper Sec. 2.2 and 2.4).
+struct CommsDef {
+  double comm_range_m = 1.0;
+  std::int64_t rounds_per_iteration = 4;  ///< message exchange rounds (one hop each)
+  double drop_probability = 0.0;          ///< each message lost independently
+  std::int64_t delay_rounds = 0;          ///< extra rounds a message spends in transit
+};
+
+/// Motion and safety: Robotarium controllers and barrier certificate.
+struct MotionDef {
+  std::string controller = "si_position";  ///< "si_position" or "unicycle_position"
+};
+
+struct SafetyDef {
+  bool barrier = true;  ///< unicycle barrier certificate with boundary on/off
+};
+
+/// Policy parameters. One table shared by all policies; each reads the keys it needs.
+struct PolicyDef {
+  std::string name = "energy-aware";
+  double value_weight = 10.0;     ///< energy-% per value unit, multiplies v_j in U_ij (eq. 2)
+  double min_energy_pct = 20.0;   ///< E_min
+  bool recharge_planner = true;   ///< Algorithm 1 on/off (off: fixed-threshold recharging)
+  bool deadlock_avoidance = true;
+  bool connectivity_maintenance = true;
+  double deadlock_distance_m = 0.25;
+  double deadlock_time_s = 3.0;
+  double deadlock_noise_rad = 0.7;
+  double escape_time_s = 1.5;
+  // Greedy baseline (paper Section 3).
+  double greedy_low_battery_pct = 30.0;
+  double greedy_charge_target_pct = 60.0;
+  // CBAA reference: fixed recharge threshold and target.
+  double cbaa_low_battery_pct = 30.0;
+  double cbaa_charge_target_pct = 100.0;
+};
+
+struct ScenarioDef {
+  std::string name = "paper";
+  std::uint64_t seed = 1;
+  std::int64_t iterations = 10000;
+  double dt_s = 0.033;
+  std::string robotarium_profile = "v1";  ///< "v1" (paper era, default) or "v2" (upstream)
+  ArenaDef arena;
+  RobotsDef robots;
+  SitesDef sites;
+  ObstaclesDef obstacles;
+  CommsDef comms;
+  MotionDef motion;
+  SafetyDef safety;
+  PolicyDef policy;
+};
+
+/// The paper scenario of paper-spec.md: 5 robots, 5 treasures, 5 bins, 2 stations.
+ScenarioDef paper_scenario_def();
+
+}  // namespace endure

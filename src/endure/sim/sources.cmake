@@ -1,0 +1,3 @@
+# Sources of the sim module, listed explicitly.
+list(APPEND ENDURE_SOURCES
+)

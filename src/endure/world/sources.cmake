@@ -1,0 +1,3 @@
+# Sources of the world module, listed explicitly.
+list(APPEND ENDURE_SOURCES
+)

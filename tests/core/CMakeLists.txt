@@ -1,0 +1,4 @@
+endure_add_test(core
+  rng_test.cpp
+  geometry_test.cpp
+)
