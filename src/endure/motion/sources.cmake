@@ -1,3 +1,4 @@
-# Sources of the motion module, listed explicitly.
+# Sources of the motion module, listed explicitly (paths relative to src/endure).
 list(APPEND ENDURE_SOURCES
+  motion/robotarium_profile.cpp
 )
