@@ -1,4 +1,5 @@
 endure_add_test(core
   rng_test.cpp
   geometry_test.cpp
+  spatial_grid_test.cpp
 )

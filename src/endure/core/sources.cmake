@@ -3,4 +3,5 @@ list(APPEND ENDURE_SOURCES
   core/errors.cpp
   core/geometry.cpp
   core/rng.cpp
+  core/spatial_grid.cpp
 )

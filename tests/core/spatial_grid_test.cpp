@@ -1,0 +1,141 @@
+#include "endure/core/spatial_grid.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <utility>
+#include <vector>
+
+#include "endure/core/rng.hpp"
+
+namespace endure {
+namespace {
+
+using Pairs = std::vector<std::pair<std::size_t, std::size_t>>;
+
+std::vector<Vec2> random_points(std::size_t n, double half_w, double half_h, std::uint64_t seed) {
+  Rng rng(seed, RngPurpose::kInitialPoses, 0);
+  std::vector<Vec2> pts(n);
+  for (Vec2& p : pts) p = {rng.uniform(-half_w, half_w), rng.uniform(-half_h, half_h)};
+  return pts;
+}
+
+Pairs brute_pairs(const std::vector<Vec2>& pts, double r) {
+  Pairs out;
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (std::size_t j = i + 1; j < pts.size(); ++j) {
+      const Vec2 d = pts[j] - pts[i];
+      if (d.x * d.x + d.y * d.y <= r * r) out.emplace_back(i, j);
+    }
+  return out;
+}
+
+Pairs grid_pairs(const SpatialGrid& grid, double r) {
+  Pairs out;
+  grid.for_each_pair_within(r, [&](std::size_t i, std::size_t j) { out.emplace_back(i, j); });
+  return out;
+}
+
+TEST(SpatialGrid, PairsMatchBruteForceOnRandomPoints) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto pts = random_points(400, 1.6, 1.0, seed);
+    for (const double cell : {0.1, 0.3, 1.0}) {
+      SpatialGrid grid(cell);
+      grid.build(pts);
+      // Radii below, at and above the cell size: the grid must be exact for any radius.
+      for (const double r : {0.05, cell, 0.45, 1.3}) {
+        Pairs got = grid_pairs(grid, r);
+        for (const auto& [i, j] : got) ASSERT_LT(i, j);
+        const std::size_t emitted = got.size();
+        std::sort(got.begin(), got.end());
+        ASSERT_EQ(std::unique(got.begin(), got.end()), got.end()) << "pair reported twice";
+        ASSERT_EQ(emitted, got.size());
+        EXPECT_EQ(got, brute_pairs(pts, r)) << "seed " << seed << " cell " << cell << " r " << r;
+      }
+    }
+  }
+}
+
+TEST(SpatialGrid, PairAtExactlyTheRadiusIsIncluded) {
+  const std::vector<Vec2> pts{{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {2.5, 0.0}};
+  SpatialGrid grid(1.0);
+  grid.build(pts);
+  const Pairs expected{{0, 1}, {0, 2}};
+  Pairs got = grid_pairs(grid, 1.0);
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, expected);
+}
+
+TEST(SpatialGrid, NeighborQueryMatchesBruteForce) {
+  const auto pts = random_points(500, 2.0, 2.0, 11);
+  SpatialGrid grid(0.25);
+  grid.build(pts);
+  const auto queries = random_points(50, 2.5, 2.5, 12);  // some queries outside the points' box
+  for (const Vec2 q : queries) {
+    for (const double r : {0.1, 0.25, 0.7}) {
+      std::vector<std::size_t> got;
+      grid.for_each_neighbor(q, r, [&](std::size_t i, double d2) {
+        EXPECT_NEAR(d2, norm_sq(pts[i] - q), 1e-12);
+        got.push_back(i);
+      });
+      std::sort(got.begin(), got.end());
+      std::vector<std::size_t> want;
+      for (std::size_t i = 0; i < pts.size(); ++i)
+        if (norm_sq(pts[i] - q) <= r * r) want.push_back(i);
+      EXPECT_EQ(got, want);
+    }
+  }
+}
+
+TEST(SpatialGrid, OrderIsDeterministicAcrossRebuilds) {
+  const auto pts = random_points(300, 1.6, 1.0, 3);
+  SpatialGrid a(0.2);
+  a.build(pts);
+  const Pairs first = grid_pairs(a, 0.2);
+  // Rebuild the same grid over other points and back: same order of callbacks.
+  a.build(random_points(1000, 5.0, 5.0, 4));
+  a.build(pts);
+  EXPECT_EQ(grid_pairs(a, 0.2), first);
+  SpatialGrid b(0.2);
+  b.build(pts);
+  EXPECT_EQ(grid_pairs(b, 0.2), first);
+}
+
+TEST(SpatialGrid, RebuildAfterReserveKeepsBuffers) {
+  SpatialGrid grid(0.5);
+  grid.reserve(2000);
+  const auto pts = random_points(2000, 10.0, 10.0, 5);
+  grid.build(pts);
+  const Pairs before = grid_pairs(grid, 0.5);
+  grid.build(random_points(10, 1.0, 1.0, 6));
+  EXPECT_EQ(grid.size(), 10u);
+  grid.build(pts);
+  EXPECT_EQ(grid_pairs(grid, 0.5), before);
+}
+
+TEST(SpatialGrid, SparseOrDegeneratePointSets) {
+  SpatialGrid grid(0.01);
+  grid.build(std::span<const Vec2>{});
+  EXPECT_TRUE(grid_pairs(grid, 1.0).empty());
+  // Two clusters very far apart with a tiny cell: the grid must widen its cells, not explode.
+  std::vector<Vec2> pts{{-1e6, -1e6}, {-1e6, -1e6 + 0.005}, {1e6, 1e6}, {1e6 + 0.002, 1e6}};
+  grid.build(pts);
+  Pairs got = grid_pairs(grid, 0.01);
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, (Pairs{{0, 1}, {2, 3}}));
+  // All points on one spot.
+  std::vector<Vec2> same(5, Vec2{0.3, -0.2});
+  grid.build(same);
+  EXPECT_EQ(grid_pairs(grid, 0.0).size(), 10u);
+}
+
+TEST(SpatialGrid, BuildsFromPoses) {
+  const std::vector<Pose> poses{{0.0, 0.0, 1.0}, {0.3, 0.0, 2.0}, {5.0, 5.0, 0.0}};
+  SpatialGrid grid(0.5);
+  grid.build(poses);
+  EXPECT_EQ(grid.point(1), (Vec2{0.3, 0.0}));
+  EXPECT_EQ(grid_pairs(grid, 0.5), (Pairs{{0, 1}}));
+}
+
+}  // namespace
+}  // namespace endure
