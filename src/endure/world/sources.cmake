@@ -1,3 +1,5 @@
-# Sources of the world module, listed explicitly.
+# Sources of the world module, listed explicitly (paths relative to src/endure).
 list(APPEND ENDURE_SOURCES
+  world/transitions.cpp
+  world/world_state.cpp
 )

@@ -1,0 +1,59 @@
+#include "endure/policy/greedy_baseline.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "endure/motion/path_planner.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/world/world_state.hpp"
+
+namespace endure {
+
+GreedyBaseline::GreedyBaseline(const Scenario& scenario)
+    : low_battery_pct_(scenario.def().policy.greedy_low_battery_pct),
+      charge_target_pct_(scenario.def().policy.greedy_charge_target_pct) {}
+
+void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& commands) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const auto path_m = [&](std::size_t i, Vec2 to) {
+    return view.planner.path_length_m(r.pose[i].position(), to);
+  };
+
+  std::vector<std::size_t> free_stations;
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s)
+    if (station_is_free(view.world, StationId{s})) free_stations.push_back(s);
+
+  // Robots that need a charge: those already waiting in place, and available ones below the
+  // threshold (the baseline checks the battery only when a robot becomes available).
+  std::vector<std::size_t> needs_charge, available;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const bool waiting = r.state[i] == RobotState::kWaitForCharger && !r.task[i].station.valid();
+    const bool idle = r.state[i] == RobotState::kIdle;
+    if (waiting || (idle && r.energy_pct[i] < low_battery_pct_))
+      needs_charge.push_back(i);
+    else if (idle)
+      available.push_back(i);
+  }
+
+  for (const auto& [i, s] : greedy_match(needs_charge, free_stations, [&](std::size_t i, std::size_t s) {
+         return path_m(i, def.sites.stations[s].position_m);
+       })) {
+    commands[i] = {Command::Kind::kCharge, TreasureId{}, StationId{s}, charge_target_pct_};
+  }
+  for (std::size_t i : needs_charge)
+    if (commands[i].kind == Command::Kind::kKeep && r.state[i] == RobotState::kIdle)
+      commands[i] = {Command::Kind::kWaitForStation, TreasureId{}, StationId{}, charge_target_pct_};
+
+  std::vector<std::size_t> free_treasures;
+  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
+    if (view.world.treasures[j].available && claimants_of(view.world, TreasureId{j}).empty())
+      free_treasures.push_back(j);
+  for (const auto& [i, j] : greedy_match(available, free_treasures, [&](std::size_t i, std::size_t j) {
+         return path_m(i, def.sites.treasures[j].position_m);
+       })) {
+    commands[i] = {Command::Kind::kFetch, TreasureId{j}};
+  }
+}
+
+}  // namespace endure

@@ -1,0 +1,33 @@
+// The greedy baseline of the paper (Section 3; paper-spec.md "The greedy baseline"):
+// centralised and value-blind. Each available robot is given the nearest free treasure, the
+// closest robot keeping a contested one; below 30% a robot goes to the nearest free station,
+// or waits in place until one frees, and charges to 60%.
+#pragma once
+
+#include "endure/policy/policy.hpp"
+
+namespace endure {
+
+class GreedyBaseline final : public Policy {
+ public:
+  explicit GreedyBaseline(const Scenario& scenario);
+  std::string_view name() const override { return "greedy"; }
+  void decide(const PolicyView& view, std::vector<Command>& commands) override;
+
+ private:
+  double low_battery_pct_;
+  double charge_target_pct_;
+};
+
+/// One greedy matching round set (paper Section 3): every robot in `robots` picks its nearest
+/// site in `sites` by `cost(robot, site)`; where several pick the same site the cheapest keeps
+/// it (ties: lower robot index); repeat until robots or sites run out. Returns (robot, site)
+/// pairs in assignment order. Shared by the baseline's treasure and station choices.
+template <class Cost>
+std::vector<std::pair<std::size_t, std::size_t>> greedy_match(std::vector<std::size_t> robots,
+                                                              std::vector<std::size_t> sites,
+                                                              Cost cost);
+
+}  // namespace endure
+
+#include "endure/policy/greedy_match.inl"

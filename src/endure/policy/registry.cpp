@@ -1,0 +1,21 @@
+#include <stdexcept>
+#include <string>
+
+#include "endure/policy/greedy_baseline.hpp"
+#include "endure/policy/policy.hpp"
+
+namespace endure {
+
+const std::vector<std::string>& policy_names() {
+  static const std::vector<std::string> kNames{"greedy"};
+  return kNames;
+}
+
+std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scenario,
+                                    std::uint64_t seed) {
+  (void)seed;
+  if (name == "greedy") return std::make_unique<GreedyBaseline>(scenario);
+  throw std::invalid_argument("unknown policy: " + std::string(name));
+}
+
+}  // namespace endure

@@ -1,0 +1,77 @@
+#include "endure/sim/simulation.hpp"
+
+#include <algorithm>
+
+#include "endure/energy/energy.hpp"
+#include "endure/world/transitions.hpp"
+
+namespace endure {
+
+Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uint64_t seed)
+    : scenario_(std::move(scenario)),
+      profile_(robotarium_profile(scenario_.def().robotarium_profile)),
+      seed_(seed),
+      world_(make_world(scenario_, seed)),
+      planner_(scenario_.def().arena, scenario_.def().obstacles),
+      barrier_(profile_, scenario_.def().obstacles),
+      policy_(make_policy(policy_name, scenario_, seed)) {
+  const std::size_t n = world_.robots.size();
+  commands_.resize(n);
+  twists_.resize(n);
+  previous_poses_.resize(n);
+  fixed_.resize(n, 0);
+  distance_m_.resize(n, 0.0);
+  build_comm_graph(world_.robots.pose, world_.robots.alive, scenario_.def().comms.comm_range_m,
+                   graph_);
+}
+
+void Simulation::step() {
+  events_.clear();
+  RobotColumns& robots = world_.robots;
+  build_comm_graph(robots.pose, robots.alive, scenario_.def().comms.comm_range_m, graph_);
+  std::fill(commands_.begin(), commands_.end(), Command{});
+  policy_->decide(PolicyView{scenario_, world_, graph_, planner_}, commands_);
+  apply_commands(scenario_, world_, commands_);
+  track_goals(scenario_, world_, planner_, profile_, twists_);
+  if (scenario_.def().safety.barrier) {
+    for (std::size_t i = 0; i < robots.size(); ++i) fixed_[i] = robots.alive[i] ? 0 : 1;
+    if (!barrier_.filter(robots.pose, twists_, barrier_stats_, fixed_)) ++events_.barrier_failures;
+  }
+  count_violations(robots.pose, twists_, profile_, violations_, fixed_);
+  std::copy(robots.pose.begin(), robots.pose.end(), previous_poses_.begin());
+  step_unicycles(robots.pose, twists_, profile_);
+  apply_energy(scenario_, world_, previous_poses_, distance_m_, events_);
+  resolve_arrivals(scenario_, world_, events_);
+  ++world_.iteration;
+}
+
+void track_goals(const Scenario& scenario, const WorldState& world, const PathPlanner& planner,
+                 const RobotariumProfile& profile, std::vector<Twist>& twists) {
+  const RobotColumns& r = world.robots;
+  const bool unicycle = scenario.def().motion.controller == "unicycle_position";
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const std::optional<Vec2> target = robot_target(scenario, world, i);
+    if (!target) {
+      twists[i] = Twist{};
+      continue;
+    }
+    const Pose& pose = r.pose[i];
+    const Vec2 goal = planner.has_obstacles() ? planner.next_waypoint(pose.position(), *target) : *target;
+    Twist u;
+    if (unicycle) {
+      u = profile.version == RobotariumVersion::kV1 ? clf_unicycle_position_controller(pose, goal, profile)
+                                                    : uni_position_controller(pose, goal, profile);
+    } else {
+      u = si_to_uni_dynamics(si_position_controller(pose.position(), goal, profile), pose.theta, profile);
+    }
+    // Heterogeneous teams: a slower robot scales its whole command, keeping the curvature.
+    const double cap = scenario.robot(i).max_speed_mps;
+    if (std::abs(u.v) > cap) {
+      const double s = cap / std::abs(u.v);
+      u = Twist{u.v * s, u.omega * s};
+    }
+    twists[i] = u;
+  }
+}
+
+}  // namespace endure

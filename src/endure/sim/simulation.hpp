@@ -1,0 +1,70 @@
+// Simulation: owns the Scenario, the WorldState, the Policy and the per-run buffers, and
+// advances the world one Robotarium iteration (0.033 s) at a time. Simulation::step() is the
+// whole loop on one screen (design.md); each stage is a free function that can be tested alone.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "endure/comms/comm_graph.hpp"
+#include "endure/motion/path_planner.hpp"
+#include "endure/motion/robotarium.hpp"
+#include "endure/motion/robotarium_profile.hpp"
+#include "endure/policy/policy.hpp"
+#include "endure/safety/barrier.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/world/events.hpp"
+#include "endure/world/world_state.hpp"
+
+namespace endure {
+
+class Simulation {
+ public:
+  /// A run of `scenario` under policy `policy_name` with random streams keyed by `seed`.
+  Simulation(Scenario scenario, std::string_view policy_name, std::uint64_t seed);
+
+  /// One iteration: graph, decisions, goals, barrier, motion, energy, arrivals.
+  void step();
+
+  const Scenario& scenario() const { return scenario_; }
+  const WorldState& world() const { return world_; }
+  const StepEvents& events() const { return events_; }
+  const CommGraph& graph() const { return graph_; }
+  const Policy& policy() const { return *policy_; }
+  const ViolationCounts& violations() const { return violations_; }
+  const BarrierStats& barrier_stats() const { return barrier_stats_; }
+  /// Unicycle commands sent to the robots in the last step (after the barrier).
+  const std::vector<Twist>& twists() const { return twists_; }
+  /// Distance travelled by each robot so far (m).
+  const std::vector<double>& distance_m() const { return distance_m_; }
+  std::uint64_t seed() const { return seed_; }
+
+ private:
+  Scenario scenario_;
+  RobotariumProfile profile_;
+  std::uint64_t seed_;
+  WorldState world_;
+  PathPlanner planner_;
+  UnicycleBarrier barrier_;
+  std::unique_ptr<Policy> policy_;
+  // Per-iteration buffers, kept to avoid allocation in the loop.
+  CommGraph graph_;
+  std::vector<Command> commands_;
+  std::vector<Twist> twists_;
+  std::vector<Pose> previous_poses_;
+  std::vector<std::uint8_t> fixed_;
+  std::vector<double> distance_m_;
+  StepEvents events_;
+  ViolationCounts violations_;
+  BarrierStats barrier_stats_;
+};
+
+/// Stage: the nominal unicycle command of every robot toward its current target (through the
+/// path planner's next waypoint when there are obstacles), with the scenario's controller, capped
+/// at each robot's own speed limit. Robots with no target (idle, charging, dead) get zero.
+void track_goals(const Scenario& scenario, const WorldState& world, const PathPlanner& planner,
+                 const RobotariumProfile& profile, std::vector<Twist>& twists);
+
+}  // namespace endure

@@ -1,0 +1,31 @@
+// Command: what a policy tells one robot to do this iteration. The world applies commands
+// (world/transitions.hpp); a policy never changes the world itself.
+#pragma once
+
+#include <cstdint>
+
+#include "endure/core/ids.hpp"
+#include "endure/core/vec2.hpp"
+
+namespace endure {
+
+/// What a policy tells one robot to do this iteration.
+struct Command {
+  enum class Kind : std::uint8_t {
+    kKeep,            ///< carry on
+    kFetch,           ///< claim treasure site `treasure` (allowed when not carrying)
+    kCharge,          ///< go charge at `station` to `charge_to_pct` (not while carrying)
+    kWaitForStation,  ///< low battery, no station free: wait in place (greedy baseline)
+    kEscape,          ///< deadlock escape: drive to `goal_m` for `duration_iterations`
+    kReconnect,       ///< idle and cut off: drive to `goal_m` until reconnected
+    kRelease,         ///< drop the current claim (a lost conflict) and become available
+  };
+  Kind kind = Kind::kKeep;
+  TreasureId treasure;
+  StationId station;
+  double charge_to_pct = 0.0;
+  Vec2 goal_m;
+  std::int64_t duration_iterations = 0;
+};
+
+}  // namespace endure

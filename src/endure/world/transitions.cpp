@@ -1,0 +1,270 @@
+#include "endure/world/transitions.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "endure/core/assert.hpp"
+#include "endure/scenario/scenario.hpp"
+
+namespace endure {
+
+namespace {
+
+void promote_queue(WorldState& world, StationId s) {
+  StationState& station = world.stations[s.index()];
+  if (station.occupant.valid() || station.queue.empty()) return;
+  station.occupant = station.queue.front();
+  station.occupant_charging = false;
+  station.queue.erase(station.queue.begin());
+  refresh_state(world, station.occupant.index());
+}
+
+// Removes robot i from whatever station it charges at or queues at, and calls the next robot.
+void leave_station(WorldState& world, std::size_t i) {
+  const Task& task = world.robots.task[i];
+  if (task.kind != Task::Kind::kCharge || !task.station.valid()) return;
+  const StationId s = task.station;
+  StationState& station = world.stations[s.index()];
+  const RobotId id{i};
+  if (station.occupant == id) {
+    station.occupant = RobotId{};
+    station.occupant_charging = false;
+  }
+  std::erase(station.queue, id);
+  world.robots.task[i] = Task{};
+  promote_queue(world, s);
+}
+
+std::int64_t queue_index(const StationState& station, RobotId id) {
+  const auto it = std::find(station.queue.begin(), station.queue.end(), id);
+  return it == station.queue.end() ? -1 : static_cast<std::int64_t>(it - station.queue.begin());
+}
+
+}  // namespace
+
+Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k) {
+  const ScenarioDef& def = scenario.def();
+  const Vec2 station = def.sites.stations[s.index()].position_m;
+  const Vec2 centre{0.5 * (def.arena.x_min_m + def.arena.x_max_m),
+                    0.5 * (def.arena.y_min_m + def.arena.y_max_m)};
+  const Vec2 to_centre = centre - station;
+  const double len = norm(to_centre);
+  const Vec2 dir = len > 0.0 ? (1.0 / len) * to_centre : Vec2{1.0, 0.0};
+  return station + (kQueueSlotSpacingM * static_cast<double>(k + 1)) * dir;
+}
+
+BinId nearest_bin(const Scenario& scenario, Vec2 p) {
+  const auto& bins = scenario.def().sites.bins;
+  std::size_t best = 0;
+  for (std::size_t b = 1; b < bins.size(); ++b)
+    if (norm_sq(bins[b].position_m - p) < norm_sq(bins[best].position_m - p)) best = b;
+  return BinId{best};
+}
+
+void refresh_state(WorldState& world, std::size_t i) {
+  RobotColumns& r = world.robots;
+  RobotState& state = r.state[i];
+  if (!r.alive[i]) {
+    state = RobotState::kDead;
+    return;
+  }
+  if (r.escape_until_iteration[i] > world.iteration) {
+    state = RobotState::kEscapingDeadlock;
+    return;
+  }
+  const Task& task = r.task[i];
+  switch (task.kind) {
+    case Task::Kind::kTreasure:
+      state = r.carrying[i].valid() ? RobotState::kGoToBin : RobotState::kGoToTreasure;
+      return;
+    case Task::Kind::kCharge: {
+      if (!task.station.valid()) {
+        state = RobotState::kWaitForCharger;
+        return;
+      }
+      const StationState& station = world.stations[task.station.index()];
+      if (station.occupant == RobotId{i})
+        state = station.occupant_charging ? RobotState::kCharging : RobotState::kGoToCharger;
+      else
+        state = queue_index(station, RobotId{i}) >= 0 ? RobotState::kWaitForCharger
+                                                      : RobotState::kGoToCharger;
+      return;
+    }
+    case Task::Kind::kNone:
+      state = r.reconnecting[i] ? RobotState::kReconnecting : RobotState::kIdle;
+      return;
+  }
+}
+
+void apply_commands(const Scenario& scenario, WorldState& world, std::span<const Command> commands) {
+  (void)scenario;
+  RobotColumns& r = world.robots;
+  ENDURE_ASSERT(commands.size() == r.size(), "one command per robot");
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const Command& c = commands[i];
+    if (!r.alive[i] || c.kind == Command::Kind::kKeep) continue;
+    switch (c.kind) {
+      case Command::Kind::kKeep:
+        break;
+      case Command::Kind::kFetch:
+        ENDURE_ASSERT(!r.carrying[i].valid(), "fetch while carrying");
+        if (r.carrying[i].valid()) break;
+        leave_station(world, i);
+        r.task[i] = Task{Task::Kind::kTreasure, c.treasure, StationId{}, 0.0};
+        r.reconnecting[i] = 0;
+        break;
+      case Command::Kind::kCharge: {
+        ENDURE_ASSERT(!r.carrying[i].valid(), "charge while carrying");
+        if (r.carrying[i].valid()) break;
+        Task& task = r.task[i];
+        if (task.kind == Task::Kind::kCharge && task.station == c.station) {
+          task.charge_to_pct = c.charge_to_pct;  // same station: only the target changes
+          break;
+        }
+        leave_station(world, i);
+        r.task[i] = Task{Task::Kind::kCharge, TreasureId{}, c.station, c.charge_to_pct};
+        r.reconnecting[i] = 0;
+        break;
+      }
+      case Command::Kind::kWaitForStation:
+        ENDURE_ASSERT(!r.carrying[i].valid(), "wait for station while carrying");
+        if (r.carrying[i].valid()) break;
+        leave_station(world, i);
+        r.task[i] = Task{Task::Kind::kCharge, TreasureId{}, StationId{}, c.charge_to_pct};
+        break;
+      case Command::Kind::kEscape:
+        r.escape_until_iteration[i] = world.iteration + c.duration_iterations;
+        r.escape_goal_m[i] = c.goal_m;
+        break;
+      case Command::Kind::kReconnect:
+        r.reconnecting[i] = 1;
+        r.reconnect_goal_m[i] = c.goal_m;
+        break;
+      case Command::Kind::kRelease:
+        if (r.task[i].kind == Task::Kind::kTreasure && !r.carrying[i].valid()) r.task[i] = Task{};
+        if (r.task[i].kind == Task::Kind::kCharge) leave_station(world, i);
+        r.reconnecting[i] = 0;
+        break;
+    }
+    refresh_state(world, i);
+  }
+}
+
+void kill_robot(WorldState& world, std::size_t i, StepEvents& events) {
+  RobotColumns& r = world.robots;
+  if (!r.alive[i]) return;
+  leave_station(world, i);
+  r.alive[i] = 0;
+  r.energy_pct[i] = 0.0;
+  r.task[i] = Task{};
+  r.carrying[i] = TreasureId{};
+  r.carried_value[i] = 0.0;
+  r.reconnecting[i] = 0;
+  r.escape_until_iteration[i] = 0;
+  r.state[i] = RobotState::kDead;
+  events.deaths.push_back(RobotId{i});
+}
+
+void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& events) {
+  const ScenarioDef& def = scenario.def();
+  const double radius_sq = def.sites.arrival_radius_m * def.sites.arrival_radius_m;
+  RobotColumns& r = world.robots;
+  const std::int64_t next_iteration = world.iteration + 1;
+
+  for (std::size_t j = 0; j < world.treasures.size(); ++j) {
+    TreasureSiteState& site = world.treasures[j];
+    if (!site.available && next_iteration >= site.respawn_at_iteration) site.available = true;
+  }
+
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (!r.alive[i]) continue;
+    const Vec2 p = r.pose[i].position();
+    Task& task = r.task[i];
+    if (task.kind == Task::Kind::kTreasure && !r.carrying[i].valid()) {
+      const TreasureDef& treasure = def.sites.treasures[task.treasure.index()];
+      TreasureSiteState& site = world.treasures[task.treasure.index()];
+      if (site.available && norm_sq(p - treasure.position_m) <= radius_sq) {
+        r.carrying[i] = task.treasure;
+        r.carried_value[i] = treasure.value;
+        r.bin[i] = nearest_bin(scenario, p);
+        ++site.picked_up;
+        const auto respawn_iterations =
+            static_cast<std::int64_t>(std::ceil(treasure.respawn_s / def.dt_s - 1e-9));
+        if (respawn_iterations > 0) {
+          site.available = false;
+          site.respawn_at_iteration = next_iteration + respawn_iterations;
+        }
+        events.pickups.push_back(RobotId{i});
+      }
+    } else if (task.kind == Task::Kind::kTreasure) {
+      const Vec2 bin = def.sites.bins[r.bin[i].index()].position_m;
+      if (norm_sq(p - bin) <= radius_sq) {
+        events.deliveries.push_back({RobotId{i}, r.carrying[i], r.bin[i], r.carried_value[i]});
+        ++world.treasures_delivered;
+        world.treasure_value_delivered += r.carried_value[i];
+        r.carrying[i] = TreasureId{};
+        r.carried_value[i] = 0.0;
+        task = Task{};
+      }
+    } else if (task.kind == Task::Kind::kCharge && task.station.valid()) {
+      StationState& station = world.stations[task.station.index()];
+      const Vec2 pad = def.sites.stations[task.station.index()].position_m;
+      const RobotId id{i};
+      const double d_sq = norm_sq(p - pad);
+      if (station.occupant == id) {
+        if (!station.occupant_charging && d_sq <= radius_sq) {
+          station.occupant_charging = true;
+          events.charge_starts.push_back(id);
+        } else if (station.occupant_charging &&
+                   r.energy_pct[i] >= std::min(task.charge_to_pct, scenario.robot(i).battery_capacity_pct)) {
+          events.charge_ends.push_back(id);
+          leave_station(world, i);
+        }
+      } else if (queue_index(station, id) < 0 && station.in_service) {
+        if (!station.occupant.valid() && station.queue.empty() && d_sq <= radius_sq) {
+          station.occupant = id;
+          station.occupant_charging = true;
+          events.charge_starts.push_back(id);
+        } else if ((station.occupant.valid() || !station.queue.empty()) &&
+                   d_sq <= kQueueJoinDistanceM * kQueueJoinDistanceM) {
+          station.queue.push_back(id);
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    if (r.alive[i] && r.escape_until_iteration[i] != 0 && r.escape_until_iteration[i] <= next_iteration)
+      r.escape_until_iteration[i] = 0;
+    refresh_state(world, i);
+  }
+}
+
+std::optional<Vec2> robot_target(const Scenario& scenario, const WorldState& world, std::size_t i) {
+  const ScenarioDef& def = scenario.def();
+  const RobotColumns& r = world.robots;
+  switch (r.state[i]) {
+    case RobotState::kDead:
+    case RobotState::kIdle:
+    case RobotState::kCharging:
+      return std::nullopt;
+    case RobotState::kEscapingDeadlock:
+      return r.escape_goal_m[i];
+    case RobotState::kReconnecting:
+      return r.reconnect_goal_m[i];
+    case RobotState::kGoToTreasure:
+      return def.sites.treasures[r.task[i].treasure.index()].position_m;
+    case RobotState::kGoToBin:
+      return def.sites.bins[r.bin[i].index()].position_m;
+    case RobotState::kGoToCharger:
+      return def.sites.stations[r.task[i].station.index()].position_m;
+    case RobotState::kWaitForCharger: {
+      const StationId s = r.task[i].station;
+      if (!s.valid()) return std::nullopt;
+      const std::int64_t k = queue_index(world.stations[s.index()], RobotId{i});
+      return queue_slot_position(scenario, s, static_cast<std::size_t>(std::max<std::int64_t>(k, 0)));
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace endure

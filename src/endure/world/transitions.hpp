@@ -1,0 +1,45 @@
+// The world's rules: applying policy commands, arrivals (pick-up, delivery, charging, queues),
+// respawns and deaths. Each is a free function over WorldState; the simulation calls them in order.
+#pragma once
+
+#include <optional>
+#include <span>
+
+#include "endure/world/command.hpp"
+#include "endure/world/events.hpp"
+#include "endure/world/world_state.hpp"
+
+namespace endure {
+
+class Scenario;
+
+/// Distance (m) from a busy station within which an arriving robot joins its queue.
+inline constexpr double kQueueJoinDistanceM = 0.5;
+/// Spacing (m) of the waiting slots laid out from a station toward the arena centre.
+inline constexpr double kQueueSlotSpacingM = 0.3;
+
+/// Applies one command per robot (dead robots ignore theirs). Commands that break a rule
+/// (fetching while carrying, charging while carrying) are ignored and asserted in debug builds.
+void apply_commands(const Scenario& scenario, WorldState& world, std::span<const Command> commands);
+
+/// Pick-ups, deliveries, arrivals at stations, queue moves, end of charging and of escapes,
+/// treasure respawns. Call after motion and energy, before the clock advances.
+void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& events);
+
+/// Marks robot i dead for the rest of the run: it stops, drops its claim, its load and its
+/// place at a station (paper-spec.md, energy).
+void kill_robot(WorldState& world, std::size_t i, StepEvents& events);
+
+/// Recomputes robot i's state from its task, detours and station position.
+void refresh_state(WorldState& world, std::size_t i);
+
+/// Where robot i should drive now (m), or nothing to hold still.
+std::optional<Vec2> robot_target(const Scenario& scenario, const WorldState& world, std::size_t i);
+
+/// Position (m) of waiting slot k of station s.
+Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k);
+
+/// Index of the bin nearest to p.
+BinId nearest_bin(const Scenario& scenario, Vec2 p);
+
+}  // namespace endure

@@ -1,0 +1,109 @@
+#include "endure/world/world_state.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "endure/core/errors.hpp"
+#include "endure/core/geometry.hpp"
+#include "endure/core/rng.hpp"
+#include "endure/scenario/scenario.hpp"
+
+namespace endure {
+
+std::string_view to_string(RobotState state) {
+  static constexpr std::array<std::string_view, kRobotStateCount> kNames{
+      "idle",     "go_to_treasure",     "go_to_bin",    "go_to_charger", "wait_for_charger",
+      "charging", "escaping_deadlock", "reconnecting", "dead"};
+  return kNames[static_cast<std::size_t>(state)];
+}
+
+void RobotColumns::resize(std::size_t n) {
+  pose.resize(n);
+  energy_pct.resize(n);
+  state.resize(n, RobotState::kIdle);
+  task.resize(n);
+  carrying.resize(n);
+  carried_value.resize(n, 0.0);
+  bin.resize(n);
+  escape_until_iteration.resize(n, 0);
+  escape_goal_m.resize(n);
+  reconnecting.resize(n, 0);
+  reconnect_goal_m.resize(n);
+  alive.resize(n, 1);
+}
+
+namespace {
+
+bool inside_obstacle(Vec2 p, const ObstaclesDef& obstacles, double margin_m) {
+  for (const auto& disc : obstacles.discs)
+    if (distance(p, disc.center_m) < disc.radius_m + margin_m) return true;
+  for (const auto& polygon : obstacles.polygons)
+    if (distance_to_polygon(p, polygon.vertices_m) < margin_m) return true;
+  return false;
+}
+
+// Rejection sampling as the Robotarium's generate_initial_conditions does (robotarium-model.md §9),
+// inside the arena shrunk like its default 2.5 x 1.5 box in the 3.2 x 2 arena, and clear of
+// obstacles. Headings uniform in [-pi, pi).
+std::vector<Pose> random_initial_poses(const Scenario& scenario, std::uint64_t seed) {
+  const ScenarioDef& def = scenario.def();
+  const std::size_t n = scenario.robot_count();
+  const double margin_x = 0.35, margin_y = 0.25;
+  const double x_lo = def.arena.x_min_m + margin_x, x_hi = def.arena.x_max_m - margin_x;
+  const double y_lo = def.arena.y_min_m + margin_y, y_hi = def.arena.y_max_m - margin_y;
+  const double spacing = def.robots.min_spacing_m;
+  const double clearance = def.obstacles.clearance_m + 0.055;
+  Rng rng(seed, RngPurpose::kInitialPoses);
+  std::vector<Pose> poses;
+  poses.reserve(n);
+  const std::size_t max_candidates = 1000 + 1000 * n;
+  for (std::size_t tries = 0; poses.size() < n && tries < max_candidates; ++tries) {
+    const Vec2 p{rng.uniform(x_lo, x_hi), rng.uniform(y_lo, y_hi)};
+    if (inside_obstacle(p, def.obstacles, clearance)) continue;
+    const bool clear = std::all_of(poses.begin(), poses.end(), [&](const Pose& q) {
+      return norm_sq(q.position() - p) >= spacing * spacing;
+    });
+    if (clear) poses.push_back({p.x, p.y, 0.0});
+  }
+  if (poses.size() < n)
+    throw InputError("", "robots.count",
+                     "cannot place " + std::to_string(n) + " robots at least " +
+                         std::to_string(spacing) + " m apart in the arena");
+  for (auto& pose : poses) pose.theta = rng.uniform(-kPi, kPi);
+  return poses;
+}
+
+}  // namespace
+
+WorldState make_world(const Scenario& scenario, std::uint64_t seed) {
+  const ScenarioDef& def = scenario.def();
+  WorldState world;
+  const std::size_t n = scenario.robot_count();
+  world.robots.resize(n);
+  world.robots.pose =
+      def.robots.initial_poses.empty() ? random_initial_poses(scenario, seed) : def.robots.initial_poses;
+  for (std::size_t i = 0; i < n; ++i) world.robots.energy_pct[i] = scenario.robot(i).initial_energy_pct;
+  world.treasures.resize(def.sites.treasures.size());
+  world.stations.resize(def.sites.stations.size());
+  return world;
+}
+
+std::vector<RobotId> claimants_of(const WorldState& world, TreasureId j) {
+  std::vector<RobotId> out;
+  const RobotColumns& r = world.robots;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (r.task[i].kind == Task::Kind::kTreasure && r.task[i].treasure == j && !r.carrying[i].valid())
+      out.push_back(RobotId{i});
+  return out;
+}
+
+bool station_is_free(const WorldState& world, StationId s) {
+  const StationState& station = world.stations[s.index()];
+  if (!station.in_service || station.occupant.valid() || !station.queue.empty()) return false;
+  const RobotColumns& r = world.robots;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (r.task[i].kind == Task::Kind::kCharge && r.task[i].station == s) return false;
+  return true;
+}
+
+}  // namespace endure

@@ -1,0 +1,101 @@
+// WorldState: everything that changes during a run, as one column per robot (Robotarium style),
+// beside the immutable Scenario. Only the simulation's stages write it; policies read it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "endure/core/ids.hpp"
+#include "endure/core/vec2.hpp"
+
+namespace endure {
+
+class Scenario;
+
+/// The robot state machine of paper-spec.md. Every iteration counts in exactly one state.
+enum class RobotState : std::uint8_t {
+  kIdle,
+  kGoToTreasure,
+  kGoToBin,
+  kGoToCharger,
+  kWaitForCharger,
+  kCharging,
+  kEscapingDeadlock,
+  kReconnecting,
+  kDead,
+};
+inline constexpr std::size_t kRobotStateCount = 9;
+
+/// snake_case name, as used in JSON keys and CSV columns ("go_to_charger").
+std::string_view to_string(RobotState state);
+
+/// What a robot is committed to. Escaping a deadlock and reconnecting are detours on top of it.
+struct Task {
+  enum class Kind : std::uint8_t {
+    kNone,      ///< available for allocation
+    kTreasure,  ///< fetch from `treasure`, then deliver to the nearest bin
+    kCharge,    ///< charge at `station` up to `charge_to_pct`; no station yet: wait in place
+  };
+  Kind kind = Kind::kNone;
+  TreasureId treasure;
+  StationId station;
+  double charge_to_pct = 0.0;
+};
+
+/// Per-robot columns. Index i is RobotId{i}.
+struct RobotColumns {
+  std::vector<Pose> pose;
+  std::vector<double> energy_pct;
+  std::vector<RobotState> state;
+  std::vector<Task> task;
+  std::vector<TreasureId> carrying;     ///< treasure site the carried item came from, or invalid
+  std::vector<double> carried_value;    ///< value of the carried item (fixed at pick-up)
+  std::vector<BinId> bin;               ///< delivery bin chosen at pick-up (nearest)
+  std::vector<std::int64_t> escape_until_iteration;  ///< escaping while iteration < this
+  std::vector<Vec2> escape_goal_m;
+  std::vector<std::uint8_t> reconnecting;  ///< 1 while driving to reconnect_goal_m
+  std::vector<Vec2> reconnect_goal_m;
+  std::vector<std::uint8_t> alive;         ///< 1 until the battery first reaches 0
+
+  std::size_t size() const { return pose.size(); }
+  void resize(std::size_t n);
+};
+
+/// A treasure site's changing part: whether it offers a treasure now (paper: persistent source).
+struct TreasureSiteState {
+  bool available = true;
+  std::int64_t respawn_at_iteration = 0;  ///< when unavailable: offers again at this iteration
+  std::int64_t picked_up = 0;             ///< pick-ups so far
+};
+
+/// A recharging station serves one robot at a time; the others queue near it (FIFO).
+struct StationState {
+  RobotId occupant;            ///< charging now, or called from the queue and approaching the pad
+  bool occupant_charging = false;  ///< occupant has reached the pad and is charging
+  std::vector<RobotId> queue;  ///< arrived and waiting, in arrival order
+  bool in_service = true;
+};
+
+struct WorldState {
+  std::int64_t iteration = 0;
+  RobotColumns robots;
+  std::vector<TreasureSiteState> treasures;
+  std::vector<StationState> stations;
+  // Running totals the invariants check against (delivered value == sum of delivered values).
+  std::int64_t treasures_delivered = 0;
+  double treasure_value_delivered = 0.0;
+};
+
+/// A fresh world at iteration 0: poses from the scenario (or drawn from `seed`), full batteries.
+/// Throws InputError if random poses cannot be placed.
+WorldState make_world(const Scenario& scenario, std::uint64_t seed);
+
+/// Robots that go to site `j` now (task kTreasure on j, not yet carrying): the site's claimants.
+std::vector<RobotId> claimants_of(const WorldState& world, TreasureId j);
+
+/// True if no robot charges at, queues at or is heading to station s.
+bool station_is_free(const WorldState& world, StationId s);
+
+}  // namespace endure
