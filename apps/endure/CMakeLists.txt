@@ -1,6 +1,9 @@
 # The endure command-line tool: arguments -> library calls -> exit code.
 # Each subcommand lives in its own cmd_<name>.cpp, listed here explicitly.
 add_executable(endure_cli
+  cli_common.cpp
+  cmd_run.cpp
+  cmd_trace.cpp
   main.cpp
 )
 set_target_properties(endure_cli PROPERTIES OUTPUT_NAME endure)

@@ -1,3 +1,5 @@
 # Sources of the io module, listed explicitly.
 list(APPEND ENDURE_SOURCES
+  io/run_output.cpp
+  io/trace_input.cpp
 )

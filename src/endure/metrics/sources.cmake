@@ -1,3 +1,5 @@
-# Sources of the metrics module, listed explicitly.
+# Sources of the metrics module, listed explicitly (paths relative to src/endure).
 list(APPEND ENDURE_SOURCES
+  metrics/run.cpp
+  metrics/run_metrics.cpp
 )

@@ -1,0 +1,33 @@
+// Helpers shared by the subcommands: loading the scenario a user names (or the embedded paper
+// scenario), applying --set overrides, and the one place bad input becomes exit code 2.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "endure/scenario/scenario.hpp"
+
+namespace endure::cli {
+
+inline constexpr int kExitBadInput = 2;
+
+/// The scenario options most subcommands take.
+struct ScenarioOptions {
+  std::string file;                ///< empty: the embedded paper scenario
+  std::vector<std::string> set;    ///< "key=value" overrides, applied in order
+};
+
+/// Adds the positional SCENARIO argument and --set to `cmd`.
+void add_scenario_options(CLI::App& cmd, ScenarioOptions& options);
+
+/// Loads, overrides and validates; throws InputError listing every problem.
+Scenario load_scenario(const ScenarioOptions& options);
+
+/// Runs `body`, turning InputError into messages on stderr and exit code 2, and any other
+/// exception into a message and exit code 1. Returns the exit code.
+int guarded(const std::function<int()>& body);
+
+}  // namespace endure::cli

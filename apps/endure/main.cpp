@@ -1,0 +1,26 @@
+// endure: energy-aware task allocation for persistent multi-robot missions.
+// Subcommands live in cmd_<name>.cpp; this file only wires them and maps errors to exit codes.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "cmd_run.hpp"
+#include "cmd_trace.hpp"
+#include "endure/metrics/run_metrics.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"endure: energy-aware multi-robot task allocation on a Robotarium-faithful simulator"};
+  app.set_version_flag("--version", endure::endure_version());
+  app.require_subcommand(1);
+  int exit_code = 0;
+  endure::cli::add_run_command(app, exit_code);
+  endure::add_trace_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : endure::cli::kExitBadInput;
+  }
+  return exit_code;
+}

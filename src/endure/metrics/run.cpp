@@ -1,0 +1,69 @@
+#include "endure/metrics/run.hpp"
+
+#include <cstring>
+
+#include <fmt/format.h>
+
+#include "endure/sim/simulation.hpp"
+
+namespace endure {
+
+RunSummary run_simulation(const Scenario& scenario, const RunRequest& request,
+                          const StepObserver& observer) {
+  const std::string policy = request.policy.empty() ? scenario.def().policy.name : request.policy;
+  const std::int64_t iterations =
+      request.iterations >= 0 ? request.iterations : scenario.def().iterations;
+  Simulation sim(scenario, policy, request.seed);
+  RunMetrics metrics(scenario.robot_count());
+  for (std::int64_t k = 0; k < iterations; ++k) {
+    sim.step();
+    metrics.record(sim);
+    if (observer) observer(sim);
+  }
+  RunSummary summary = metrics.summary(sim);
+  summary.world_hash = fmt::format("{:016x}", world_hash(sim.world()));
+  return summary;
+}
+
+namespace {
+struct Fnv1a {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  void bytes(const void* data, std::size_t n) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < n; ++k) {
+      h ^= p[k];
+      h *= 0x100000001b3ULL;
+    }
+  }
+  template <class T>
+  void value(const T& v) {
+    bytes(&v, sizeof(T));
+  }
+};
+}  // namespace
+
+std::uint64_t world_hash(const WorldState& world) {
+  Fnv1a f;
+  f.value(world.iteration);
+  const RobotColumns& r = world.robots;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    f.value(r.pose[i].x);
+    f.value(r.pose[i].y);
+    f.value(r.pose[i].theta);
+    f.value(r.energy_pct[i]);
+    f.value(r.state[i]);
+    f.value(r.carrying[i].value);
+    f.value(r.task[i].kind);
+    f.value(r.task[i].treasure.value);
+    f.value(r.task[i].station.value);
+  }
+  for (const auto& t : world.treasures) {
+    f.value(t.available);
+    f.value(t.picked_up);
+  }
+  f.value(world.treasures_delivered);
+  f.value(world.treasure_value_delivered);
+  return f.h;
+}
+
+}  // namespace endure
