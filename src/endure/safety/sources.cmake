@@ -1,3 +1,5 @@
 # Sources of the safety module, listed explicitly.
 list(APPEND ENDURE_SOURCES
+  safety/qp_solver.cpp
+  safety/barrier.cpp
 )

@@ -1,0 +1,3 @@
+endure_add_test(safety
+  qp_solver_test.cpp
+)
