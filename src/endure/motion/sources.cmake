@@ -1,4 +1,5 @@
 # Sources of the motion module, listed explicitly (paths relative to src/endure).
 list(APPEND ENDURE_SOURCES
   motion/robotarium_profile.cpp
+  motion/robotarium.cpp
 )

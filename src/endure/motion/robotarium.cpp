@@ -1,0 +1,216 @@
+#include "endure/motion/robotarium.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include "endure/core/assert.hpp"
+
+namespace endure {
+
+namespace {
+
+// np.sign of a value already known to be nonzero.
+double sign_of(double a) {
+  return a > 0.0 ? 1.0 : -1.0;
+}
+
+// Per-wheel clip of `_threshold`: a wheel above the limit is set to +-limit.
+double clip_wheel(double w, double limit) {
+  return std::abs(w) > limit ? limit * sign_of(w) : w;
+}
+
+// Every pair i<j whose collision-circle centres are within `diameter`; the O(N^2) loop lives
+// only here so a neighbour grid can replace it without touching the accounting.
+std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter,
+                               double& min_distance) {
+  std::int64_t pairs = 0;
+  const std::size_t n = centres.size();
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double dx = centres[i].x - centres[j].x;
+      const double dy = centres[i].y - centres[j].y;
+      const double d = std::sqrt(dx * dx + dy * dy);
+      if (d < min_distance) min_distance = d;
+      if (d <= diameter) ++pairs;
+    }
+  }
+  return pairs;
+}
+
+bool outside_arena(const Pose& p, const RobotariumProfile& profile) {
+  // Strict inequalities on the robot centre, as `_validate` does.
+  return p.x < profile.boundary_x_min_m || p.x > profile.boundary_x_max_m ||
+         p.y < profile.boundary_y_min_m || p.y > profile.boundary_y_max_m;
+}
+
+}  // namespace
+
+WheelSpeeds unicycle_to_wheels(Twist u, const RobotariumProfile& profile) {
+  const double r = profile.wheel_radius_m;
+  const double l = profile.base_length_m;
+  // Reference: 1/(2*r)*(2*v - l*w), the factor evaluated first.
+  const double k = 1.0 / (2.0 * r);
+  return {k * (2.0 * u.v - l * u.omega), k * (2.0 * u.v + l * u.omega)};
+}
+
+Twist wheels_to_unicycle(WheelSpeeds wheels, const RobotariumProfile& profile) {
+  const double r = profile.wheel_radius_m;
+  const double l = profile.base_length_m;
+  return {(r / 2.0) * (wheels.left_radps + wheels.right_radps),
+          (r / l) * (wheels.right_radps - wheels.left_radps)};
+}
+
+Twist threshold_twist(Twist u, const RobotariumProfile& profile) {
+  WheelSpeeds w = unicycle_to_wheels(u, profile);
+  w.left_radps = clip_wheel(w.left_radps, profile.max_wheel_radps);
+  w.right_radps = clip_wheel(w.right_radps, profile.max_wheel_radps);
+  return wheels_to_unicycle(w, profile);
+}
+
+bool exceeds_wheel_limits(Twist u, const RobotariumProfile& profile) {
+  const WheelSpeeds w = unicycle_to_wheels(u, profile);
+  return std::abs(w.left_radps) > profile.max_wheel_radps ||
+         std::abs(w.right_radps) > profile.max_wheel_radps;
+}
+
+void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
+                    const RobotariumProfile& profile) {
+  ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
+  const double dt = profile.dt_s;
+  const bool v1 = profile.version == RobotariumVersion::kV1;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Twist u = threshold_twist(commands[i], profile);
+    Pose& p = poses[i];
+    const double c = std::cos(p.theta);
+    const double s = std::sin(p.theta);
+    if (v1) {
+      // v1: x + (dt*cos th)*v
+      p.x = p.x + (dt * c) * u.v;
+      p.y = p.y + (dt * s) * u.v;
+    } else {
+      // V2: t = dt*v; x += t*cos th
+      const double t = dt * u.v;
+      p.x = p.x + t * c;
+      p.y = p.y + t * s;
+    }
+    p.theta = wrap_angle(p.theta + dt * u.omega);
+  }
+}
+
+Vec2 si_position_controller(Vec2 position, Vec2 goal, const RobotariumProfile& profile) {
+  Vec2 dx{profile.si_gain_x * (goal.x - position.x), profile.si_gain_y * (goal.y - position.y)};
+  // np.linalg.norm(axis=0) is sqrt(x*x + y*y), not hypot.
+  const double n = std::sqrt(dx.x * dx.x + dx.y * dx.y);
+  const double limit = profile.si_velocity_limit_mps;
+  if (n > limit) {
+    if (profile.version == RobotariumVersion::kV1) {
+      // v1: dxi *= limit/norm
+      const double k = limit / n;
+      dx = {dx.x * k, dx.y * k};
+    } else {
+      // V2: limit*dx/norm
+      dx = {(limit * dx.x) / n, (limit * dx.y) / n};
+    }
+  }
+  return dx;
+}
+
+Twist si_to_uni_dynamics(Vec2 si_velocity, double theta, const RobotariumProfile& profile) {
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  const double kv = profile.si_to_uni_linear_gain;
+  const double w_lim = profile.si_to_uni_angular_limit_radps;
+  const double f = c * si_velocity.x + s * si_velocity.y;
+  const double q = (-s) * si_velocity.x + c * si_velocity.y;
+  const double v = kv * f;
+  // v1 passes the scaled v to atan2, V2 the bare projection f.
+  const double along = profile.version == RobotariumVersion::kV1 ? v : f;
+  return {v, w_lim * std::atan2(q, along) / (kPi / 2.0)};
+}
+
+Twist clf_unicycle_position_controller(const Pose& pose, Vec2 goal,
+                                       const RobotariumProfile& profile) {
+  const double ex = goal.x - pose.x;
+  const double ey = goal.y - pose.y;
+  const double phi = std::atan2(ey, ex);
+  const double rho = std::sqrt(ex * ex + ey * ey);
+  return {profile.clf_linear_gain * rho * std::cos(phi - pose.theta),
+          profile.clf_angular_gain * rho * std::sin(phi - pose.theta)};
+}
+
+Twist uni_position_controller(const Pose& pose, Vec2 goal, const RobotariumProfile& profile) {
+  const double d = profile.uni_position_projection_m;
+  const Vec2 xi = uni_to_si_state(pose, d);
+  const Vec2 dxi = si_position_controller(xi, goal, profile);
+  return si_to_uni_mapping(dxi, pose.theta, d, 0.0, profile.version);
+}
+
+Vec2 uni_to_si_state(const Pose& pose, double d) {
+  return {pose.x + d * std::cos(pose.theta), pose.y + d * std::sin(pose.theta)};
+}
+
+Vec2 uni_to_si_velocity(Twist u, double theta, double d) {
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  return {c * u.v - (d * s) * u.omega, s * u.v + (d * c) * u.omega};
+}
+
+Twist si_to_uni_mapping(Vec2 si_velocity, double theta, double d, double omega_limit,
+                        RobotariumVersion version) {
+  const double c = std::cos(theta);
+  const double s = std::sin(theta);
+  const double v = c * si_velocity.x + s * si_velocity.y;
+  double w = 0.0;
+  if (version == RobotariumVersion::kV1) {
+    // v1: (1/d)*(-sin*dx + cos*dy)
+    w = (1.0 / d) * ((-s) * si_velocity.x + c * si_velocity.y);
+  } else {
+    // V2: (T @ R) @ dxi, so 1/d multiplies each rotation entry first.
+    const double k = 1.0 / d;
+    w = (k * (-s)) * si_velocity.x + (k * c) * si_velocity.y;
+  }
+  if (omega_limit > 0.0) {
+    if (w > omega_limit) w = omega_limit;
+    if (w < -omega_limit) w = -omega_limit;
+  }
+  return {v, w};
+}
+
+bool at_position(Vec2 p, Vec2 goal, double tolerance_m) {
+  const double dx = p.x - goal.x;
+  const double dy = p.y - goal.y;
+  return std::sqrt(dx * dx + dy * dy) <= tolerance_m;
+}
+
+void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
+                      const RobotariumProfile& profile, ViolationCounts& counts,
+                      std::span<const std::uint8_t> ignore) {
+  ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
+  ENDURE_ASSERT(ignore.empty() || ignore.size() == poses.size(), "one ignore flag per robot");
+
+  std::int64_t outside = 0;
+  for (const Pose& p : poses) outside += outside_arena(p, profile) ? 1 : 0;
+  counts.boundary_robot_steps += outside;
+  if (outside > 0) ++counts.boundary_steps;
+
+  std::vector<Vec2> centres;
+  centres.reserve(poses.size());
+  const double off = profile.collision_offset_m;
+  for (const Pose& p : poses) {
+    centres.push_back({p.x + off * std::cos(p.theta), p.y + off * std::sin(p.theta)});
+  }
+  const std::int64_t pairs =
+      count_close_pairs(centres, profile.collision_diameter_m, counts.min_distance_m);
+  counts.collision_pairs += pairs;
+  if (pairs > 0) ++counts.collision_steps;
+
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    if (!ignore.empty() && ignore[i] != 0) continue;
+    if (exceeds_wheel_limits(commands[i], profile)) {
+      ++counts.actuator_steps;
+      break;
+    }
+  }
+}
+
+}  // namespace endure

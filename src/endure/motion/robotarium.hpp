@@ -1,0 +1,91 @@
+// Robotarium-faithful kinematics, controllers and safety accounting (robotarium-model.md §2-§8).
+// Every function reproduces the Python reference's floating-point operation order so that a
+// trace matches it bit for bit (§11); the project builds with -ffp-contract=off for this reason.
+// Do not "simplify" an expression here: reordering a product changes the last bit.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "endure/core/vec2.hpp"
+#include "endure/motion/robotarium_profile.hpp"
+
+namespace endure {
+
+/// Left and right wheel speeds (rad/s) of a unicycle command, `(1/(2r))(2v -+ L w)` (§2).
+struct WheelSpeeds {
+  double left_radps = 0.0;
+  double right_radps = 0.0;
+};
+
+/// Unicycle command to wheel speeds with the profile's r and L, reference op order (§2).
+WheelSpeeds unicycle_to_wheels(Twist u, const RobotariumProfile& profile);
+
+/// Wheel speeds back to a unicycle command, `v = (r/2)(L+R)`, `w = (r/L)(R-L)` (§2).
+Twist wheels_to_unicycle(WheelSpeeds wheels, const RobotariumProfile& profile);
+
+/// The simulator's `_threshold` (§2): wheel round trip, each wheel clipped to +-12.5 rad/s on
+/// its own (so clipping changes the curvature). Always a round trip, even when nothing clips.
+Twist threshold_twist(Twist u, const RobotariumProfile& profile);
+
+/// True if either wheel of the unthresholded command exceeds the wheel limit (§4 actuator check).
+bool exceeds_wheel_limits(Twist u, const RobotariumProfile& profile);
+
+/// One simulator `step()` for every robot (§3): threshold, forward Euler with the old heading
+/// (v1 `x += (dt cos th) v`, v2 `t = dt v; x += t cos th`), then `th = atan2(sin th, cos th)`.
+/// `commands` are the unthresholded velocities; sizes must match.
+void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
+                    const RobotariumProfile& profile);
+
+/// SI position controller (§7): `diag(kx, ky)(goal - p)`, norm capped at 0.15 m/s.
+/// v1 gains 1 and scales by `limit/norm`; v2 gains 0.8 and computes `limit*dx/norm`.
+Vec2 si_position_controller(Vec2 position, Vec2 goal, const RobotariumProfile& profile);
+
+/// `create_si_to_uni_dynamics` with the library defaults (§6): `v = k_v f`,
+/// `w = w_lim atan2(q, .)/(pi/2)` with v1 `atan2(q, k_v f)` and v2 `atan2(q, f)`.
+Twist si_to_uni_dynamics(Vec2 si_velocity, double theta, const RobotariumProfile& profile);
+
+/// v1 `create_clf_unicycle_position_controller` (§7): `v = 0.8 rho cos(phi - th)`,
+/// `w = 3 rho sin(phi - th)`, unsaturated.
+Twist clf_unicycle_position_controller(const Pose& pose, Vec2 goal,
+                                       const RobotariumProfile& profile);
+
+/// v2 `create_uni_position_controller` (§7): the SI controller on the look-ahead point
+/// (d = 0.03 m), then `si_to_uni_mapping` with that d and no omega cap.
+Twist uni_position_controller(const Pose& pose, Vec2 goal, const RobotariumProfile& profile);
+
+/// The SI look-ahead point `(x, y) + d (cos th, sin th)` (§5.2, §6); d in metres.
+Vec2 uni_to_si_state(const Pose& pose, double d);
+
+/// Unicycle command to the look-ahead point's velocity, `R(th) diag(1, d) u` (§6).
+Vec2 uni_to_si_velocity(Twist u, double theta, double d);
+
+/// Look-ahead point velocity to a unicycle command, `diag(1, 1/d) R(-th) xdot` (§6). omega is
+/// clamped to +-omega_limit (rad/s) when omega_limit > 0 (v1 barrier wrapper: pi; 0 = none).
+/// `version` picks the reference's rounding order (v1 scales q by 1/d, v2 folds 1/d into R).
+Twist si_to_uni_mapping(Vec2 si_velocity, double theta, double d, double omega_limit,
+                        RobotariumVersion version = RobotariumVersion::kV1);
+
+/// Convergence test (§8): `|p - goal| <= tolerance_m` (v1 default 0.02 m, v2 0.05 m).
+bool at_position(Vec2 p, Vec2 goal, double tolerance_m);
+
+/// Safety violations as the Robotarium's `_validate` counts them (§4), accumulated over steps.
+struct ViolationCounts {
+  std::int64_t collision_pairs = 0;  ///< V2 `robots_too_close`: pairs i<j within 0.135 m
+  std::int64_t collision_steps = 0;  ///< steps with at least one such pair
+  std::int64_t boundary_steps = 0;   ///< V2 `robots_outside_boundaries`: steps with any robot out
+  std::int64_t boundary_robot_steps = 0;  ///< v1: per-robot out-of-arena counts, summed
+  std::int64_t actuator_steps = 0;  ///< steps where any unthresholded wheel exceeds 12.5 rad/s
+  /// Smallest distance seen between collision-circle centres (0.025 m ahead of the axle), m.
+  double min_distance_m = std::numeric_limits<double>::infinity();
+};
+
+/// Adds one step's violations to `counts`, on PRE-step poses and UNTHRESHOLDED commands, as the
+/// simulator does before it thresholds and integrates (§3 step 2, §4). Robots with
+/// `ignore[i] != 0` (e.g. dead) skip the actuator check but still count as bodies.
+void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
+                      const RobotariumProfile& profile, ViolationCounts& counts,
+                      std::span<const std::uint8_t> ignore = {});
+
+}  // namespace endure

@@ -1,0 +1,1 @@
+endure_add_test(motion robotarium_test.cpp)
