@@ -1,3 +1,6 @@
 # Sources of the scenario module, listed explicitly.
 list(APPEND ENDURE_SOURCES
+  scenario/paper.cpp
+  scenario/validate.cpp
+  scenario/scenario.cpp
 )

@@ -1,0 +1,134 @@
+// make_scenario(): validate, resolve per-robot parameters, and fingerprint the def. The hash is
+// FNV-1a 64 over a canonical byte stream of every field (key path, then the value's exact bits,
+// little-endian), walked through visit_fields(): stable across runs, builds and platforms with
+// IEEE doubles, and changed by any change to any field.
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "endure/scenario/fields.hpp"
+#include "endure/scenario/scenario.hpp"
+
+namespace endure {
+namespace {
+
+constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ULL;
+constexpr std::uint64_t kFnvPrime = 0x100000001b3ULL;
+
+/// Feeds every field into an FNV-1a 64 state. Each value is tagged with its type and prefixed by
+/// its full key path, and every variable-length part by its length, so that no two different
+/// defs produce the same byte stream.
+class Hasher {
+ public:
+  explicit Hasher(std::uint64_t& state, std::string prefix = "")
+      : state_(state), prefix_(std::move(prefix)) {}
+
+  template <class T>
+  void field(std::string_view key, const T& value) {
+    bytes(prefix_);
+    bytes(key);
+    put(value);
+  }
+  template <class E>
+  void table_array(std::string_view key, const std::vector<E>& elements) {
+    bytes(prefix_);
+    bytes(key);
+    word(elements.size());
+    for (std::size_t i = 0; i < elements.size(); ++i) {
+      Hasher inner(state_, prefix_ + std::string(key) + "[" + std::to_string(i) + "].");
+      visit_fields(elements[i], inner);
+    }
+  }
+
+ private:
+  void byte(std::uint8_t b) { state_ = (state_ ^ b) * kFnvPrime; }
+  void word(std::uint64_t w) {
+    for (int i = 0; i < 8; ++i) byte(static_cast<std::uint8_t>(w >> (8 * i)));
+  }
+  void bytes(std::string_view s) {
+    word(s.size());
+    for (char c : s) byte(static_cast<std::uint8_t>(c));
+  }
+  void put(bool b) {
+    byte('b');
+    byte(b ? 1 : 0);
+  }
+  void put(std::int64_t x) {
+    byte('i');
+    word(static_cast<std::uint64_t>(x));
+  }
+  void put(std::uint64_t x) {
+    byte('u');
+    word(x);
+  }
+  void put(double x) {
+    byte('d');
+    word(std::bit_cast<std::uint64_t>(x));
+  }
+  void put(const std::string& s) {
+    byte('s');
+    bytes(s);
+  }
+  void put(Vec2 v) {
+    put(v.x);
+    put(v.y);
+  }
+  void put(const Pose& p) {
+    put(p.x);
+    put(p.y);
+    put(p.theta);
+  }
+  void put(const std::optional<double>& x) {
+    byte('o');
+    byte(x ? 1 : 0);
+    if (x) put(*x);
+  }
+  template <class T>
+  void put(const std::vector<T>& xs) {
+    byte('v');
+    word(xs.size());
+    for (const auto& x : xs) put(x);
+  }
+
+  std::uint64_t& state_;
+  std::string prefix_;
+};
+
+std::uint64_t hash_def(const ScenarioDef& def) {
+  std::uint64_t state = kFnvOffset;
+  Hasher hasher(state);
+  visit_fields(def, hasher);
+  return state;
+}
+
+}  // namespace
+
+std::string Scenario::hash_hex() const {
+  static constexpr std::array<char, 16> kDigits = {'0', '1', '2', '3', '4', '5', '6', '7',
+                                                   '8', '9', 'a', 'b', 'c', 'd', 'e', 'f'};
+  std::string out(16, '0');
+  for (int i = 0; i < 16; ++i) out[15 - i] = kDigits[(hash_ >> (4 * i)) & 0xF];
+  return out;
+}
+
+Scenario make_scenario(ScenarioDef def, const std::string& file) {
+  std::vector<InputProblem> problems = validate(def, file);
+  if (!problems.empty()) throw InputError(std::move(problems));
+  Scenario scenario;
+  scenario.robot_params_.assign(static_cast<std::size_t>(def.robots.count), def.robots.params);
+  // validate() guarantees each override names an existing robot, at most once.
+  for (const RobotOverrideDef& o : def.robots.overrides) {
+    auto& params = scenario.robot_params_[static_cast<std::size_t>(o.robot)];
+    params = merge_robot_params(def.robots.params, o);
+  }
+  scenario.hash_ = hash_def(def);
+  scenario.def_ = std::move(def);
+  return scenario;
+}
+
+}  // namespace endure

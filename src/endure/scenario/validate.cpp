@@ -1,0 +1,332 @@
+// validate(): every problem in a ScenarioDef, each with its key path (design.md, errors). Checks
+// are grouped by section; each reports and carries on, so the user sees all problems at once.
+// Non-finite numbers are reported once by a visitor over every field; the range checks below skip
+// them so that a NaN does not also read as "must be positive".
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "endure/core/geometry.hpp"
+#include "endure/scenario/fields.hpp"
+#include "endure/scenario/scenario.hpp"
+
+namespace endure {
+namespace {
+
+constexpr std::int64_t kMaxRobots = 100000;
+constexpr std::int64_t kMaxIterations = 1000000000;
+constexpr std::int64_t kMaxRoundsPerIteration = 1000;
+constexpr std::array<std::string_view, 4> kPolicyNames = {"greedy", "energy-aware", "cbaa",
+                                                          "centralized"};
+constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
+constexpr std::array<std::string_view, 2> kControllerNames = {"si_position", "unicycle_position"};
+
+/// Collects problems, all stamped with the same file name.
+class Problems {
+ public:
+  explicit Problems(const std::string& file) : file_(file) {}
+  void add(std::string key, std::string message) {
+    list_.push_back({file_, std::move(key), std::move(message)});
+  }
+  std::vector<InputProblem> take() { return std::move(list_); }
+  const std::string& file() const { return file_; }
+
+ private:
+  const std::string& file_;
+  std::vector<InputProblem> list_;
+};
+
+std::string fmt_num(double x) {
+  std::string s = std::to_string(x);
+  // std::to_string always prints 6 decimals; trim them for readable messages.
+  while (!s.empty() && s.back() == '0') s.pop_back();
+  if (!s.empty() && s.back() == '.') s.pop_back();
+  return s;
+}
+
+std::string indexed(std::string_view key, std::size_t i) {
+  return std::string(key) + "[" + std::to_string(i) + "]";
+}
+
+/// Reports every non-finite double anywhere in the def, with its exact key path.
+class NonFiniteFinder {
+ public:
+  explicit NonFiniteFinder(Problems& problems, std::string prefix = "")
+      : problems_(problems), prefix_(std::move(prefix)) {}
+
+  template <class T>
+  void field(std::string_view key, const T& value) {
+    if (!all_finite(value)) problems_.add(prefix_ + std::string(key), "not a finite number");
+  }
+  template <class E>
+  void table_array(std::string_view key, const std::vector<E>& elements) {
+    for (std::size_t i = 0; i < elements.size(); ++i) {
+      NonFiniteFinder inner(problems_, prefix_ + indexed(key, i) + ".");
+      visit_fields(elements[i], inner);
+    }
+  }
+
+ private:
+  static bool all_finite(double x) { return std::isfinite(x); }
+  static bool all_finite(Vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+  static bool all_finite(const Pose& p) {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta);
+  }
+  static bool all_finite(const std::optional<double>& x) { return !x || std::isfinite(*x); }
+  template <class T>
+  static bool all_finite(const std::vector<T>& xs) {
+    for (const auto& x : xs)
+      if (!all_finite(x)) return false;
+    return true;
+  }
+  template <class T>
+  static bool all_finite(const T&) {
+    return true;  // integers, strings, bools
+  }
+
+  Problems& problems_;
+  std::string prefix_;
+};
+
+void require_positive(Problems& p, const std::string& key, double x) {
+  if (std::isfinite(x) && x <= 0.0) p.add(key, "must be positive, got " + fmt_num(x));
+}
+
+void require_non_negative(Problems& p, const std::string& key, double x) {
+  if (std::isfinite(x) && x < 0.0) p.add(key, "must not be negative, got " + fmt_num(x));
+}
+
+void require_in_range(Problems& p, const std::string& key, double x, double lo, double hi) {
+  if (std::isfinite(x) && (x < lo || x > hi))
+    p.add(key, "must be in [" + fmt_num(lo) + ", " + fmt_num(hi) + "], got " + fmt_num(x));
+}
+
+void require_count_in_range(Problems& p, const std::string& key, std::int64_t n, std::int64_t lo,
+                            std::int64_t hi) {
+  if (n < lo || n > hi)
+    p.add(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                   std::to_string(n));
+}
+
+template <std::size_t N>
+void require_one_of(Problems& p, const std::string& key, const std::string& value,
+                    const std::array<std::string_view, N>& names) {
+  for (auto name : names)
+    if (value == name) return;
+  std::string list;
+  for (auto name : names) list += (list.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+  p.add(key, "unknown name \"" + value + "\"; expected one of " + list);
+}
+
+void validate_top_level(const ScenarioDef& d, Problems& p) {
+  if (d.name.empty()) p.add("name", "must not be empty");
+  if (d.seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    p.add("seed", "must fit a TOML integer (at most 9223372036854775807)");
+  require_count_in_range(p, "iterations", d.iterations, 0, kMaxIterations);
+  require_positive(p, "dt_s", d.dt_s);
+  require_one_of(p, "robotarium_profile", d.robotarium_profile, kProfileNames);
+}
+
+void validate_arena(const ArenaDef& a, Problems& p) {
+  if (std::isfinite(a.x_min_m) && std::isfinite(a.x_max_m) && a.x_min_m >= a.x_max_m)
+    p.add("arena.x_max_m", "arena is empty: x_max_m must exceed x_min_m");
+  if (std::isfinite(a.y_min_m) && std::isfinite(a.y_max_m) && a.y_min_m >= a.y_max_m)
+    p.add("arena.y_max_m", "arena is empty: y_max_m must exceed y_min_m");
+}
+
+bool inside_arena(Vec2 q, const ArenaDef& a) {
+  return q.x >= a.x_min_m && q.x <= a.x_max_m && q.y >= a.y_min_m && q.y <= a.y_max_m;
+}
+
+/// The obstacle containing q, as a key path ("obstacles.discs[0]"), or nullopt.
+std::optional<std::string> obstacle_containing(Vec2 q, const ObstaclesDef& o) {
+  for (std::size_t i = 0; i < o.discs.size(); ++i)
+    if (distance(q, o.discs[i].center_m) < o.discs[i].radius_m)
+      return indexed("obstacles.discs", i);
+  for (std::size_t i = 0; i < o.polygons.size(); ++i)
+    if (o.polygons[i].vertices_m.size() >= 3 && point_in_polygon(q, o.polygons[i].vertices_m))
+      return indexed("obstacles.polygons", i);
+  return std::nullopt;
+}
+
+/// A point the robots must reach or start from: inside the arena and outside every obstacle.
+void validate_point(const ScenarioDef& d, Problems& p, const std::string& key, Vec2 q) {
+  if (!std::isfinite(q.x) || !std::isfinite(q.y)) return;
+  if (!inside_arena(q, d.arena)) {
+    p.add(key, "(" + fmt_num(q.x) + ", " + fmt_num(q.y) + ") is outside the arena");
+    return;
+  }
+  if (auto obstacle = obstacle_containing(q, d.obstacles))
+    p.add(key, "(" + fmt_num(q.x) + ", " + fmt_num(q.y) + ") is inside " + *obstacle);
+}
+
+/// Range checks shared by the [robots] defaults and the resolved parameters of each robot.
+void validate_params(const RobotParamsDef& r, Problems& p, const std::string& prefix) {
+  require_positive(p, prefix + "battery_capacity_pct", r.battery_capacity_pct);
+  require_non_negative(p, prefix + "initial_energy_pct", r.initial_energy_pct);
+  require_positive(p, prefix + "max_speed_mps", r.max_speed_mps);
+  require_non_negative(p, prefix + "static_drain_pct", r.static_drain_pct);
+  require_non_negative(p, prefix + "move_drain_pct_per_m", r.move_drain_pct_per_m);
+  require_non_negative(p, prefix + "carry_drain_pct", r.carry_drain_pct);
+  require_positive(p, prefix + "charge_pct", r.charge_pct);
+  if (r.initial_energy_pct > r.battery_capacity_pct)
+    p.add(prefix + "initial_energy_pct", "initial energy " + fmt_num(r.initial_energy_pct) +
+                                             " is above battery_capacity_pct " +
+                                             fmt_num(r.battery_capacity_pct));
+}
+
+/// True if the override sets the parameter called `name` (a key under [robots]).
+bool overrides_param(const RobotOverrideDef& o, std::string_view name) {
+  struct Find {
+    std::string_view name;
+    bool set = false;
+    void field(std::string_view key, const std::optional<double>& x) {
+      if (key == name) set = x.has_value();
+    }
+  } find{name};
+  visit_robot_params(o, find, "");
+  return find.set;
+}
+
+/// Each override names an existing robot once; its values are checked as the robot ends up.
+void validate_overrides(const RobotsDef& robots, Problems& p) {
+  std::set<std::int64_t> seen;
+  for (std::size_t i = 0; i < robots.overrides.size(); ++i) {
+    const RobotOverrideDef& o = robots.overrides[i];
+    const std::string key = indexed("robots.overrides", i);
+    if (o.robot < 0 || o.robot >= robots.count) {
+      p.add(key + ".robot", "robot " + std::to_string(o.robot) +
+                                " does not exist (robots.count is " + std::to_string(robots.count) +
+                                ")");
+    } else if (!seen.insert(o.robot).second) {
+      p.add(key + ".robot", "robot " + std::to_string(o.robot) + " is overridden twice");
+    }
+    // Range-check only what the override sets (defaults are checked once, under robots.), but
+    // the energy bound on the merged parameters: E_0 must fit this robot's own E_max.
+    Problems local(p.file());
+    validate_params(merge_robot_params(robots.params, o), local, key + ".");
+    for (InputProblem& problem : local.take()) {
+      const std::string name = problem.key.substr(key.size() + 1);
+      // "E_0 above E_max" is keyed on initial_energy_pct but also arises from a lower capacity.
+      const bool sets_it = overrides_param(o, name) ||
+                           (name == "initial_energy_pct" && o.battery_capacity_pct.has_value());
+      if (sets_it) p.add(std::move(problem.key), std::move(problem.message));
+    }
+  }
+}
+
+void validate_spacing(const ScenarioDef& d, Problems& p) {
+  const RobotsDef& r = d.robots;
+  require_non_negative(p, "robots.min_spacing_m", r.min_spacing_m);
+  if (!r.initial_poses.empty() || !std::isfinite(r.min_spacing_m) || r.min_spacing_m <= 0.0) return;
+  // Random sequential placement jams near 55% disc coverage; refuse well before it, so that the
+  // pose drawer always terminates.
+  const double w = d.arena.x_max_m - d.arena.x_min_m - 2.0 * r.min_spacing_m;
+  const double h = d.arena.y_max_m - d.arena.y_min_m - 2.0 * r.min_spacing_m;
+  const double disc_area = kPi * 0.25 * r.min_spacing_m * r.min_spacing_m;
+  const double needed = static_cast<double>(r.count) * disc_area;
+  if (w <= 0.0 || h <= 0.0 || needed > 0.3 * w * h)
+    p.add("robots.min_spacing_m", "cannot place " + std::to_string(r.count) + " robots " +
+                                      fmt_num(r.min_spacing_m) +
+                                      " m apart in the arena; lower it or give initial_poses");
+}
+
+void validate_robots(const ScenarioDef& d, Problems& p) {
+  const RobotsDef& r = d.robots;
+  require_count_in_range(p, "robots.count", r.count, 1, kMaxRobots);
+  validate_spacing(d, p);
+  if (!r.initial_poses.empty() && static_cast<std::int64_t>(r.initial_poses.size()) != r.count)
+    p.add("robots.initial_poses", "has " + std::to_string(r.initial_poses.size()) +
+                                      " poses but robots.count is " + std::to_string(r.count));
+  for (std::size_t i = 0; i < r.initial_poses.size(); ++i)
+    validate_point(d, p, indexed("robots.initial_poses", i), r.initial_poses[i].position());
+  validate_params(r.params, p, "robots.");
+  validate_overrides(r, p);
+}
+
+void validate_sites(const ScenarioDef& d, Problems& p) {
+  const SitesDef& s = d.sites;
+  require_positive(p, "sites.arrival_radius_m", s.arrival_radius_m);
+  if (d.robots.count > 0) {
+    if (s.treasures.empty()) p.add("sites.treasures", "at least one treasure site is needed");
+    if (s.bins.empty()) p.add("sites.bins", "at least one collection bin is needed");
+    if (s.stations.empty()) p.add("sites.stations", "at least one recharging station is needed");
+  }
+  for (std::size_t i = 0; i < s.treasures.size(); ++i) {
+    const std::string key = indexed("sites.treasures", i);
+    validate_point(d, p, key + ".position_m", s.treasures[i].position_m);
+    require_non_negative(p, key + ".value", s.treasures[i].value);
+    require_non_negative(p, key + ".respawn_s", s.treasures[i].respawn_s);
+  }
+  for (std::size_t i = 0; i < s.bins.size(); ++i)
+    validate_point(d, p, indexed("sites.bins", i) + ".position_m", s.bins[i].position_m);
+  for (std::size_t i = 0; i < s.stations.size(); ++i)
+    validate_point(d, p, indexed("sites.stations", i) + ".position_m", s.stations[i].position_m);
+}
+
+void validate_obstacles(const ObstaclesDef& o, Problems& p) {
+  require_non_negative(p, "obstacles.clearance_m", o.clearance_m);
+  for (std::size_t i = 0; i < o.discs.size(); ++i)
+    require_positive(p, indexed("obstacles.discs", i) + ".radius_m", o.discs[i].radius_m);
+  for (std::size_t i = 0; i < o.polygons.size(); ++i) {
+    const auto& v = o.polygons[i].vertices_m;
+    const std::string key = indexed("obstacles.polygons", i) + ".vertices_m";
+    if (v.size() < 3) {
+      p.add(key, "a polygon needs at least 3 vertices, got " + std::to_string(v.size()));
+    } else if (std::isfinite(polygon_signed_area(v)) && polygon_signed_area(v) == 0.0) {
+      p.add(key, "polygon has zero area");
+    }
+  }
+}
+
+void validate_comms(const CommsDef& c, Problems& p) {
+  require_positive(p, "comms.comm_range_m", c.comm_range_m);
+  require_count_in_range(p, "comms.rounds_per_iteration", c.rounds_per_iteration, 1,
+                         kMaxRoundsPerIteration);
+  require_in_range(p, "comms.drop_probability", c.drop_probability, 0.0, 1.0);
+  require_count_in_range(p, "comms.delay_rounds", c.delay_rounds, 0, kMaxIterations);
+}
+
+void validate_policy(const PolicyDef& q, Problems& p) {
+  require_one_of(p, "policy.name", q.name, kPolicyNames);
+  require_non_negative(p, "policy.value_weight", q.value_weight);
+  require_in_range(p, "policy.min_energy_pct", q.min_energy_pct, 0.0, 100.0);
+  require_positive(p, "policy.deadlock_distance_m", q.deadlock_distance_m);
+  require_positive(p, "policy.deadlock_time_s", q.deadlock_time_s);
+  require_in_range(p, "policy.deadlock_noise_rad", q.deadlock_noise_rad, 0.0, kPi);
+  require_positive(p, "policy.escape_time_s", q.escape_time_s);
+  require_in_range(p, "policy.greedy_low_battery_pct", q.greedy_low_battery_pct, 0.0, 100.0);
+  require_in_range(p, "policy.greedy_charge_target_pct", q.greedy_charge_target_pct, 0.0, 100.0);
+  require_in_range(p, "policy.cbaa_low_battery_pct", q.cbaa_low_battery_pct, 0.0, 100.0);
+  require_in_range(p, "policy.cbaa_charge_target_pct", q.cbaa_charge_target_pct, 0.0, 100.0);
+  // A robot that charges to at most its "low" level would turn straight back to the station.
+  if (q.greedy_low_battery_pct >= q.greedy_charge_target_pct)
+    p.add("policy.greedy_charge_target_pct", "must be above greedy_low_battery_pct");
+  if (q.cbaa_low_battery_pct >= q.cbaa_charge_target_pct)
+    p.add("policy.cbaa_charge_target_pct", "must be above cbaa_low_battery_pct");
+}
+
+}  // namespace
+
+std::vector<InputProblem> validate(const ScenarioDef& def, const std::string& file) {
+  Problems problems(file);
+  NonFiniteFinder finder(problems);
+  visit_fields(def, finder);
+  validate_top_level(def, problems);
+  validate_arena(def.arena, problems);
+  validate_robots(def, problems);
+  validate_sites(def, problems);
+  validate_obstacles(def.obstacles, problems);
+  validate_comms(def.comms, problems);
+  require_one_of(problems, "motion.controller", def.motion.controller, kControllerNames);
+  validate_policy(def.policy, problems);
+  return problems.take();
+}
+
+}  // namespace endure
