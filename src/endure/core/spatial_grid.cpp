@@ -39,6 +39,7 @@ void SpatialGrid::reserve(std::size_t point_count) {
   points_.reserve(point_count);
   cell_of_.reserve(point_count);
   sorted_.reserve(point_count);
+  cell_points_.reserve(point_count);
   cell_start_.reserve(max_cells(point_count) + 1);
 }
 
@@ -122,6 +123,9 @@ void SpatialGrid::fill_cells() {
   // The cursors now hold each cell's end; shift back to starts.
   for (std::size_t c = cells; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
   cell_start_[0] = 0;
+  cell_points_.resize(n);
+  for (std::size_t k = 0; k < n; ++k)
+    cell_points_[k] = points_[static_cast<std::size_t>(sorted_[k])];
 }
 
 }  // namespace endure

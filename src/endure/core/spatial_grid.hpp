@@ -73,6 +73,7 @@ class SpatialGrid {
   std::vector<std::int32_t>
       cell_start_;  // CSR over cells: points of c are sorted_[start[c]..start[c+1])
   std::vector<std::int32_t> sorted_;  // point indices ordered by cell, ascending within a cell
+  std::vector<Vec2> cell_points_;     // points_[sorted_[k]], contiguous for the sweeps
 };
 
 template <class F>
@@ -100,9 +101,9 @@ void SpatialGrid::for_each_pair_within(double radius_m, F&& f) const {
       // Half stencil: same cell (pairs a < b), then only cells "after" this one, so each
       // unordered pair of cells is visited once.
       for (std::int32_t a = begin; a < end; ++a) {
-        const Vec2 pa = points_[sorted_[a]];
+        const Vec2 pa = cell_points_[a];
         for (std::int32_t b = a + 1; b < end; ++b) {
-          const Vec2 d = points_[sorted_[b]] - pa;
+          const Vec2 d = cell_points_[b] - pa;
           const double d2 = d.x * d.x + d.y * d.y;
           if (d2 <= r2) emit_pair(f, sorted_[a], sorted_[b], d2);
         }
@@ -118,9 +119,9 @@ void SpatialGrid::for_each_pair_within(double radius_m, F&& f) const {
           const std::int32_t obegin = cell_start_[o];
           const std::int32_t oend = cell_start_[o + 1];
           for (std::int32_t a = begin; a < end; ++a) {
-            const Vec2 pa = points_[sorted_[a]];
+            const Vec2 pa = cell_points_[a];
             for (std::int32_t b = obegin; b < oend; ++b) {
-              const Vec2 d = points_[sorted_[b]] - pa;
+              const Vec2 d = cell_points_[b] - pa;
               const double d2 = d.x * d.x + d.y * d.y;
               if (d2 <= r2) emit_pair(f, sorted_[a], sorted_[b], d2);
             }
@@ -147,7 +148,7 @@ void SpatialGrid::for_each_neighbor(Vec2 p, double radius_m, F&& f) const {
       const std::int64_t c = cy * nx_ + cx;
       for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
         const std::size_t i = static_cast<std::size_t>(sorted_[k]);
-        const Vec2 d = points_[i] - p;
+        const Vec2 d = cell_points_[k] - p;
         const double d2 = d.x * d.x + d.y * d.y;
         if (d2 > r2) continue;
         if constexpr (std::is_invocable_v<F&, std::size_t, double>) {

@@ -1,0 +1,173 @@
+#include "endure/comms/comm_graph.hpp"
+
+#include <algorithm>
+
+#include "endure/core/assert.hpp"
+
+namespace endure {
+
+namespace {
+
+// Per-thread scratch buffers, so that rebuilding a graph every iteration allocates nothing.
+struct Scratch {
+  std::vector<std::int32_t> edges;    // pairs (i, j) as they are found
+  std::vector<std::int32_t> offsets;  // unsorted CSR
+  std::vector<std::int32_t> rows;
+  std::vector<std::int32_t> stack;  // component flood fill
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+bool in_range(Vec2 a, Vec2 b, double range_sq) {
+  // Same expression as SpatialGrid, so brute force and grid agree bit for bit at the boundary.
+  const Vec2 d = b - a;
+  return d.x * d.x + d.y * d.y <= range_sq;
+}
+
+// Places each (i, j) pair of `edges` into the rows of both ends; rows come out in pair order.
+void scatter_rows(std::size_t n, const std::vector<std::int32_t>& edges,
+                  std::vector<std::int32_t>& offsets, std::vector<std::int32_t>& rows,
+                  std::vector<std::int32_t>& cursor) {
+  offsets.assign(n + 1, 0);
+  for (const std::int32_t e : edges) ++offsets[static_cast<std::size_t>(e) + 1];
+  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
+  rows.resize(edges.size());
+  cursor.assign(offsets.begin(), offsets.end() - 1);
+  for (std::size_t k = 0; k < edges.size(); k += 2) {
+    const auto i = static_cast<std::size_t>(edges[k]);
+    const auto j = static_cast<std::size_t>(edges[k + 1]);
+    rows[static_cast<std::size_t>(cursor[i]++)] = edges[k + 1];
+    rows[static_cast<std::size_t>(cursor[j]++)] = edges[k];
+  }
+}
+
+// Builds sorted CSR rows from one sweep over the pairs. The rows of the unsorted adjacency are
+// then transposed: visiting robots in ascending order appends each to its neighbours' rows in
+// ascending order, so no per-row sort is needed (the graph is symmetric, so A^T = A).
+template <class ForEachPair>
+void fill_adjacency(std::size_t n, ForEachPair&& for_each_pair, Scratch& tmp, CommGraph& out) {
+  tmp.edges.clear();
+  for_each_pair([&](std::size_t i, std::size_t j) {
+    tmp.edges.push_back(static_cast<std::int32_t>(i));
+    tmp.edges.push_back(static_cast<std::int32_t>(j));
+  });
+  scatter_rows(n, tmp.edges, tmp.offsets, tmp.rows, out.component);
+  out.offsets.assign(tmp.offsets.begin(), tmp.offsets.end());
+  out.neighbors.resize(tmp.rows.size());
+  // `component` is the per-row write cursor until components are labelled.
+  out.component.assign(out.offsets.begin(), out.offsets.end() - 1);
+  for (std::size_t u = 0; u < n; ++u) {
+    for (std::int32_t k = tmp.offsets[u]; k < tmp.offsets[u + 1]; ++k) {
+      const auto v = static_cast<std::size_t>(tmp.rows[static_cast<std::size_t>(k)]);
+      out.neighbors[static_cast<std::size_t>(out.component[v]++)] = static_cast<std::int32_t>(u);
+    }
+  }
+}
+
+// Labels components by flood fill from each unlabelled robot in index order, so ids are dense
+// and ordered by each component's smallest member; `stack` is reused scratch.
+void label_components(CommGraph& g, std::vector<std::int32_t>& stack) {
+  const std::size_t n = g.offsets.size() - 1;
+  g.component.assign(n, -1);
+  std::int32_t next_id = 0;
+  for (std::size_t root = 0; root < n; ++root) {
+    if (g.component[root] >= 0) continue;
+    const std::int32_t id = next_id++;
+    g.component[root] = id;
+    stack.clear();
+    stack.push_back(static_cast<std::int32_t>(root));
+    while (!stack.empty()) {
+      const auto u = static_cast<std::size_t>(stack.back());
+      stack.pop_back();
+      for (const std::int32_t v : g.neighbors_of(u)) {
+        if (g.component[static_cast<std::size_t>(v)] >= 0) continue;
+        g.component[static_cast<std::size_t>(v)] = id;
+        stack.push_back(v);
+      }
+    }
+  }
+  g.component_count = next_id;
+}
+
+void check_inputs(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                  double range_m) {
+  ENDURE_ASSERT(poses.size() == alive.size(), "one alive flag per robot");
+  ENDURE_ASSERT(range_m >= 0.0, "communication range must be non-negative");
+  (void)poses;
+  (void)alive;
+  (void)range_m;
+}
+
+}  // namespace
+
+void build_comm_graph_brute_force(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                                  double range_m, CommGraph& out) {
+  check_inputs(poses, alive, range_m);
+  const std::size_t n = poses.size();
+  const double range_sq = range_m * range_m;
+  auto for_each_pair = [&](auto&& f) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!alive[i]) continue;
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (alive[j] && in_range(poses[i].position(), poses[j].position(), range_sq)) f(i, j);
+    }
+  };
+  fill_adjacency(n, for_each_pair, scratch(), out);
+  label_components(out, scratch().stack);
+}
+
+void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                      double range_m, CommGraph& out, SpatialGrid& grid) {
+  if (poses.size() < kCommGraphGridThreshold) {
+    build_comm_graph_brute_force(poses, alive, range_m, out);
+    return;
+  }
+  check_inputs(poses, alive, range_m);
+  // A zero range still links robots on the same spot; the grid needs a positive cell.
+  grid.set_cell_size(std::max(range_m, 1e-6));
+  grid.build(poses);
+  auto for_each_pair = [&](auto&& f) {
+    grid.for_each_pair_within(range_m, [&](std::size_t i, std::size_t j) {
+      if (alive[i] && alive[j]) f(i, j);
+    });
+  };
+  fill_adjacency(poses.size(), for_each_pair, scratch(), out);
+  label_components(out, scratch().stack);
+}
+
+void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                      double range_m, CommGraph& out) {
+  thread_local SpatialGrid grid;
+  build_comm_graph(poses, alive, range_m, out, grid);
+}
+
+CommGraph build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                           double range_m) {
+  CommGraph g;
+  build_comm_graph(poses, alive, range_m, g);
+  return g;
+}
+
+std::vector<std::int32_t> hop_distances(const CommGraph& graph, std::size_t source) {
+  const std::size_t n = graph.robot_count();
+  std::vector<std::int32_t> hops(n, -1);
+  if (source >= n) return hops;
+  // The BFS queue is a plain vector read from the front: each robot enters it once.
+  std::vector<std::int32_t> queue;
+  queue.reserve(n);
+  hops[source] = 0;
+  queue.push_back(static_cast<std::int32_t>(source));
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const auto u = static_cast<std::size_t>(queue[head]);
+    for (const std::int32_t v : graph.neighbors_of(u)) {
+      if (hops[static_cast<std::size_t>(v)] >= 0) continue;
+      hops[static_cast<std::size_t>(v)] = hops[u] + 1;
+      queue.push_back(v);
+    }
+  }
+  return hops;
+}
+
+}  // namespace endure

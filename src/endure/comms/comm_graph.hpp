@@ -1,0 +1,63 @@
+// The disc communication graph (paper Sec. 2.2 and 2.4; paper-spec.md "Communication"): two alive
+// robots are neighbours when they are at most comm_range_m apart. Dead robots relay nothing, so
+// they have no edges. Stored as CSR adjacency plus connected components, rebuilt every iteration.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "endure/core/spatial_grid.hpp"
+#include "endure/core/vec2.hpp"
+
+namespace endure {
+
+/// The communication graph of one iteration, one row per robot.
+struct CommGraph {
+  /// CSR: the neighbours of robot i are neighbors[offsets[i] .. offsets[i+1]).
+  std::vector<std::int32_t> offsets;
+  /// Neighbour robot indices, ascending per robot.
+  std::vector<std::int32_t> neighbors;
+  /// Connected component id per robot, dense 0..component_count-1, numbered in order of each
+  /// component's smallest robot index (so robot 0 is always in component 0). Dead robots are
+  /// each their own component.
+  std::vector<std::int32_t> component;
+  /// Number of connected components (dead robots included, one each).
+  std::int32_t component_count = 0;
+
+  /// The neighbours of robot i, ascending.
+  std::span<const std::int32_t> neighbors_of(std::size_t i) const {
+    return {neighbors.data() + offsets[i], neighbors.data() + offsets[i + 1]};
+  }
+  /// True if a message from i can reach j over some multi-hop route (always true for i == j).
+  bool same_component(std::size_t i, std::size_t j) const { return component[i] == component[j]; }
+  /// Number of undirected edges.
+  std::size_t edge_count() const { return neighbors.size() / 2; }
+  /// Number of robots (rows).
+  std::size_t robot_count() const { return component.size(); }
+};
+
+/// Below this many robots the graph is built by checking all pairs; at or above it, with a
+/// SpatialGrid. Both give identical graphs.
+inline constexpr std::size_t kCommGraphGridThreshold = 48;
+
+/// Builds the disc graph into `out`, reusing its buffers and `grid` (no allocation once sized).
+/// alive[i] != 0 marks robot i alive; range_m is comm_range_m (edge when distance <= range_m).
+void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                      double range_m, CommGraph& out, SpatialGrid& grid);
+/// As above with a grid scratch owned by the calling thread.
+void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                      double range_m, CommGraph& out);
+/// As above, returning a fresh graph.
+CommGraph build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                           double range_m);
+/// Reference construction by checking every pair, O(N^2); for tests and small teams.
+void build_comm_graph_brute_force(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                                  double range_m, CommGraph& out);
+
+/// Hop distance from `source` to every robot over the graph (0 at the source, -1 if
+/// unreachable), by breadth-first search. One hop = one message exchange round.
+std::vector<std::int32_t> hop_distances(const CommGraph& graph, std::size_t source);
+
+}  // namespace endure

@@ -1,0 +1,3 @@
+endure_add_test(comms
+  comm_graph_test.cpp
+)
