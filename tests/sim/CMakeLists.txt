@@ -1,0 +1,3 @@
+endure_add_test(sim
+  trace_test.cpp
+)
