@@ -1,3 +1,4 @@
 endure_add_test(safety
   qp_solver_test.cpp
+  barrier_test.cpp
 )
