@@ -16,6 +16,7 @@
 #pragma once
 
 #include <concepts>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,6 +26,10 @@
 #include "endure/scenario/scenario_def.hpp"
 
 namespace endure {
+
+/// Stable 64-bit FNV-1a hash of every field (key paths and exact value bits), valid or not;
+/// Scenario::hash() is this of its def. Defined in scenario.cpp.
+std::uint64_t scenario_def_hash(const ScenarioDef& def);
 
 /// D is T or const T: lets one visit_fields() overload serve both mutable and const defs.
 template <class D, class T>

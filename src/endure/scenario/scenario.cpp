@@ -99,14 +99,14 @@ class Hasher {
   std::string prefix_;
 };
 
-std::uint64_t hash_def(const ScenarioDef& def) {
+}  // namespace
+
+std::uint64_t scenario_def_hash(const ScenarioDef& def) {
   std::uint64_t state = kFnvOffset;
   Hasher hasher(state);
   visit_fields(def, hasher);
   return state;
 }
-
-}  // namespace
 
 std::string Scenario::hash_hex() const {
   static constexpr std::array<char, 16> kDigits = {'0', '1', '2', '3', '4', '5', '6', '7',
@@ -126,7 +126,7 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
     auto& params = scenario.robot_params_[static_cast<std::size_t>(o.robot)];
     params = merge_robot_params(def.robots.params, o);
   }
-  scenario.hash_ = hash_def(def);
+  scenario.hash_ = scenario_def_hash(def);
   scenario.def_ = std::move(def);
   return scenario;
 }

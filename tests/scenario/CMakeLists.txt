@@ -1,0 +1,4 @@
+endure_add_test(scenario
+  validate_test.cpp
+  scenario_test.cpp
+)

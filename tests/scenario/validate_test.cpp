@@ -1,0 +1,225 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+
+#include "endure/scenario/scenario.hpp"
+#include "scenario/field_list.hpp"
+
+namespace endure {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Case {
+  std::string what;
+  std::function<void(ScenarioDef&)> mutate;
+  std::string key;      // the key path the problem must name
+  std::string message;  // a fragment of its message
+};
+
+bool has_problem(const std::vector<InputProblem>& problems, const std::string& key,
+                 const std::string& fragment) {
+  for (const auto& p : problems)
+    if (p.key == key && p.message.find(fragment) != std::string::npos) return true;
+  return false;
+}
+
+std::string dump(const std::vector<InputProblem>& problems) {
+  std::string out;
+  for (const auto& p : problems) out += "  " + p.to_string() + "\n";
+  return out.empty() ? "  (no problems)\n" : out;
+}
+
+TEST(Validate, PaperAndRichScenariosAreValid) {
+  EXPECT_EQ(dump(validate(paper_scenario_def())), dump({}));
+  EXPECT_EQ(dump(validate(testing::rich_def())), dump({}));
+}
+
+TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
+  const std::vector<Case> cases = {
+      {"no robots", [](ScenarioDef& d) { d.robots.count = 0; }, "robots.count", "[1, 100000]"},
+      {"negative robots", [](ScenarioDef& d) { d.robots.count = -3; }, "robots.count", "got -3"},
+      {"absurd robots", [](ScenarioDef& d) { d.robots.count = 100001; }, "robots.count",
+       "[1, 100000]"},
+      {"negative iterations", [](ScenarioDef& d) { d.iterations = -1; }, "iterations",
+       "[0, 1000000000]"},
+      {"absurd iterations", [](ScenarioDef& d) { d.iterations = 2000000000; }, "iterations",
+       "[0, 1000000000]"},
+      {"zero dt", [](ScenarioDef& d) { d.dt_s = 0.0; }, "dt_s", "must be positive"},
+      {"seed too big for TOML", [](ScenarioDef& d) { d.seed = ~std::uint64_t{0}; }, "seed",
+       "TOML integer"},
+      {"empty name", [](ScenarioDef& d) { d.name.clear(); }, "name", "empty"},
+      {"unknown profile", [](ScenarioDef& d) { d.robotarium_profile = "v3"; }, "robotarium_profile",
+       "\"v3\""},
+      {"unknown controller", [](ScenarioDef& d) { d.motion.controller = "pid"; },
+       "motion.controller", "unknown name"},
+      {"unknown policy", [](ScenarioDef& d) { d.policy.name = "random"; }, "policy.name",
+       "\"greedy\", \"energy-aware\", \"cbaa\", \"centralized\""},
+      {"empty arena x", [](ScenarioDef& d) { d.arena.x_max_m = d.arena.x_min_m; }, "arena.x_max_m",
+       "arena is empty"},
+      {"empty arena y", [](ScenarioDef& d) { d.arena.y_min_m = 2.0; }, "arena.y_max_m",
+       "arena is empty"},
+      {"zero speed", [](ScenarioDef& d) { d.robots.params.max_speed_mps = 0.0; },
+       "robots.max_speed_mps", "must be positive"},
+      {"negative capacity", [](ScenarioDef& d) { d.robots.params.battery_capacity_pct = -5; },
+       "robots.battery_capacity_pct", "must be positive"},
+      {"negative drain", [](ScenarioDef& d) { d.robots.params.move_drain_pct_per_m = -1; },
+       "robots.move_drain_pct_per_m", "must not be negative"},
+      {"zero charge", [](ScenarioDef& d) { d.robots.params.charge_pct = 0; }, "robots.charge_pct",
+       "must be positive"},
+      {"initial above capacity", [](ScenarioDef& d) { d.robots.params.initial_energy_pct = 120; },
+       "robots.initial_energy_pct", "above battery_capacity_pct"},
+      {"NaN scalar", [](ScenarioDef& d) { d.policy.value_weight = kNaN; }, "policy.value_weight",
+       "not a finite number"},
+      {"NaN in an element", [](ScenarioDef& d) { d.sites.stations[1].position_m.y = kNaN; },
+       "sites.stations[1].position_m", "not a finite number"},
+      {"inf in a pose list",
+       [](ScenarioDef& d) {
+         d.robots.initial_poses.assign(5, Pose{});
+         d.robots.initial_poses[3].theta = INFINITY;
+       },
+       "robots.initial_poses", "not a finite number"},
+      {"override of a missing robot",
+       [](ScenarioDef& d) { d.robots.overrides = {testing::override_for(5)}; },
+       "robots.overrides[0].robot", "does not exist"},
+      {"negative override robot",
+       [](ScenarioDef& d) { d.robots.overrides = {testing::override_for(-1)}; },
+       "robots.overrides[0].robot", "does not exist"},
+      {"robot overridden twice",
+       [](ScenarioDef& d) {
+         d.robots.overrides = {testing::override_for(1), testing::override_for(1)};
+       },
+       "robots.overrides[1].robot", "twice"},
+      {"override value out of range",
+       [](ScenarioDef& d) {
+         RobotOverrideDef o = testing::override_for(1);
+         o.max_speed_mps = -0.1;
+         d.robots.overrides = {o};
+       },
+       "robots.overrides[0].max_speed_mps", "must be positive"},
+      {"override capacity below default initial energy",
+       [](ScenarioDef& d) {
+         RobotOverrideDef o = testing::override_for(1);
+         o.battery_capacity_pct = 50.0;
+         d.robots.overrides = {o};
+       },
+       "robots.overrides[0].initial_energy_pct", "above battery_capacity_pct 50"},
+      {"pose count mismatch",
+       [](ScenarioDef& d) {
+         d.robots.initial_poses = {Pose{}, Pose{}};
+       },
+       "robots.initial_poses", "has 2 poses but robots.count is 5"},
+      {"pose outside arena",
+       [](ScenarioDef& d) {
+         d.robots.initial_poses.assign(5, Pose{});
+         d.robots.initial_poses[4] = {2.0, 0.0, 0.0};
+       },
+       "robots.initial_poses[4]", "outside the arena"},
+      {"too crowded to place", [](ScenarioDef& d) { d.robots.count = 1000; },
+       "robots.min_spacing_m", "cannot place 1000 robots"},
+      {"treasure outside arena",
+       [](ScenarioDef& d) {
+         d.sites.treasures[2].position_m = {0, -1.2};
+       },
+       "sites.treasures[2].position_m", "outside the arena"},
+      {"bin outside arena",
+       [](ScenarioDef& d) {
+         d.sites.bins[0].position_m = {-1.7, 0};
+       },
+       "sites.bins[0].position_m", "outside the arena"},
+      {"station inside a disc",
+       [](ScenarioDef& d) {
+         d.obstacles.discs = {{{1.3, 0.8}, 0.2}};
+       },
+       "sites.stations[1].position_m", "inside obstacles.discs[0]"},
+      {"treasure inside a polygon",
+       [](ScenarioDef& d) {
+         d.obstacles.polygons = {{{{0.7, -0.1}, {0.9, -0.1}, {0.9, 0.1}, {0.7, 0.1}}}};
+       },
+       "sites.treasures[3].position_m", "inside obstacles.polygons[0]"},
+      {"polygon with two vertices",
+       [](ScenarioDef& d) {
+         d.obstacles.polygons = {{{{0.1, 0.1}, {0.2, 0.2}}}};
+       },
+       "obstacles.polygons[0].vertices_m", "at least 3 vertices, got 2"},
+      {"degenerate polygon",
+       [](ScenarioDef& d) {
+         d.obstacles.polygons = {{{{0.1, 0.1}, {0.2, 0.2}, {0.3, 0.3}}}};
+       },
+       "obstacles.polygons[0].vertices_m", "zero area"},
+      {"zero disc radius",
+       [](ScenarioDef& d) {
+         d.obstacles.discs = {{{0.5, 0.5}, 0.0}};
+       },
+       "obstacles.discs[0].radius_m", "must be positive"},
+      {"no treasures", [](ScenarioDef& d) { d.sites.treasures.clear(); }, "sites.treasures",
+       "at least one treasure"},
+      {"no bins", [](ScenarioDef& d) { d.sites.bins.clear(); }, "sites.bins",
+       "at least one collection bin"},
+      {"no stations", [](ScenarioDef& d) { d.sites.stations.clear(); }, "sites.stations",
+       "at least one recharging station"},
+      {"negative value", [](ScenarioDef& d) { d.sites.treasures[0].value = -1; },
+       "sites.treasures[0].value", "must not be negative"},
+      {"zero arrival radius", [](ScenarioDef& d) { d.sites.arrival_radius_m = 0; },
+       "sites.arrival_radius_m", "must be positive"},
+      {"zero comm range", [](ScenarioDef& d) { d.comms.comm_range_m = 0; }, "comms.comm_range_m",
+       "must be positive"},
+      {"no exchange rounds", [](ScenarioDef& d) { d.comms.rounds_per_iteration = 0; },
+       "comms.rounds_per_iteration", "[1, 1000]"},
+      {"drop probability above 1", [](ScenarioDef& d) { d.comms.drop_probability = 1.5; },
+       "comms.drop_probability", "[0, 1]"},
+      {"negative delay", [](ScenarioDef& d) { d.comms.delay_rounds = -1; }, "comms.delay_rounds",
+       "got -1"},
+      {"E_min above 100", [](ScenarioDef& d) { d.policy.min_energy_pct = 101; },
+       "policy.min_energy_pct", "[0, 100]"},
+      {"deadlock noise above pi", [](ScenarioDef& d) { d.policy.deadlock_noise_rad = 4; },
+       "policy.deadlock_noise_rad", "[0, 3.141593]"},
+      {"greedy target below threshold",
+       [](ScenarioDef& d) { d.policy.greedy_charge_target_pct = 20; },
+       "policy.greedy_charge_target_pct", "above greedy_low_battery_pct"},
+      {"zero escape time", [](ScenarioDef& d) { d.policy.escape_time_s = 0; },
+       "policy.escape_time_s", "must be positive"},
+  };
+  for (const Case& c : cases) {
+    ScenarioDef def = paper_scenario_def();
+    c.mutate(def);
+    const auto problems = validate(def);
+    EXPECT_TRUE(has_problem(problems, c.key, c.message))
+        << c.what << ": expected " << c.key << ": ..." << c.message << "...; got\n"
+        << dump(problems);
+  }
+}
+
+TEST(Validate, NaNIsReportedOnceNotAlsoAsOutOfRange) {
+  ScenarioDef def = paper_scenario_def();
+  def.dt_s = kNaN;
+  const auto problems = validate(def);
+  ASSERT_EQ(problems.size(), 1u) << dump(problems);
+  EXPECT_EQ(problems[0].key, "dt_s");
+}
+
+TEST(Validate, CollectsAllProblemsAtOnceAndNamesTheFile) {
+  ScenarioDef def = paper_scenario_def();
+  def.robots.count = 0;
+  def.comms.comm_range_m = -1;
+  def.sites.bins[3].position_m = {5, 5};
+  const auto problems = validate(def, "my.toml");
+  EXPECT_EQ(problems.size(), 3u) << dump(problems);
+  for (const auto& p : problems) EXPECT_EQ(p.file, "my.toml");
+  EXPECT_EQ(problems.back().to_string().rfind("my.toml: ", 0), 0u);
+}
+
+TEST(Validate, AcceptsHeterogeneousOverridesWithinTheirOwnCapacity) {
+  ScenarioDef def = paper_scenario_def();
+  RobotOverrideDef o = testing::override_for(3);
+  o.battery_capacity_pct = 60.0;
+  o.initial_energy_pct = 60.0;
+  def.robots.overrides = {o};
+  EXPECT_EQ(dump(validate(def)), dump({}));
+}
+
+}  // namespace
+}  // namespace endure
