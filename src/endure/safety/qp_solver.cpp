@@ -69,10 +69,7 @@ void QpSolver::size_for(int n, int m) {
     u_.resize(n);
     active_.resize(n);
   }
-  if (row_norm_.size() < static_cast<size_t>(m)) {
-    row_norm_.resize(m);
-    is_active_.resize(m);
-  }
+  if (is_active_.size() < static_cast<size_t>(m)) is_active_.resize(m);
 }
 
 QpResult QpSolver::solve(const DenseQp& qp, std::span<double> x) {
@@ -80,6 +77,7 @@ QpResult QpSolver::solve(const DenseQp& qp, std::span<double> x) {
   n_ = qp.n;
   q_ = 0;
   scaled_identity_ = false;
+  j_ready_ = true;
   if (!factor_hessian(qp)) return QpResult{QpStatus::kNotConvex, 0, 0.0};
   // Unconstrained optimum x = -H^-1 g = -J (J' g).
   const int n = qp.n;
@@ -99,7 +97,7 @@ QpResult QpSolver::solve_scaled_identity(double c, const DenseQp& qp, std::span<
   if (!(c > 0.0)) return QpResult{QpStatus::kNotConvex, 0, 0.0};
   scaled_identity_ = true;
   identity_scale_ = c;
-  init_scaled_identity(qp.n, c);
+  j_ready_ = false;
   for (int k = 0; k < qp.n; ++k) x[k] = -qp.g[k] / c;
   return iterate(qp, x);
 }
@@ -147,13 +145,16 @@ int QpSolver::most_violated(const DenseQp& qp, std::span<const double> x) const 
   int best = -1;
   double worst = 0.0;
   for (int j = 0; j < qp.m; ++j) {
-    if (is_active_[j]) continue;
-    const double s = qp.b[j] - dot(&qp.a[j * n], x.data(), n);
+    const double* a = &qp.a[j * n];
+    const double s = qp.b[j] - dot(a, x.data(), n);
+    // Most rows are slack: the row norm is only needed for the few that are not.
+    if (s >= 0.0 || is_active_[j]) continue;
+    const double row_norm = std::sqrt(dot(a, a, n));
     // Tolerance scaled like the rounding error of b_j - a_j'x.
-    const double tol = settings_.feasibility_tol * (std::abs(qp.b[j]) + row_norm_[j] * x_norm);
+    const double tol = settings_.feasibility_tol * (std::abs(qp.b[j]) + row_norm * x_norm);
     if (!(s < -tol)) continue;
     // Scale-invariant choice: largest violation in distance, not in raw units.
-    const double score = row_norm_[j] > 0.0 ? -s / row_norm_[j] : kInf;
+    const double score = row_norm > 0.0 ? -s / row_norm : kInf;
     if (score > worst || best < 0) {
       worst = score;
       best = j;
@@ -165,17 +166,18 @@ int QpSolver::most_violated(const DenseQp& qp, std::span<const double> x) const 
 QpResult QpSolver::iterate(const DenseQp& qp, std::span<double> x) {
   const int n = qp.n;
   const int m = qp.m;
-  for (int j = 0; j < m; ++j) {
-    const double* a = &qp.a[j * n];
-    row_norm_[j] = std::sqrt(dot(a, a, n));
-    is_active_[j] = 0;
-  }
+  std::fill(is_active_.begin(), is_active_.begin() + m, 0);
   const int max_iterations =
       settings_.max_iterations > 0 ? settings_.max_iterations : 3 * (n + m) + 20;
   QpResult res;
   for (;;) {
     const int p = most_violated(qp, x);
     if (p < 0) break;
+    if (!j_ready_) {
+      // Deferred so that the common all-slack call never touches the n*n workspace.
+      init_scaled_identity(n, identity_scale_);
+      j_ready_ = true;
+    }
     const double* ap = &qp.a[p * n];
     for (int i = 0; i < n; ++i) np_[i] = -ap[i];
     double slack = qp.b[p] - dot(ap, x.data(), n);

@@ -77,16 +77,16 @@ class QpSolver {
   int n_ = 0;  // problem size of the current solve
   int q_ = 0;  // number of active constraints
   bool scaled_identity_ = false;
+  bool j_ready_ = false;  // J initialised for this solve
   double identity_scale_ = 1.0;
-  std::vector<double> j_;         // J = L^-T, column-major n*n: J'N_act = [R; 0]
-  std::vector<double> r_;         // R, column-major n*n, upper triangular in its first q columns
-  std::vector<double> d_;         // J' n_p
-  std::vector<double> z_;         // primal step direction
-  std::vector<double> rdual_;     // dual step direction R^-1 d1
-  std::vector<double> np_;        // normal of the constraint being added, in ">=" form
-  std::vector<double> u_;         // multipliers of the active rows
-  std::vector<int> active_;       // active row indices
-  std::vector<double> row_norm_;  // Euclidean norm of each row of A
+  std::vector<double> j_;      // J = L^-T, column-major n*n: J'N_act = [R; 0]
+  std::vector<double> r_;      // R, column-major n*n, upper triangular in its first q columns
+  std::vector<double> d_;      // J' n_p
+  std::vector<double> z_;      // primal step direction
+  std::vector<double> rdual_;  // dual step direction R^-1 d1
+  std::vector<double> np_;     // normal of the constraint being added, in ">=" form
+  std::vector<double> u_;      // multipliers of the active rows
+  std::vector<int> active_;    // active row indices
   std::vector<unsigned char> is_active_;  // 1 for rows in the active set
 };
 
