@@ -44,16 +44,30 @@ class FieldLister {
   static std::string text(std::uint64_t x) { return std::to_string(x) + "u"; }
   static std::string text(bool b) { return b ? "true" : "false"; }
   static std::string text(const std::string& s) { return "\"" + s + "\""; }
-  static std::string text(Vec2 v) { return "[" + text(v.x) + ", " + text(v.y) + "]"; }
+  // Appending, not operator+ chains: GCC 12 raises a false -Wrestrict on those.
+  static std::string text(Vec2 v) {
+    std::string out = "[";
+    out += text(v.x);
+    out += ", ";
+    out += text(v.y);
+    return out += "]";
+  }
   static std::string text(const Pose& p) {
-    return "[" + text(p.x) + ", " + text(p.y) + ", " + text(p.theta) + "]";
+    std::string out = text(Vec2{p.x, p.y});
+    out.pop_back();
+    out += ", ";
+    out += text(p.theta);
+    return out += "]";
   }
   static std::string text(const std::optional<double>& x) { return x ? text(*x) : "unset"; }
   template <class T>
   static std::string text(const std::vector<T>& xs) {
     std::string out = "[";
-    for (const auto& x : xs) out += text(x) + ";";
-    return out + "]";
+    for (const auto& x : xs) {
+      out += text(x);
+      out += ";";
+    }
+    return out += "]";
   }
 
   std::vector<std::pair<std::string, std::string>>& rows_;

@@ -1,0 +1,4 @@
+endure_add_test(io
+  scenario_toml_test.cpp
+  atomic_file_test.cpp
+)
