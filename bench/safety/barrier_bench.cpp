@@ -80,6 +80,34 @@ void BM_BarrierFilter5RobotsV2(benchmark::State& state) {
 BENCHMARK(BM_BarrierFilter5RobotsV1);
 BENCHMARK(BM_BarrierFilter5RobotsV2);
 
+// N robots on a jittered grid (about 0.3 m apart) with random commands: the scale case.
+void BM_BarrierFilterCrowdV1(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> jitter(-0.05, 0.05), heading(-kPi, kPi);
+  const int cols = static_cast<int>(std::ceil(std::sqrt(1.6 * n)));
+  std::vector<Pose> poses;
+  std::vector<Twist> nominal;
+  for (int i = 0; i < n; ++i) {
+    const double x = -1.4 + 2.8 * (i % cols + 0.5) / cols;
+    const double y = -0.8 + 1.6 * (i / cols + 0.5) / std::ceil(static_cast<double>(n) / cols);
+    poses.push_back({x + jitter(rng), y + jitter(rng), heading(rng)});
+    nominal.push_back({0.15, jitter(rng) * 20.0});
+  }
+  UnicycleBarrier barrier(robotarium_v1());
+  BarrierStats stats;
+  std::vector<Twist> twists(n);
+  for (auto _ : state) {
+    twists = nominal;
+    barrier.filter(poses, twists, stats);
+    benchmark::DoNotOptimize(twists.data());
+  }
+  state.counters["active_rows_per_solve"] =
+      static_cast<double>(stats.active_rows) / static_cast<double>(stats.solves);
+  state.counters["rows"] = barrier.last_qp().m;
+}
+BENCHMARK(BM_BarrierFilterCrowdV1)->Arg(20)->Arg(50);
+
 // Random QP with m = 3n rows through a feasible point and a target outside, so rows bind.
 struct RandomQp {
   int n = 0, m = 0;
