@@ -213,8 +213,8 @@ TEST(TraceInput, NamesTheKeyOfEveryProblem) {
 TEST(TraceInput, RejectsMoreThan10000Robots) {
   std::string poses = "[", goals = "[";
   for (int i = 0; i < 10001; ++i) {
-    poses += (i ? "," : "") + std::string("[0,0,0]");
-    goals += (i ? "," : "") + std::string("[0,0]");
+    poses += i ? ",[0,0,0]" : "[0,0,0]";
+    goals += i ? ",[0,0]" : "[0,0]";
   }
   const std::string errors = parse_errors(input_with(poses + "]", goals + "]"));
   EXPECT_NE(errors.find("initial_poses: has 10001 entries; at most 10000"), std::string::npos);
