@@ -4,15 +4,22 @@ namespace endure {
 
 std::string InputProblem::to_string() const {
   std::string out;
-  if (!file.empty()) out += file + ": ";
-  if (!key.empty()) out += key + ": ";
-  return out + message;
+  for (const std::string* part : {&file, &key}) {
+    if (part->empty()) continue;
+    out += *part;
+    out += ": ";
+  }
+  out += message;
+  return out;
 }
 
 namespace {
 std::string join(const std::vector<InputProblem>& problems) {
   std::string out;
-  for (const auto& p : problems) out += (out.empty() ? "" : "\n") + p.to_string();
+  for (const auto& p : problems) {
+    if (!out.empty()) out += '\n';
+    out += p.to_string();
+  }
   return out;
 }
 }  // namespace

@@ -39,11 +39,11 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   for (const auto& [i, s] : greedy_match(needs_charge, free_stations, [&](std::size_t i, std::size_t s) {
          return path_m(i, def.sites.stations[s].position_m);
        })) {
-    commands[i] = {Command::Kind::kCharge, TreasureId{}, StationId{s}, charge_target_pct_};
+    commands[i] = Command::charge(StationId{s}, charge_target_pct_);
   }
   for (std::size_t i : needs_charge)
     if (commands[i].kind == Command::Kind::kKeep && r.state[i] == RobotState::kIdle)
-      commands[i] = {Command::Kind::kWaitForStation, TreasureId{}, StationId{}, charge_target_pct_};
+      commands[i] = Command::wait_for_station(charge_target_pct_);
 
   std::vector<std::size_t> free_treasures;
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
@@ -52,7 +52,7 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   for (const auto& [i, j] : greedy_match(available, free_treasures, [&](std::size_t i, std::size_t j) {
          return path_m(i, def.sites.treasures[j].position_m);
        })) {
-    commands[i] = {Command::Kind::kFetch, TreasureId{j}};
+    commands[i] = Command::fetch(TreasureId{j});
   }
 }
 

@@ -1,5 +1,7 @@
 # Sources of the policy module, listed explicitly (paths relative to src/endure).
 list(APPEND ENDURE_SOURCES
+  policy/energy_aware.cpp
+  policy/energy_planning.cpp
   policy/greedy_baseline.cpp
   policy/registry.cpp
 )

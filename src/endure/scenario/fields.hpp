@@ -146,6 +146,7 @@ void visit_fields(D& d, V& v) {
   v.field("policy.name", d.policy.name);
   v.field("policy.value_weight", d.policy.value_weight);
   v.field("policy.min_energy_pct", d.policy.min_energy_pct);
+  v.field("policy.arrival_reserve_pct", d.policy.arrival_reserve_pct);
   v.field("policy.recharge_planner", d.policy.recharge_planner);
   v.field("policy.deadlock_avoidance", d.policy.deadlock_avoidance);
   v.field("policy.connectivity_maintenance", d.policy.connectivity_maintenance);

@@ -297,6 +297,7 @@ void validate_policy(const PolicyDef& q, Problems& p) {
   require_one_of(p, "policy.name", q.name, kPolicyNames);
   require_non_negative(p, "policy.value_weight", q.value_weight);
   require_in_range(p, "policy.min_energy_pct", q.min_energy_pct, 0.0, 100.0);
+  require_in_range(p, "policy.arrival_reserve_pct", q.arrival_reserve_pct, 0.0, 100.0);
   require_positive(p, "policy.deadlock_distance_m", q.deadlock_distance_m);
   require_positive(p, "policy.deadlock_time_s", q.deadlock_time_s);
   require_in_range(p, "policy.deadlock_noise_rad", q.deadlock_noise_rad, 0.0, kPi);

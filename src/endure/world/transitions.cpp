@@ -53,6 +53,26 @@ Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k) {
   return station + (kQueueSlotSpacingM * static_cast<double>(k + 1)) * dir;
 }
 
+Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k) {
+  const ScenarioDef& def = scenario.def();
+  const Vec2 station = def.sites.stations[s.index()].position_m;
+  const double centre_x = 0.5 * (def.arena.x_min_m + def.arena.x_max_m);
+  const double centre_y = 0.5 * (def.arena.y_min_m + def.arena.y_max_m);
+  const double along = station.x <= centre_x ? 1.0 : -1.0;
+  const double out = station.y >= centre_y ? 1.0 : -1.0;
+  const Vec2 p{station.x + along * kParkSpacingM * static_cast<double>(k + 1), station.y + out * 0.08};
+  return {std::clamp(p.x, def.arena.x_min_m + 0.15, def.arena.x_max_m - 0.15),
+          std::clamp(p.y, def.arena.y_min_m + 0.15, def.arena.y_max_m - 0.15)};
+}
+
+StationId nearest_station(const Scenario& scenario, Vec2 p) {
+  const auto& stations = scenario.def().sites.stations;
+  std::size_t best = 0;
+  for (std::size_t s = 1; s < stations.size(); ++s)
+    if (norm_sq(stations[s].position_m - p) < norm_sq(stations[best].position_m - p)) best = s;
+  return StationId{best};
+}
+
 BinId nearest_bin(const Scenario& scenario, Vec2 p) {
   const auto& bins = scenario.def().sites.bins;
   std::size_t best = 0;
@@ -91,7 +111,7 @@ void refresh_state(WorldState& world, std::size_t i) {
       return;
     }
     case Task::Kind::kNone:
-      state = r.reconnecting[i] ? RobotState::kReconnecting : RobotState::kIdle;
+      state = r.detour[i] == Detour::kReconnect ? RobotState::kReconnecting : RobotState::kIdle;
       return;
   }
 }
@@ -111,7 +131,7 @@ void apply_commands(const Scenario& scenario, WorldState& world, std::span<const
         if (r.carrying[i].valid()) break;
         leave_station(world, i);
         r.task[i] = Task{Task::Kind::kTreasure, c.treasure, StationId{}, 0.0};
-        r.reconnecting[i] = 0;
+        r.detour[i] = Detour::kNone;
         break;
       case Command::Kind::kCharge: {
         ENDURE_ASSERT(!r.carrying[i].valid(), "charge while carrying");
@@ -123,7 +143,14 @@ void apply_commands(const Scenario& scenario, WorldState& world, std::span<const
         }
         leave_station(world, i);
         r.task[i] = Task{Task::Kind::kCharge, TreasureId{}, c.station, c.charge_to_pct};
-        r.reconnecting[i] = 0;
+        r.detour[i] = Detour::kNone;
+        // A free station is reserved for the first robot sent to it, so two robots never
+        // contest the pad; later ones queue.
+        StationState& station = world.stations[c.station.index()];
+        if (station.in_service && !station.occupant.valid() && station.queue.empty()) {
+          station.occupant = RobotId{i};
+          station.occupant_charging = false;
+        }
         break;
       }
       case Command::Kind::kWaitForStation:
@@ -137,13 +164,14 @@ void apply_commands(const Scenario& scenario, WorldState& world, std::span<const
         r.escape_goal_m[i] = c.goal_m;
         break;
       case Command::Kind::kReconnect:
-        r.reconnecting[i] = 1;
-        r.reconnect_goal_m[i] = c.goal_m;
+      case Command::Kind::kPark:
+        r.detour[i] = c.kind == Command::Kind::kReconnect ? Detour::kReconnect : Detour::kPark;
+        r.detour_goal_m[i] = c.goal_m;
         break;
       case Command::Kind::kRelease:
         if (r.task[i].kind == Task::Kind::kTreasure && !r.carrying[i].valid()) r.task[i] = Task{};
         if (r.task[i].kind == Task::Kind::kCharge) leave_station(world, i);
-        r.reconnecting[i] = 0;
+        r.detour[i] = Detour::kNone;
         break;
     }
     refresh_state(world, i);
@@ -159,7 +187,7 @@ void kill_robot(WorldState& world, std::size_t i, StepEvents& events) {
   r.task[i] = Task{};
   r.carrying[i] = TreasureId{};
   r.carried_value[i] = 0.0;
-  r.reconnecting[i] = 0;
+  r.detour[i] = Detour::kNone;
   r.escape_until_iteration[i] = 0;
   r.state[i] = RobotState::kDead;
   events.deaths.push_back(RobotId{i});
@@ -221,13 +249,14 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
           leave_station(world, i);
         }
       } else if (queue_index(station, id) < 0 && station.in_service) {
-        if (!station.occupant.valid() && station.queue.empty() && d_sq <= radius_sq) {
-          station.occupant = id;
-          station.occupant_charging = true;
-          events.charge_starts.push_back(id);
-        } else if ((station.occupant.valid() || !station.queue.empty()) &&
-                   d_sq <= kQueueJoinDistanceM * kQueueJoinDistanceM) {
-          station.queue.push_back(id);
+        if (!station.occupant.valid() && station.queue.empty()) {
+          station.occupant = id;  // freed up on the way: take the pad
+          station.occupant_charging = d_sq <= radius_sq;
+          if (station.occupant_charging) events.charge_starts.push_back(id);
+        } else {
+          const Vec2 slot = queue_slot_position(scenario, task.station, station.queue.size());
+          if (d_sq <= kQueueJoinDistanceM * kQueueJoinDistanceM || norm_sq(p - slot) <= radius_sq)
+            station.queue.push_back(id);
         }
       }
     }
@@ -244,19 +273,27 @@ std::optional<Vec2> robot_target(const Scenario& scenario, const WorldState& wor
   const RobotColumns& r = world.robots;
   switch (r.state[i]) {
     case RobotState::kDead:
-    case RobotState::kIdle:
     case RobotState::kCharging:
+      return std::nullopt;
+    case RobotState::kIdle:
+      if (r.detour[i] == Detour::kPark) return r.detour_goal_m[i];
       return std::nullopt;
     case RobotState::kEscapingDeadlock:
       return r.escape_goal_m[i];
     case RobotState::kReconnecting:
-      return r.reconnect_goal_m[i];
+      return r.detour_goal_m[i];
     case RobotState::kGoToTreasure:
       return def.sites.treasures[r.task[i].treasure.index()].position_m;
     case RobotState::kGoToBin:
       return def.sites.bins[r.bin[i].index()].position_m;
-    case RobotState::kGoToCharger:
-      return def.sites.stations[r.task[i].station.index()].position_m;
+    case RobotState::kGoToCharger: {
+      // The robot the station serves next drives to the pad; others to the next waiting slot.
+      const StationId s = r.task[i].station;
+      const StationState& station = world.stations[s.index()];
+      if (station.occupant == RobotId{i} || !station.occupant.valid())
+        return def.sites.stations[s.index()].position_m;
+      return queue_slot_position(scenario, s, station.queue.size());
+    }
     case RobotState::kWaitForCharger: {
       const StationId s = r.task[i].station;
       if (!s.valid()) return std::nullopt;

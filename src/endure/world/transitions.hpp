@@ -17,6 +17,10 @@ class Scenario;
 inline constexpr double kQueueJoinDistanceM = 0.5;
 /// Spacing (m) of the waiting slots laid out from a station toward the arena centre.
 inline constexpr double kQueueSlotSpacingM = 0.3;
+/// Spacing (m) of the parking spots beside a station.
+inline constexpr double kParkSpacingM = 0.35;
+/// Parking spots per station.
+inline constexpr std::size_t kParkSpotsPerStation = 3;
 
 /// Applies one command per robot (dead robots ignore theirs). Commands that break a rule
 /// (fetching while carrying, charging while carrying) are ignored and asserted in debug builds.
@@ -38,6 +42,13 @@ std::optional<Vec2> robot_target(const Scenario& scenario, const WorldState& wor
 
 /// Position (m) of waiting slot k of station s.
 Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k);
+
+/// Position (m) of parking spot k of station s: off the pad and the waiting slots, along the
+/// wall side toward the arena's centre line.
+Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k);
+
+/// Index of the station nearest to p.
+StationId nearest_station(const Scenario& scenario, Vec2 p);
 
 /// Index of the bin nearest to p.
 BinId nearest_bin(const Scenario& scenario, Vec2 p);

@@ -27,8 +27,8 @@ void RobotColumns::resize(std::size_t n) {
   bin.resize(n);
   escape_until_iteration.resize(n, 0);
   escape_goal_m.resize(n);
-  reconnecting.resize(n, 0);
-  reconnect_goal_m.resize(n);
+  detour.resize(n, Detour::kNone);
+  detour_goal_m.resize(n);
   alive.resize(n, 1);
 }
 

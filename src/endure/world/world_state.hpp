@@ -44,6 +44,10 @@ struct Task {
   double charge_to_pct = 0.0;
 };
 
+/// A drive to a point while a robot has no task: to reconnect (paper Sec. 2.4), or to park
+/// off a station's pad and out of the way while it has nothing feasible to do.
+enum class Detour : std::uint8_t { kNone, kReconnect, kPark };
+
 /// Per-robot columns. Index i is RobotId{i}.
 struct RobotColumns {
   std::vector<Pose> pose;
@@ -55,8 +59,8 @@ struct RobotColumns {
   std::vector<BinId> bin;               ///< delivery bin chosen at pick-up (nearest)
   std::vector<std::int64_t> escape_until_iteration;  ///< escaping while iteration < this
   std::vector<Vec2> escape_goal_m;
-  std::vector<std::uint8_t> reconnecting;  ///< 1 while driving to reconnect_goal_m
-  std::vector<Vec2> reconnect_goal_m;
+  std::vector<Detour> detour;      ///< a drive to detour_goal_m while the robot has no task
+  std::vector<Vec2> detour_goal_m;
   std::vector<std::uint8_t> alive;         ///< 1 until the battery first reaches 0
 
   std::size_t size() const { return pose.size(); }

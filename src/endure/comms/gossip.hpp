@@ -1,0 +1,84 @@
+// Gossip: what each robot knows of the others, learnt only through messages that travel along
+// the communication graph's edges, one hop per exchange round (paper Sec. 2.2: each robot
+// broadcasts to its neighbours; paper-spec.md "Distributed auction"). Each robot keeps the
+// freshest record it has heard of every robot and forwards a record once each time it hears a
+// fresher one, so information floods a connected component (max-consensus on freshness) and a
+// cut-off robot keeps only what it last heard. Messages can be lost (drop_probability) or
+// delayed (delay_rounds); messages, bytes and rounds are counted.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "endure/core/ids.hpp"
+#include "endure/core/rng.hpp"
+#include "endure/core/vec2.hpp"
+#include "endure/scenario/scenario_def.hpp"
+#include "endure/world/world_state.hpp"
+
+namespace endure {
+
+struct CommGraph;
+
+/// What a robot broadcasts about itself; relayed unchanged by others.
+struct RobotRecord {
+  std::int64_t stamp = -1;  ///< iteration the robot wrote it; -1: never heard of
+  Vec2 position_m;
+  double energy_pct = 0.0;
+  RobotState state = RobotState::kIdle;
+  TreasureId claim;          ///< treasure site it is going to (not yet carrying), if any
+  double bid_utility = 0.0;  ///< its utility for `claim` (paper eq. 2), for conflict resolution
+  StationId station;         ///< station it heads to, queues at or charges at, if any
+  double charge_to_pct = 0.0;
+
+  /// Bytes this record takes on the wire (fixed-size encoding), for the message_bytes metric.
+  static constexpr std::int64_t kWireBytes = 48;
+};
+
+class Gossip {
+ public:
+  Gossip(std::size_t robot_count, const CommsDef& comms, std::uint64_t seed);
+
+  /// Robot i writes its own record (stamped now); it is sent in the next round.
+  void publish(std::size_t i, const RobotRecord& record);
+
+  /// One exchange round over `graph`: every alive robot sends the records it has freshly learnt
+  /// to each neighbour (one message per neighbour, if it has anything new), subject to loss and
+  /// delay. Returns the number of messages sent.
+  std::int64_t exchange_round(const CommGraph& graph);
+
+  /// What robot i currently knows about robot k (its own record when k == i).
+  const RobotRecord& known(std::size_t i, std::size_t k) const { return table_[i * n_ + k]; }
+  std::size_t robot_count() const { return n_; }
+
+  std::int64_t messages_sent() const { return messages_sent_; }
+  std::int64_t messages_dropped() const { return messages_dropped_; }
+  std::int64_t bytes_sent() const { return bytes_sent_; }
+  std::int64_t rounds() const { return rounds_; }
+
+ private:
+  struct Outgoing {
+    std::int32_t from, about;
+  };
+  struct InFlight {
+    std::int64_t deliver_round;
+    std::int32_t to;
+    std::int32_t about;
+    RobotRecord record;
+  };
+  bool learn(std::size_t i, std::size_t about, const RobotRecord& record);
+
+  std::size_t n_;
+  CommsDef comms_;
+  std::vector<RobotRecord> table_;         ///< n x n: table_[i*n + k] = i's record of k
+  std::vector<std::uint8_t> fresh_;        ///< n x n: 1 if i must still forward its record of k
+  std::vector<Outgoing> outgoing_;         ///< scratch: fresh records to send this round
+  std::vector<InFlight> in_flight_;
+  std::vector<Rng> drop_rng_;              ///< one loss stream per sending robot
+  std::int64_t messages_sent_ = 0;
+  std::int64_t messages_dropped_ = 0;
+  std::int64_t bytes_sent_ = 0;
+  std::int64_t rounds_ = 0;
+};
+
+}  // namespace endure

@@ -1,0 +1,436 @@
+// Design note. The policy object only hosts the robots' agents and the message network; every
+// decision of robot i reads robot i's own columns of the world (its own state), the immutable
+// scenario (the static map) and gossip_.known(i, *) (what reached it over the graph), never
+// another robot's columns. The world view is used beyond that only to count metrics
+// (deadlocks resolved), which robots cannot know and which change no decision.
+//
+// An iteration: (1) each agent updates its estimates and runs the recharging planner on what it
+// knew at the end of the last iteration; (2) each agent publishes its record, then
+// `rounds_per_iteration` exchange rounds run, and between rounds every bidding agent re-bids on
+// what it has heard (the auction: the highest (utility, -id) per treasure wins, losers exclude
+// it and bid again; with nothing heard a robot assigns itself); (3) agents turn their standing
+// claims into commands, detect deadlocks and keep connectivity.
+#include "endure/policy/energy_aware.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "endure/comms/comm_graph.hpp"
+#include "endure/energy/energy.hpp"
+#include "endure/motion/path_planner.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/world/transitions.hpp"
+#include "endure/world/world_state.hpp"
+
+namespace endure {
+
+namespace {
+
+bool is_moving(RobotState s) {
+  return s == RobotState::kGoToTreasure || s == RobotState::kGoToBin ||
+         s == RobotState::kGoToCharger || s == RobotState::kReconnecting;
+}
+
+// (utility, lower id) order of bids: true if bid a beats bid b.
+bool beats(double utility_a, std::size_t id_a, double utility_b, std::size_t id_b) {
+  return utility_a > utility_b || (utility_a == utility_b && id_a < id_b);
+}
+
+Vec2 clamp_to_arena(Vec2 p, const ArenaDef& arena, double margin_m) {
+  return {std::clamp(p.x, arena.x_min_m + margin_m, arena.x_max_m - margin_m),
+          std::clamp(p.y, arena.y_min_m + margin_m, arena.y_max_m - margin_m)};
+}
+
+}  // namespace
+
+EnergyAwarePolicy::EnergyAwarePolicy(const Scenario& scenario, std::uint64_t seed)
+    : gossip_(scenario.robot_count(), scenario.def().comms, seed) {
+  const std::size_t n = scenario.robot_count();
+  agents_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Agent& a = agents_.emplace_back(Rng(seed, RngPurpose::kDeadlockNoise, i));
+    a.close_since.assign(n, -1);
+    a.lost.assign(n, 0);
+  }
+}
+
+bool EnergyAwarePolicy::fresh(std::size_t i, std::size_t k, std::int64_t now) const {
+  const RobotRecord& rec = gossip_.known(i, k);
+  return rec.stamp >= 0 && now - rec.stamp <= kStaleRecordIterations;
+}
+
+bool EnergyAwarePolicy::believed_alive(std::size_t i, std::size_t k, std::int64_t now) const {
+  if (k == i) return true;
+  const RobotRecord& rec = gossip_.known(i, k);
+  (void)now;
+  return rec.stamp >= 0 && rec.state != RobotState::kDead && rec.energy_pct > 0.0;
+}
+
+RobotRecord EnergyAwarePolicy::own_record(const PolicyView& view, std::size_t i) const {
+  const RobotColumns& r = view.world.robots;
+  const Agent& a = agents_[i];
+  RobotRecord rec;
+  rec.stamp = view.world.iteration;
+  rec.position_m = r.pose[i].position();
+  rec.energy_pct = r.energy_pct[i];
+  rec.state = r.state[i];
+  rec.claim = a.claim;
+  rec.bid_utility = a.claim_utility;
+  if (r.task[i].kind == Task::Kind::kCharge) {
+    rec.station = r.task[i].station;
+    rec.charge_to_pct = r.task[i].charge_to_pct;
+  }
+  return rec;
+}
+
+double EnergyAwarePolicy::expected_wait_iterations(const PolicyView& view, std::size_t i,
+                                                   StationId s) const {
+  // Time until every robot known to be bound for s has charged: what a newcomer would wait.
+  const std::int64_t now = view.world.iteration;
+  double wait = 0.0;
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    if (k == i || !fresh(i, k, now)) continue;
+    const RobotRecord& rec = gossip_.known(i, k);
+    if (rec.station != s || rec.state == RobotState::kDead) continue;
+    const RobotParamsDef& p = view.scenario.robot(k);
+    const double net = p.charge_pct - p.static_drain_pct;
+    if (net > 0.0) wait += std::max(0.0, rec.charge_to_pct - rec.energy_pct) / net;
+  }
+  return wait;
+}
+
+void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
+  const RobotColumns& r = view.world.robots;
+  const ScenarioDef& def = view.scenario.def();
+  const std::int64_t now = view.world.iteration;
+  Agent& a = agents_[i];
+  const RobotState state = r.state[i];
+  // Running estimates from the robot's own completed tasks and charges (Algorithm 1 inputs).
+  if (r.task[i].kind == Task::Kind::kTreasure && a.task_start_iteration < 0) {
+    a.task_start_iteration = now;
+    a.task_start_energy_pct = r.energy_pct[i];
+  } else if (r.task[i].kind != Task::Kind::kTreasure && a.task_start_iteration >= 0) {
+    if (a.last_state == RobotState::kGoToBin || a.last_state == RobotState::kEscapingDeadlock)
+      a.estimates.add_task(a.task_start_energy_pct - r.energy_pct[i],
+                           static_cast<double>(now - a.task_start_iteration));
+    a.task_start_iteration = -1;
+  }
+  if (state == RobotState::kCharging && a.last_state != RobotState::kCharging)
+    a.charge_start_iteration = now;
+  if (state != RobotState::kCharging && a.last_state == RobotState::kCharging &&
+      a.charge_start_iteration >= 0)
+    a.estimates.add_recharge(static_cast<double>(now - a.charge_start_iteration));
+  a.last_state = state;
+
+  const bool bidding = !r.carrying[i].valid() &&
+                       (r.task[i].kind == Task::Kind::kTreasure ||
+                        (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kReconnect));
+  if (!bidding) {
+    a.claim = TreasureId{};
+    a.claim_utility = 0.0;
+  }
+  double wait_pct = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s)
+    wait_pct = std::min(wait_pct, expected_wait_iterations(view, i, StationId{s}) *
+                                      view.scenario.robot(i).static_drain_pct);
+  if (!std::isfinite(wait_pct)) wait_pct = 0.0;
+  a.wait_pct = wait_pct;
+  evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i], wait_pct,
+                     a.options);
+}
+
+void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
+                                       std::vector<Command>& commands) {
+  const RobotColumns& r = view.world.robots;
+  const ScenarioDef& def = view.scenario.def();
+  const std::int64_t now = view.world.iteration;
+  Agent& a = agents_[i];
+  if (r.carrying[i].valid() || r.task[i].kind == Task::Kind::kCharge ||
+      r.state[i] == RobotState::kEscapingDeadlock)
+    return;
+  const RobotParamsDef& params = view.scenario.robot(i);
+  const Vec2 p = r.pose[i].position();
+  const double speed = cruise_speed_mps(view.scenario, i);
+
+  RechargeInputs in;
+  in.energy_pct = r.energy_pct[i];
+  in.capacity_pct = params.battery_capacity_pct;
+  in.min_energy_pct = def.policy.min_energy_pct;
+  in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
+  in.wait_pct = a.wait_pct;
+  in.stations = static_cast<std::int64_t>(def.sites.stations.size());
+  in.alive_robots = 0;
+  in.rank = 0;
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    if (!believed_alive(i, k, now)) continue;
+    ++in.alive_robots;
+    const RobotRecord& rec = gossip_.known(i, k);
+    if (k != i && !rec.station.valid() &&
+        (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < i)))
+      ++in.rank;
+  }
+  in.free_stations = 0;
+  double nearest_station_m = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    nearest_station_m = std::min(nearest_station_m, view.planner.path_length_m(p, def.sites.stations[s].position_m));
+    bool busy = false;
+    for (std::size_t k = 0; k < gossip_.robot_count() && !busy; ++k)
+      busy = k != i && fresh(i, k, now) && gossip_.known(i, k).station == StationId{s};
+    in.free_stations += busy ? 0 : 1;
+  }
+  in.to_station_pct = travel_energy_pct(params, nearest_station_m, speed, def.dt_s, false);
+  const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
+  in.any_feasible_task = heading_to_treasure
+                             ? a.options[r.task[i].treasure.index()].feasible
+                             : best_option(a.options) >= 0;
+  in.estimates = a.estimates;
+
+  RechargeDecision d;
+  if (def.policy.recharge_planner) {
+    d = plan_recharge(in);
+    // A robot already on its way to a treasure only turns back when it must.
+    if (heading_to_treasure && !d.forced) d.charge_now = false;
+  } else {
+    // Ablation: fixed threshold, charge to full (no planning, no station awareness).
+    d.forced = !in.any_feasible_task;
+    d.charge_now = d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
+    d.charge_to_pct = params.battery_capacity_pct;
+  }
+  if (d.park && r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kPark) {
+    const StationId s = nearest_station(view.scenario, p);
+    commands[i] = Command::park(park_position(view.scenario, s, i % kParkSpotsPerStation));
+    return;
+  }
+  if (!d.charge_now) return;
+
+  // The station that frees up soonest for this robot (travel plus the known queue ahead),
+  // among those it can reach and wait at; if none, the nearest.
+  std::size_t best = nearest_station(view.scenario, p).index();
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    const double path_m = view.planner.path_length_m(p, def.sites.stations[s].position_m);
+    const double wait = def.policy.recharge_planner ? expected_wait_iterations(view, i, StationId{s}) : 0.0;
+    const double need_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false) +
+                            wait * params.static_drain_pct + def.policy.arrival_reserve_pct;
+    const double cost = travel_iterations(path_m, speed, def.dt_s) + wait;
+    if (need_pct <= in.energy_pct && cost < best_cost) best = s, best_cost = cost;
+  }
+  commands[i] = Command::charge(StationId{best}, std::max(d.charge_to_pct, in.energy_pct));
+  a.claim = TreasureId{};
+  a.claim_utility = 0.0;
+  (d.forced ? forced_recharges_ : planned_recharges_) += 1;
+}
+
+bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
+  const RobotColumns& r = view.world.robots;
+  const std::int64_t now = view.world.iteration;
+  Agent& a = agents_[i];
+  const bool bidding = !r.carrying[i].valid() &&
+                       (r.task[i].kind == Task::Kind::kTreasure ||
+                        (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kReconnect));
+  if (!bidding) return false;
+  const std::size_t treasures = a.options.size();
+  std::vector<std::uint8_t> allowed(treasures, 1);
+  bool heard_anyone = false;
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    if (k == i || !fresh(i, k, now)) continue;
+    heard_anyone = true;
+    const RobotRecord& rec = gossip_.known(i, k);
+    if (!rec.claim.valid() || rec.state == RobotState::kDead) continue;
+    const std::size_t j = rec.claim.index();
+    if (beats(rec.bid_utility, k, a.options[j].utility, i)) allowed[j] = 0;
+  }
+  const TreasureId before = a.claim;
+  if (a.claim.valid() && (!allowed[a.claim.index()] || !a.options[a.claim.index()].feasible))
+    a.claim = TreasureId{};  // outbid (or no longer affordable): exclude it and bid again
+  if (!a.claim.valid()) {
+    const std::int64_t b = best_option(a.options, allowed);
+    if (b >= 0) {
+      a.claim = TreasureId{static_cast<std::size_t>(b)};
+      if (!heard_anyone) ++self_assignments_;
+    }
+  }
+  a.claim_utility = a.claim.valid() ? a.options[a.claim.index()].utility : 0.0;
+  if (a.claim != before) ++claim_changes_;
+  return a.claim != before;
+}
+
+void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
+                                        std::vector<Command>& commands) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const std::int64_t now = view.world.iteration;
+  Agent& a = agents_[i];
+  if (!def.policy.deadlock_avoidance || !is_moving(r.state[i]) ||
+      commands[i].kind != Command::Kind::kKeep) {
+    std::fill(a.close_since.begin(), a.close_since.end(), -1);
+    return;
+  }
+  const Vec2 p = r.pose[i].position();
+  const auto hold_iterations =
+      static_cast<std::int64_t>(std::ceil(def.policy.deadlock_time_s / def.dt_s));
+  std::vector<std::uint8_t> near(gossip_.robot_count(), 0);
+  for (std::int32_t k32 : view.graph.neighbors_of(i)) {
+    const auto k = static_cast<std::size_t>(k32);
+    const RobotRecord& rec = gossip_.known(i, k);
+    if (!fresh(i, k, now) || !is_moving(rec.state) ||
+        distance(p, rec.position_m) >= def.policy.deadlock_distance_m)
+      continue;
+    near[k] = 1;
+    if (a.close_since[k] < 0) a.close_since[k] = now;
+    if (now - a.close_since[k] < hold_iterations) continue;
+    // Deadlocked: move away from the other robot, plus a random angle (paper Sec. 2.3).
+    const Vec2 away = p - rec.position_m;
+    const double base = std::atan2(away.y, away.x);
+    const double angle =
+        base + a.noise.uniform(-def.policy.deadlock_noise_rad, def.policy.deadlock_noise_rad);
+    const double reach_m = cruise_speed_mps(view.scenario, i) * def.policy.escape_time_s;
+    const Vec2 goal = clamp_to_arena(p + reach_m * Vec2{std::cos(angle), std::sin(angle)},
+                                     def.arena, 0.15);
+    commands[i] = Command::escape(
+        goal, static_cast<std::int64_t>(std::ceil(def.policy.escape_time_s / def.dt_s)));
+    detections_.emplace_back(static_cast<std::int32_t>(std::min(i, k)),
+                             static_cast<std::int32_t>(std::max(i, k)));
+    std::fill(a.close_since.begin(), a.close_since.end(), -1);
+    return;
+  }
+  for (std::size_t k = 0; k < near.size(); ++k)
+    if (!near[k]) a.close_since[k] = -1;
+}
+
+void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_t i,
+                                              std::vector<Command>& commands) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const std::int64_t now = view.world.iteration;
+  Agent& a = agents_[i];
+  if (!def.policy.connectivity_maintenance || r.task[i].kind != Task::Kind::kNone ||
+      commands[i].kind != Command::Kind::kKeep || a.claim.valid() || r.detour[i] == Detour::kPark)
+    return;
+  const Vec2 p = r.pose[i].position();
+  // Cut off: some robot it believes alive has not been heard from lately.
+  std::int32_t closest = -1;
+  double closest_m = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    if (k == i || a.lost[k] || !believed_alive(i, k, now) || fresh(i, k, now)) continue;
+    const double d = distance(p, gossip_.known(i, k).position_m);
+    if (d < closest_m) closest = static_cast<std::int32_t>(k), closest_m = d;
+  }
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k)
+    if (a.lost[k] && fresh(i, k, now)) a.lost[k] = 0;  // heard again: no longer lost
+  if (r.detour[i] == Detour::kReconnect) {
+    const bool target_heard = a.reconnect_target < 0 || fresh(i, static_cast<std::size_t>(a.reconnect_target), now);
+    if (closest < 0 || target_heard) {
+      commands[i] = Command::release();  // reconnected: rejoin the auction
+      a.reconnect_target = -1;
+      return;
+    }
+    if (distance(p, r.detour_goal_m[i]) > def.sites.arrival_radius_m) return;
+    // Reached the last known position and still unheard: give up on that robot.
+    a.lost[static_cast<std::size_t>(a.reconnect_target)] = 1;
+    commands[i] = Command::release();
+    a.reconnect_target = -1;
+    return;
+  }
+  if (closest < 0) return;
+  a.reconnect_target = closest;
+  commands[i] = Command::reconnect(gossip_.known(i, static_cast<std::size_t>(closest)).position_m);
+  ++reconnections_started_;
+}
+
+void EnergyAwarePolicy::track_deadlock_resolution(const PolicyView& view) {
+  // Metrics only: a detected deadlock is resolved if, within deadlock_time_s after the escape,
+  // the pair is apart or one of them no longer drives toward a goal.
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const std::int64_t now = view.world.iteration;
+  std::sort(detections_.begin(), detections_.end());
+  detections_.erase(std::unique(detections_.begin(), detections_.end()), detections_.end());
+  const auto escape_iterations = static_cast<std::int64_t>(std::ceil(def.policy.escape_time_s / def.dt_s));
+  const auto hold_iterations = static_cast<std::int64_t>(std::ceil(def.policy.deadlock_time_s / def.dt_s));
+  for (const auto& [a, b] : detections_)
+    pending_.push_back({a, b, now + escape_iterations, now + escape_iterations + hold_iterations});
+  deadlocks_detected_ += static_cast<std::int64_t>(detections_.size());
+  detections_.clear();
+  std::erase_if(pending_, [&](const PendingDeadlock& d) {
+    if (now < d.check_from) return false;
+    const auto a = static_cast<std::size_t>(d.a), b = static_cast<std::size_t>(d.b);
+    const bool apart = distance(r.pose[a].position(), r.pose[b].position()) >= def.policy.deadlock_distance_m;
+    if (apart || !is_moving(r.state[a]) || !is_moving(r.state[b])) {
+      ++deadlocks_resolved_;
+      return true;
+    }
+    return now > d.check_until;
+  });
+}
+
+void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& commands) {
+  const RobotColumns& r = view.world.robots;
+  const std::size_t n = r.size();
+  if (!initialized_) {
+    for (std::size_t i = 0; i < n; ++i) agents_[i].estimates = seed_estimates(view.scenario, view.planner, i);
+    initialized_ = true;
+  }
+  // (1) Own bookkeeping and the recharging planner, on last iteration's knowledge.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!r.alive[i]) continue;
+    start_iteration(view, i);
+    maybe_recharge(view, i, commands);
+  }
+  // (2) Broadcast, then exchange rounds with re-bidding between them (the auction).
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!r.alive[i]) continue;
+    RobotRecord rec = own_record(view, i);
+    if (commands[i].kind == Command::Kind::kCharge) {
+      rec.station = commands[i].station;
+      rec.charge_to_pct = commands[i].charge_to_pct;
+      rec.state = RobotState::kGoToCharger;
+    }
+    gossip_.publish(i, rec);
+  }
+  for (std::int64_t round = 0; round < view.scenario.def().comms.rounds_per_iteration; ++round) {
+    gossip_.exchange_round(view.graph);
+    bool changed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!r.alive[i] || commands[i].kind == Command::Kind::kCharge) continue;
+      if (auction_step(view, i)) {
+        changed = true;
+        RobotRecord rec = own_record(view, i);
+        gossip_.publish(i, rec);
+      }
+    }
+    if (changed) ++auction_rounds_;
+  }
+  // (3) Standing claims become commands; then deadlocks and connectivity.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!r.alive[i] || commands[i].kind != Command::Kind::kKeep) continue;
+    const Agent& a = agents_[i];
+    const Task& task = r.task[i];
+    const bool holds_world_claim = task.kind == Task::Kind::kTreasure && !r.carrying[i].valid();
+    if (a.claim.valid() && !(holds_world_claim && task.treasure == a.claim))
+      commands[i] = Command::fetch(a.claim);
+    else if (!a.claim.valid() && holds_world_claim)
+      commands[i] = Command::release();
+    detect_deadlock(view, i, commands);
+    maintain_connectivity(view, i, commands);
+  }
+  track_deadlock_resolution(view);
+}
+
+PolicyCounters EnergyAwarePolicy::counters() const {
+  return {{"messages_sent", static_cast<double>(gossip_.messages_sent())},
+          {"message_bytes", static_cast<double>(gossip_.bytes_sent())},
+          {"messages_dropped", static_cast<double>(gossip_.messages_dropped())},
+          {"exchange_rounds", static_cast<double>(gossip_.rounds())},
+          {"auction_rounds", static_cast<double>(auction_rounds_)},
+          {"claim_changes", static_cast<double>(claim_changes_)},
+          {"self_assignments", static_cast<double>(self_assignments_)},
+          {"deadlocks_detected", static_cast<double>(deadlocks_detected_)},
+          {"deadlocks_resolved", static_cast<double>(deadlocks_resolved_)},
+          {"reconnections", static_cast<double>(reconnections_started_)},
+          {"planned_recharges", static_cast<double>(planned_recharges_)},
+          {"forced_recharges", static_cast<double>(forced_recharges_)}};
+}
+
+}  // namespace endure

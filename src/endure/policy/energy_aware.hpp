@@ -1,0 +1,82 @@
+// The paper's energy-aware policy (Latif et al., SWARM 2022), all four parts: the recharging
+// planner (Algorithm 1), the utility-based distributed auction with consensus (eq. 2,
+// Algorithm 2), deadlock detection and escape (Sec. 2.3) and connectivity maintenance
+// (Sec. 2.4). Each robot runs its own agent that sees only its own state, the static map and
+// the records that reached it over the communication graph (comms/gossip.hpp).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "endure/comms/gossip.hpp"
+#include "endure/core/rng.hpp"
+#include "endure/policy/energy_planning.hpp"
+#include "endure/policy/policy.hpp"
+
+namespace endure {
+
+/// Records older than this many iterations are not trusted for claims or station plans: the
+/// robot that wrote them may have moved on, died or been cut off.
+inline constexpr std::int64_t kStaleRecordIterations = 30;
+
+class EnergyAwarePolicy final : public Policy {
+ public:
+  EnergyAwarePolicy(const Scenario& scenario, std::uint64_t seed);
+  std::string_view name() const override { return "energy-aware"; }
+  void decide(const PolicyView& view, std::vector<Command>& commands) override;
+  PolicyCounters counters() const override;
+
+  /// What robot i knows of robot k (for tests and recordings).
+  const RobotRecord& known(std::size_t i, std::size_t k) const { return gossip_.known(i, k); }
+
+ private:
+  /// One robot's private memory: what its own agent remembers between iterations.
+  struct Agent {
+    explicit Agent(Rng noise_stream) : noise(noise_stream) {}
+    EnergyEstimates estimates;
+    std::vector<TreasureOption> options;  ///< this iteration's utilities
+    TreasureId claim;                     ///< the treasure this agent holds in the auction
+    double claim_utility = 0.0;
+    double wait_pct = 0.0;  ///< energy the shortest expected station wait would cost
+    RobotState last_state = RobotState::kIdle;
+    std::int64_t task_start_iteration = -1;
+    double task_start_energy_pct = 0.0;
+    std::int64_t charge_start_iteration = -1;
+    std::vector<std::int64_t> close_since;  ///< per robot: iteration it came too close, or -1
+    std::int32_t reconnect_target = -1;
+    std::vector<std::uint8_t> lost;  ///< robots given up on after a failed reconnection
+    Rng noise;
+  };
+
+  void start_iteration(const PolicyView& view, std::size_t i);
+  void maybe_recharge(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
+  bool auction_step(const PolicyView& view, std::size_t i);
+  void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
+  void maintain_connectivity(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
+  RobotRecord own_record(const PolicyView& view, std::size_t i) const;
+  bool believed_alive(std::size_t i, std::size_t k, std::int64_t now) const;
+  bool fresh(std::size_t i, std::size_t k, std::int64_t now) const;
+  double expected_wait_iterations(const PolicyView& view, std::size_t i, StationId s) const;
+  void track_deadlock_resolution(const PolicyView& view);
+
+  struct PendingDeadlock {
+    std::int32_t a, b;
+    std::int64_t check_from, check_until;
+  };
+
+  bool initialized_ = false;
+  Gossip gossip_;
+  std::vector<Agent> agents_;
+  std::vector<PendingDeadlock> pending_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> detections_;
+  std::int64_t auction_rounds_ = 0;
+  std::int64_t claim_changes_ = 0;
+  std::int64_t deadlocks_detected_ = 0;
+  std::int64_t deadlocks_resolved_ = 0;
+  std::int64_t self_assignments_ = 0;
+  std::int64_t reconnections_started_ = 0;
+  std::int64_t planned_recharges_ = 0;
+  std::int64_t forced_recharges_ = 0;
+};
+
+}  // namespace endure

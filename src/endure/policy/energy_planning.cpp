@@ -1,0 +1,136 @@
+#include "endure/policy/energy_planning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "endure/energy/energy.hpp"
+#include "endure/motion/path_planner.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/world/transitions.hpp"
+
+namespace endure {
+
+namespace {
+
+// Energy from p to the nearest station, by planned path.
+double to_nearest_station_pct(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
+                              Vec2 p, bool carrying) {
+  const ScenarioDef& def = scenario.def();
+  double best_m = std::numeric_limits<double>::infinity();
+  for (const StationDef& s : def.sites.stations)
+    best_m = std::min(best_m, planner.path_length_m(p, s.position_m));
+  if (!std::isfinite(best_m)) return std::numeric_limits<double>::infinity();
+  return travel_energy_pct(scenario.robot(robot), best_m, cruise_speed_mps(scenario, robot), def.dt_s,
+                           carrying);
+}
+
+}  // namespace
+
+void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
+                        Vec2 position, double energy_pct, double extra_reserve_pct,
+                        std::vector<TreasureOption>& out) {
+  const ScenarioDef& def = scenario.def();
+  const RobotParamsDef& params = scenario.robot(robot);
+  const double speed = cruise_speed_mps(scenario, robot);
+  out.resize(def.sites.treasures.size());
+  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
+    const TreasureDef& t = def.sites.treasures[j];
+    const Vec2 bin = def.sites.bins[nearest_bin(scenario, t.position_m).index()].position_m;
+    const double reach_m = planner.path_length_m(position, t.position_m);
+    const double carry_m = planner.path_length_m(t.position_m, bin);
+    TreasureOption& o = out[j];
+    o.treasure = TreasureId{j};
+    o.tau_pct = travel_energy_pct(params, reach_m, speed, def.dt_s, false);
+    o.carry_pct = travel_energy_pct(params, carry_m, speed, def.dt_s, true);
+    o.reserve_pct = to_nearest_station_pct(scenario, planner, robot, bin, false);
+    o.utility = def.policy.value_weight * t.value - (o.tau_pct + o.carry_pct);
+    o.task_iterations = travel_iterations(reach_m + carry_m, speed, def.dt_s);
+    // At or below E_min a robot takes no task (paper Sec. 3); above it, a task must leave the
+    // way to a station, the arrival reserve and the expected wait there.
+    o.feasible = std::isfinite(o.utility) && energy_pct > def.policy.min_energy_pct &&
+                 energy_pct >= o.tau_pct + o.carry_pct + o.reserve_pct +
+                                   def.policy.arrival_reserve_pct + extra_reserve_pct;
+  }
+}
+
+std::int64_t best_option(const std::vector<TreasureOption>& options,
+                         const std::vector<std::uint8_t>& allowed) {
+  std::int64_t best = -1;
+  for (std::size_t j = 0; j < options.size(); ++j) {
+    if (!options[j].feasible || (!allowed.empty() && !allowed[j])) continue;
+    if (best < 0 || options[j].utility > options[static_cast<std::size_t>(best)].utility)
+      best = static_cast<std::int64_t>(j);
+  }
+  return best;
+}
+
+void EnergyEstimates::add_task(double energy_pct, double iterations) {
+  // Running means; the model seed counts as one observation so early tasks do not swing it.
+  const auto n = static_cast<double>(tasks + 1);
+  avg_task_energy_pct += (energy_pct - avg_task_energy_pct) / (n + 1.0);
+  avg_task_iterations += (iterations - avg_task_iterations) / (n + 1.0);
+  ++tasks;
+}
+
+void EnergyEstimates::add_recharge(double iterations) {
+  const auto n = static_cast<double>(recharges + 1);
+  avg_recharge_iterations += (iterations - avg_recharge_iterations) / (n + 1.0);
+  ++recharges;
+}
+
+EnergyEstimates seed_estimates(const Scenario& scenario, const PathPlanner& planner,
+                               std::size_t robot) {
+  const ScenarioDef& def = scenario.def();
+  const RobotParamsDef& params = scenario.robot(robot);
+  const double speed = cruise_speed_mps(scenario, robot);
+  EnergyEstimates e;
+  double energy = 0.0, iterations = 0.0;
+  std::size_t trips = 0;
+  for (const BinDef& from : def.sites.bins) {
+    for (const TreasureDef& t : def.sites.treasures) {
+      const Vec2 bin = def.sites.bins[nearest_bin(scenario, t.position_m).index()].position_m;
+      const double reach_m = planner.path_length_m(from.position_m, t.position_m);
+      const double carry_m = planner.path_length_m(t.position_m, bin);
+      energy += travel_energy_pct(params, reach_m, speed, def.dt_s, false) +
+                travel_energy_pct(params, carry_m, speed, def.dt_s, true);
+      iterations += travel_iterations(reach_m + carry_m, speed, def.dt_s);
+      ++trips;
+    }
+  }
+  if (trips > 0) {
+    e.avg_task_energy_pct = energy / static_cast<double>(trips);
+    e.avg_task_iterations = std::max(1.0, iterations / static_cast<double>(trips));
+  }
+  const double net_gain = params.charge_pct - params.static_drain_pct;
+  e.avg_recharge_iterations =
+      net_gain > 0.0 ? (params.battery_capacity_pct - def.policy.min_energy_pct) / net_gain : 1.0;
+  return e;
+}
+
+RechargeDecision plan_recharge(const RechargeInputs& in) {
+  RechargeDecision d;
+  const std::int64_t stations = std::max<std::int64_t>(1, in.stations);
+  const std::int64_t episodes = (std::max<std::int64_t>(1, in.alive_robots) + stations - 1) / stations;
+  const double ratio = std::max(
+      1.0, std::ceil(in.estimates.avg_recharge_iterations / std::max(1.0, in.estimates.avg_task_iterations)));
+  d.episode_energy_pct = ratio * in.estimates.avg_task_energy_pct;
+  d.episode = in.rank < in.free_stations ? 0 : 1 + (in.rank - in.free_stations) / stations;
+  d.predicted_pct = in.energy_pct - static_cast<double>(d.episode) * d.episode_energy_pct;
+  d.charge_to_pct = std::min(in.capacity_pct, in.min_energy_pct + in.to_station_pct +
+                                                  static_cast<double>(episodes) * d.episode_energy_pct);
+  // No task fits any more: charge now if its turn has come (episode 0: a station is free for
+  // it, so waiting would waste the station), else park until the last safe moment, when
+  // waiting longer would leave too little to reach a station and wait there. E_min always
+  // sends a robot to charge (paper Sec. 3).
+  const double must_leave_pct = in.to_station_pct + in.arrival_reserve_pct + in.wait_pct +
+                                kParkMarginPct;
+  d.forced = in.energy_pct <= in.min_energy_pct ||
+             (!in.any_feasible_task && in.energy_pct <= must_leave_pct);
+  d.charge_now = d.forced || (!in.any_feasible_task && d.episode == 0 &&
+                              in.energy_pct < in.capacity_pct - kParkMarginPct);
+  d.park = !d.charge_now && !in.any_feasible_task;
+  return d;
+}
+
+}  // namespace endure

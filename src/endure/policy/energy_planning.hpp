@@ -1,0 +1,103 @@
+// The energy reasoning shared by the energy-aware, cbaa and centralized policies:
+// treasure utility and feasibility (paper eqs. 1-2) and the recharging planner (paper
+// Algorithm 1, as paper-spec.md reads it). Pure functions of what a robot knows, so each can
+// be tested on hand-built situations. docs/paper-map.md sets them beside the paper.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "endure/core/ids.hpp"
+#include "endure/core/vec2.hpp"
+
+namespace endure {
+
+class Scenario;
+class PathPlanner;
+
+/// A treasure as one robot sees it (paper eqs. 1-2, energies in percent of battery).
+struct TreasureOption {
+  TreasureId treasure;
+  double tau_pct = 0.0;      ///< tau_ij: energy to reach the treasure
+  double carry_pct = 0.0;    ///< c_j: energy to carry it to the bin nearest the treasure
+  double reserve_pct = 0.0;  ///< energy from that bin to its nearest station
+  double utility = 0.0;      ///< U_ij = value_weight * v_j - (tau_ij + c_j)
+  bool feasible = false;     ///< b_i >= tau_ij + c_j + reserve + E_min + extra_reserve
+  double task_iterations = 0.0;  ///< predicted duration of the trip (iterations)
+};
+
+/// Utilities and feasibility of every treasure site for robot `robot` at `position` with
+/// `energy_pct`. `extra_reserve_pct` covers an expected wait at the station (0 if none).
+/// Writes one option per treasure into `out` (resized), in treasure order.
+void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
+                        Vec2 position, double energy_pct, double extra_reserve_pct,
+                        std::vector<TreasureOption>& out);
+
+/// Index into `options` of the feasible option with the highest utility (ties: lower
+/// treasure index) among those with allowed[j] != 0 (empty: all allowed); -1 if none.
+std::int64_t best_option(const std::vector<TreasureOption>& options,
+                         const std::vector<std::uint8_t>& allowed = {});
+
+/// Running estimates a robot keeps of its own tasks and charges (Algorithm 1's avg-task-energy,
+/// avg-task-time, avg-recharge-time), seeded from the energy model before any completes.
+struct EnergyEstimates {
+  double avg_task_energy_pct = 0.0;
+  double avg_task_iterations = 1.0;
+  double avg_recharge_iterations = 1.0;
+  std::int64_t tasks = 0;
+  std::int64_t recharges = 0;
+
+  void add_task(double energy_pct, double iterations);
+  void add_recharge(double iterations);
+};
+
+/// Seeds for robot `robot`: the mean trip over all treasures from a typical bin, and a charge
+/// from E_min to E_max at the net rate (delta - alpha).
+EnergyEstimates seed_estimates(const Scenario& scenario, const PathPlanner& planner,
+                               std::size_t robot);
+
+/// Energy (pct) kept above the reserve when a parked robot leaves for a station: about 50
+/// iterations of static drain, so it sets off before the reserve is touched.
+inline constexpr double kParkMarginPct = 5.0;
+
+/// Algorithm 1's inputs for one robot, from its own state and what it knows of the others.
+struct RechargeInputs {
+  double energy_pct = 100.0;
+  double capacity_pct = 100.0;
+  double min_energy_pct = 20.0;        ///< E_min
+  double to_station_pct = 0.0;         ///< energy to reach the nearest station from here
+  double arrival_reserve_pct = 5.0;    ///< energy to keep on arrival at a station
+  double wait_pct = 0.0;               ///< energy the expected wait at the station costs
+  std::int64_t alive_robots = 1;       ///< no-robot (alive ones)
+  std::int64_t stations = 1;           ///< no-recharger (in service)
+  std::int64_t free_stations = 1;      ///< stations with nobody charging, queued or heading
+  std::int64_t rank = 0;  ///< 0-based place among alive robots not charging, by energy, lowest first
+  bool any_feasible_task = true;
+  EnergyEstimates estimates;
+};
+
+/// Algorithm 1's outcome for one robot.
+struct RechargeDecision {
+  bool charge_now = false;
+  bool forced = false;         ///< at E_min, or no task left and the reserve reached
+  bool park = false;           ///< no feasible task yet energy to spare: wait off the pads
+  std::int64_t episode = 0;    ///< k: the recharge episode the robot is placed in
+  double predicted_pct = 0.0;  ///< E - k * episode_energy: energy predicted at its turn
+  double episode_energy_pct = 0.0;
+  double charge_to_pct = 0.0;  ///< level that lasts until the robot's next planned turn
+};
+
+/// The recharging planner (paper Algorithm 1, paper-spec.md reading, docs/paper-map.md):
+///   episodes = ceil(alive / stations), ratio = ceil(avg_recharge_time / avg_task_time),
+///   episode_energy = ratio * avg_task_energy; the robot of rank r (by energy, lowest first)
+///   sits in episode k = 0 if r < free_stations else 1 + (r - free_stations) / stations and is
+///   predicted to hold E - k * episode_energy at its turn. When no task is feasible any more
+///   (feasibility keeps the way to a station, the arrival reserve and the expected wait there)
+///   it charges at once if its turn has come (k = 0), else it parks until the last safe
+///   moment: its energy down to that way plus reserve, wait and kParkMarginPct. At E_min it
+///   always goes (paper Sec. 3). It charges to
+///   min(E_max, E_min + to_station + episodes * episode_energy), the level that lasts until
+///   its next planned turn.
+RechargeDecision plan_recharge(const RechargeInputs& in);
+
+}  // namespace endure

@@ -1,0 +1,3 @@
+endure_add_test(energy
+  energy_test.cpp
+)

@@ -1,0 +1,3 @@
+endure_add_test(policy
+  greedy_baseline_test.cpp
+)

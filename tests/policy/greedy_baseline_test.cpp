@@ -1,0 +1,96 @@
+#include "endure/policy/greedy_baseline.hpp"
+
+#include <gtest/gtest.h>
+
+#include "support/scenes.hpp"
+
+namespace endure {
+namespace {
+
+using test::paper_with_robots;
+using test::Situation;
+
+// Paper treasures: 0 (0,0) v5, 1 (0,0.8) v7, 2 (0,-0.8) v3, 3 (0.8,0) v9, 4 (-0.8,0) v1.
+
+TEST(GreedyBaseline, EachRobotGetsItsNearestTreasureWhateverTheValue) {
+  Situation s(paper_with_robots({{-0.7, 0.1, 0.0}, {0.1, 0.7, 0.0}}));
+  GreedyBaseline policy(s.scenario);
+  const auto commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[0].kind, Command::Kind::kFetch);
+  EXPECT_EQ(commands[0].treasure, TreasureId{4});  // nearest, though it is worth only 1
+  EXPECT_EQ(commands[1].treasure, TreasureId{1});
+}
+
+TEST(GreedyBaseline, TheClosestRobotKeepsAContestedTreasureAndTheOtherTakesItsNextNearest) {
+  // Both are nearest to treasure 3 at (0.8, 0); robot 1 is closer.
+  Situation s(paper_with_robots({{0.8, 0.3, 0.0}, {0.8, -0.2, 0.0}}));
+  GreedyBaseline policy(s.scenario);
+  const auto commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[1].treasure, TreasureId{3});
+  // Robot 0's next nearest among the rest: treasure 1 at (0, 0.8) (0.94 m) vs 0 at (0,0) (0.85 m).
+  EXPECT_EQ(commands[0].treasure, TreasureId{0});
+}
+
+TEST(GreedyBaseline, AClaimedTreasureIsNotGivenTwice) {
+  Situation s(paper_with_robots({{0.8, 0.3, 0.0}, {0.8, -0.2, 0.0}}));
+  GreedyBaseline policy(s.scenario);
+  s.decide_and_apply(policy);
+  const auto again = s.decide_and_apply(policy);
+  EXPECT_EQ(again[0].kind, Command::Kind::kKeep);  // both busy now: nothing new to say
+  EXPECT_EQ(again[1].kind, Command::Kind::kKeep);
+}
+
+TEST(GreedyBaseline, LowBatteryRobotGoesToTheNearestFreeStationAndChargesTo60) {
+  Situation s(paper_with_robots({{1.0, 0.5, 0.0}, {-1.0, 0.5, 0.0}}));
+  s.world.robots.energy_pct[0] = 29.0;
+  GreedyBaseline policy(s.scenario);
+  const auto commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[0].kind, Command::Kind::kCharge);
+  EXPECT_EQ(commands[0].station, StationId{1});  // (1.3, 0.8) is nearer than (-1.3, 0.8)
+  EXPECT_EQ(commands[0].charge_to_pct, 60.0);
+  EXPECT_EQ(commands[1].kind, Command::Kind::kFetch);
+}
+
+TEST(GreedyBaseline, WithNoFreeStationALowRobotWaitsInPlaceThenGoesWhenOneFrees) {
+  Situation s(paper_with_robots({{1.3, 0.8, 0.0}, {-1.3, 0.8, 0.0}, {0.0, 0.4, 0.0}}));
+  for (auto& e : s.world.robots.energy_pct) e = 25.0;
+  GreedyBaseline policy(s.scenario);
+  auto commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[0].station, StationId{1});
+  EXPECT_EQ(commands[1].station, StationId{0});
+  EXPECT_EQ(commands[2].kind, Command::Kind::kWaitForStation);
+  EXPECT_EQ(s.world.robots.state[2], RobotState::kWaitForCharger);
+  // Still both taken: robot 2 keeps waiting and takes no task.
+  commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[2].kind, Command::Kind::kKeep);
+  // Robot 1 finishes charging: station 0 is free and robot 2 goes.
+  StepEvents events;
+  resolve_arrivals(s.scenario, s.world, events);
+  s.world.robots.energy_pct[1] = 60.0;
+  resolve_arrivals(s.scenario, s.world, events);
+  ASSERT_EQ(s.world.robots.state[1], RobotState::kIdle);
+  commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[2].kind, Command::Kind::kCharge);
+  EXPECT_EQ(commands[2].station, StationId{0});
+}
+
+TEST(GreedyBaseline, ARobotWithATaskDoesNotCheckItsBattery) {
+  Situation s(paper_with_robots({{0.5, 0.5, 0.0}}));
+  GreedyBaseline policy(s.scenario);
+  s.decide_and_apply(policy);
+  ASSERT_EQ(s.world.robots.state[0], RobotState::kGoToTreasure);
+  s.world.robots.energy_pct[0] = 10.0;
+  const auto commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[0].kind, Command::Kind::kKeep);
+}
+
+TEST(GreedyMatch, StopsWhenSitesRunOut) {
+  const auto matches = greedy_match({0, 1, 2}, {0}, [](std::size_t r, std::size_t) {
+    return static_cast<double>(3 - r);
+  });
+  ASSERT_EQ(matches.size(), 1u);
+  EXPECT_EQ(matches[0], (std::pair<std::size_t, std::size_t>{2, 0}));
+}
+
+}  // namespace
+}  // namespace endure

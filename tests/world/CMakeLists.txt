@@ -1,0 +1,3 @@
+endure_add_test(world
+  world_test.cpp
+)
