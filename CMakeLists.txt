@@ -29,6 +29,11 @@ find_package(fmt REQUIRED)
 add_library(endure_options INTERFACE)
 target_compile_options(endure_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion -ffp-contract=off -fno-fast-math)
+# GCC 12 reports -Wrestrict inside libstdc++'s own std::string concatenation at -O2 (GCC bug
+# 105329, a false positive); it says nothing about our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(endure_options INTERFACE -Wno-restrict)
+endif()
 if(ENDURE_WERROR)
   target_compile_options(endure_options INTERFACE -Werror)
 endif()

@@ -100,9 +100,74 @@ double EnergyAwarePolicy::expected_wait_iterations(const PolicyView& view, std::
   return wait;
 }
 
-void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
+EnergyAwarePolicy::StationChoice EnergyAwarePolicy::best_station(const PolicyView& view,
+                                                                 std::size_t i) const {
+  // The station that costs least to reach and wait at, by what robot i knows of the queues.
+  const ScenarioDef& def = view.scenario.def();
+  const RobotParamsDef& params = view.scenario.robot(i);
+  const Vec2 p = view.world.robots.pose[i].position();
+  const double speed = cruise_speed_mps(view.scenario, i);
+  StationChoice best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    const double path_m = view.planner.path_length_m(p, def.sites.stations[s].position_m);
+    const double wait = def.policy.recharge_planner ? expected_wait_iterations(view, i, StationId{s}) : 0.0;
+    const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
+    const double cost = travel_pct + wait * params.static_drain_pct;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = StationChoice{StationId{s}, travel_pct, wait};
+    }
+  }
+  return best;
+}
+
+RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::size_t i) const {
   const RobotColumns& r = view.world.robots;
   const ScenarioDef& def = view.scenario.def();
+  const std::int64_t now = view.world.iteration;
+  const Agent& a = agents_[i];
+  const RobotParamsDef& params = view.scenario.robot(i);
+  RechargeInputs in;
+  in.energy_pct = r.energy_pct[i];
+  in.capacity_pct = params.battery_capacity_pct;
+  in.min_energy_pct = def.policy.min_energy_pct;
+  in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
+  in.stations = static_cast<std::int64_t>(def.sites.stations.size());
+  in.alive_robots = 0;
+  in.rank = 0;
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    if (!believed_alive(i, k, now)) continue;
+    ++in.alive_robots;
+    const RobotRecord& rec = gossip_.known(i, k);
+    if (k != i && !rec.station.valid() &&
+        (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < i)))
+      ++in.rank;
+  }
+  in.free_stations = 0;
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    bool busy = false;
+    for (std::size_t k = 0; k < gossip_.robot_count() && !busy; ++k)
+      busy = k != i && fresh(i, k, now) && gossip_.known(i, k).station == StationId{s};
+    in.free_stations += busy ? 0 : 1;
+  }
+  const StationChoice station = best_station(view, i);
+  in.to_station_pct = station.travel_pct;
+  const double queue_wait = station.wait_iterations;
+  in.estimates = a.estimates;
+  // The wait to plan for: the queue it knows of, or its place in the recharge plan (episode k
+  // waits k recharges), whichever is longer.
+  const RechargeDecision plan = plan_recharge(in);
+  const double planned_wait =
+      def.policy.recharge_planner
+          ? static_cast<double>(plan.episode) * a.estimates.avg_recharge_iterations
+          : 0.0;
+  in.wait_pct = std::max(queue_wait, planned_wait) * params.static_drain_pct;
+  return in;
+}
+
+void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
+  const RobotColumns& r = view.world.robots;
   const std::int64_t now = view.world.iteration;
   Agent& a = agents_[i];
   const RobotState state = r.state[i];
@@ -130,61 +195,26 @@ void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
     a.claim = TreasureId{};
     a.claim_utility = 0.0;
   }
-  double wait_pct = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s)
-    wait_pct = std::min(wait_pct, expected_wait_iterations(view, i, StationId{s}) *
-                                      view.scenario.robot(i).static_drain_pct);
-  if (!std::isfinite(wait_pct)) wait_pct = 0.0;
-  a.wait_pct = wait_pct;
-  evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i], wait_pct,
-                     a.options);
+  a.wait_pct = recharge_inputs(view, i).wait_pct;
+  evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i],
+                     a.wait_pct, a.options);
 }
 
 void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
                                        std::vector<Command>& commands) {
   const RobotColumns& r = view.world.robots;
   const ScenarioDef& def = view.scenario.def();
-  const std::int64_t now = view.world.iteration;
   Agent& a = agents_[i];
   if (r.carrying[i].valid() || r.task[i].kind == Task::Kind::kCharge ||
       r.state[i] == RobotState::kEscapingDeadlock)
     return;
   const RobotParamsDef& params = view.scenario.robot(i);
   const Vec2 p = r.pose[i].position();
-  const double speed = cruise_speed_mps(view.scenario, i);
-
-  RechargeInputs in;
-  in.energy_pct = r.energy_pct[i];
-  in.capacity_pct = params.battery_capacity_pct;
-  in.min_energy_pct = def.policy.min_energy_pct;
-  in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
-  in.wait_pct = a.wait_pct;
-  in.stations = static_cast<std::int64_t>(def.sites.stations.size());
-  in.alive_robots = 0;
-  in.rank = 0;
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (!believed_alive(i, k, now)) continue;
-    ++in.alive_robots;
-    const RobotRecord& rec = gossip_.known(i, k);
-    if (k != i && !rec.station.valid() &&
-        (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < i)))
-      ++in.rank;
-  }
-  in.free_stations = 0;
-  double nearest_station_m = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
-    nearest_station_m = std::min(nearest_station_m, view.planner.path_length_m(p, def.sites.stations[s].position_m));
-    bool busy = false;
-    for (std::size_t k = 0; k < gossip_.robot_count() && !busy; ++k)
-      busy = k != i && fresh(i, k, now) && gossip_.known(i, k).station == StationId{s};
-    in.free_stations += busy ? 0 : 1;
-  }
-  in.to_station_pct = travel_energy_pct(params, nearest_station_m, speed, def.dt_s, false);
+  RechargeInputs in = recharge_inputs(view, i);
   const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
   in.any_feasible_task = heading_to_treasure
                              ? a.options[r.task[i].treasure.index()].feasible
                              : best_option(a.options) >= 0;
-  in.estimates = a.estimates;
 
   RechargeDecision d;
   if (def.policy.recharge_planner) {
@@ -197,26 +227,21 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
     d.charge_now = d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
     d.charge_to_pct = params.battery_capacity_pct;
   }
-  if (d.park && r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kPark) {
-    const StationId s = nearest_station(view.scenario, p);
-    commands[i] = Command::park(park_position(view.scenario, s, i % kParkSpotsPerStation));
-    return;
-  }
+  // Parking: beside the nearest station, on a spot picked by id so no coordination is needed.
+  const auto park = [&] {
+    if (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kPark)
+      commands[i] = Command::park(
+          park_position(view.scenario, nearest_station(view.scenario, p), i % kParkSpotsPerStation));
+  };
+  if (d.park) return park();
   if (!d.charge_now) return;
 
-  // The station that frees up soonest for this robot (travel plus the known queue ahead),
-  // among those it can reach and wait at; if none, the nearest.
-  std::size_t best = nearest_station(view.scenario, p).index();
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
-    const double path_m = view.planner.path_length_m(p, def.sites.stations[s].position_m);
-    const double wait = def.policy.recharge_planner ? expected_wait_iterations(view, i, StationId{s}) : 0.0;
-    const double need_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false) +
-                            wait * params.static_drain_pct + def.policy.arrival_reserve_pct;
-    const double cost = travel_iterations(path_m, speed, def.dt_s) + wait;
-    if (need_pct <= in.energy_pct && cost < best_cost) best = s, best_cost = cost;
-  }
-  commands[i] = Command::charge(StationId{best}, std::max(d.charge_to_pct, in.energy_pct));
+  // The station that costs least to reach and wait at. A planned (not forced) charge only
+  // goes where nobody else is bound: that free station is why its turn came; else it parks.
+  const StationChoice station = best_station(view, i);
+  if (!d.forced && station.wait_iterations > 0.0) return park();
+  const StationId best = station.station;
+  commands[i] = Command::charge(best, std::max(d.charge_to_pct, in.energy_pct));
   a.claim = TreasureId{};
   a.claim_utility = 0.0;
   (d.forced ? forced_recharges_ : planned_recharges_) += 1;

@@ -54,6 +54,14 @@ class EnergyAwarePolicy final : public Policy {
   void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void maintain_connectivity(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   RobotRecord own_record(const PolicyView& view, std::size_t i) const;
+  struct StationChoice {
+    StationId station;
+    double travel_pct = 0.0;       ///< energy to drive there
+    double wait_iterations = 0.0;  ///< known queue ahead
+  };
+  StationChoice best_station(const PolicyView& view, std::size_t i) const;
+  /// Algorithm 1's inputs for robot i from what it knows (any_feasible_task left true).
+  RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
   bool believed_alive(std::size_t i, std::size_t k, std::int64_t now) const;
   bool fresh(std::size_t i, std::size_t k, std::int64_t now) const;
   double expected_wait_iterations(const PolicyView& view, std::size_t i, StationId s) const;

@@ -42,27 +42,31 @@ std::int64_t queue_index(const StationState& station, RobotId id) {
 
 }  // namespace
 
-Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k) {
+namespace {
+// Spots laid out from a station along the arena wall nearest to it in y (`along_x`) or in x,
+// pushed `outward_m` toward that wall: out of the way of robots driving to the pad.
+Vec2 wall_spot(const Scenario& scenario, StationId s, std::size_t k, bool along_x,
+               double spacing_m, double outward_m) {
   const ScenarioDef& def = scenario.def();
+  const ArenaDef& a = def.arena;
   const Vec2 station = def.sites.stations[s.index()].position_m;
-  const Vec2 centre{0.5 * (def.arena.x_min_m + def.arena.x_max_m),
-                    0.5 * (def.arena.y_min_m + def.arena.y_max_m)};
-  const Vec2 to_centre = centre - station;
-  const double len = norm(to_centre);
-  const Vec2 dir = len > 0.0 ? (1.0 / len) * to_centre : Vec2{1.0, 0.0};
-  return station + (kQueueSlotSpacingM * static_cast<double>(k + 1)) * dir;
+  const double sx = station.x <= 0.5 * (a.x_min_m + a.x_max_m) ? 1.0 : -1.0;  // toward the centre
+  const double sy = station.y <= 0.5 * (a.y_min_m + a.y_max_m) ? 1.0 : -1.0;
+  const double step = spacing_m * static_cast<double>(k + 1);
+  const Vec2 p = along_x ? Vec2{station.x + sx * step, station.y - sy * outward_m}
+                         : Vec2{station.x - sx * outward_m, station.y + sy * step};
+  constexpr double kWallMarginM = 0.12;
+  return {std::clamp(p.x, a.x_min_m + kWallMarginM, a.x_max_m - kWallMarginM),
+          std::clamp(p.y, a.y_min_m + kWallMarginM, a.y_max_m - kWallMarginM)};
+}
+}  // namespace
+
+Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k) {
+  return wall_spot(scenario, s, k, true, kQueueSlotSpacingM, 0.08);
 }
 
 Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k) {
-  const ScenarioDef& def = scenario.def();
-  const Vec2 station = def.sites.stations[s.index()].position_m;
-  const double centre_x = 0.5 * (def.arena.x_min_m + def.arena.x_max_m);
-  const double centre_y = 0.5 * (def.arena.y_min_m + def.arena.y_max_m);
-  const double along = station.x <= centre_x ? 1.0 : -1.0;
-  const double out = station.y >= centre_y ? 1.0 : -1.0;
-  const Vec2 p{station.x + along * kParkSpacingM * static_cast<double>(k + 1), station.y + out * 0.08};
-  return {std::clamp(p.x, def.arena.x_min_m + 0.15, def.arena.x_max_m - 0.15),
-          std::clamp(p.y, def.arena.y_min_m + 0.15, def.arena.y_max_m - 0.15)};
+  return wall_spot(scenario, s, k, false, kParkSpacingM, 0.18);
 }
 
 StationId nearest_station(const Scenario& scenario, Vec2 p) {
@@ -144,13 +148,6 @@ void apply_commands(const Scenario& scenario, WorldState& world, std::span<const
         leave_station(world, i);
         r.task[i] = Task{Task::Kind::kCharge, TreasureId{}, c.station, c.charge_to_pct};
         r.detour[i] = Detour::kNone;
-        // A free station is reserved for the first robot sent to it, so two robots never
-        // contest the pad; later ones queue.
-        StationState& station = world.stations[c.station.index()];
-        if (station.in_service && !station.occupant.valid() && station.queue.empty()) {
-          station.occupant = RobotId{i};
-          station.occupant_charging = false;
-        }
         break;
       }
       case Command::Kind::kWaitForStation:
@@ -249,14 +246,17 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
           leave_station(world, i);
         }
       } else if (queue_index(station, id) < 0 && station.in_service) {
-        if (!station.occupant.valid() && station.queue.empty()) {
-          station.occupant = id;  // freed up on the way: take the pad
+        // Served in order of arrival near the station: the first robot within the join
+        // distance of a free station takes the pad (so two never contest it), later ones queue.
+        const Vec2 slot = queue_slot_position(scenario, task.station, station.queue.size());
+        const bool near = d_sq <= kQueueJoinDistanceM * kQueueJoinDistanceM;
+        if (!station.occupant.valid() && station.queue.empty() && near) {
+          station.occupant = id;
           station.occupant_charging = d_sq <= radius_sq;
           if (station.occupant_charging) events.charge_starts.push_back(id);
-        } else {
-          const Vec2 slot = queue_slot_position(scenario, task.station, station.queue.size());
-          if (d_sq <= kQueueJoinDistanceM * kQueueJoinDistanceM || norm_sq(p - slot) <= radius_sq)
-            station.queue.push_back(id);
+        } else if ((station.occupant.valid() || !station.queue.empty()) &&
+                   (near || norm_sq(p - slot) <= radius_sq)) {
+          station.queue.push_back(id);
         }
       }
     }

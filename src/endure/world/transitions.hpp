@@ -18,7 +18,7 @@ inline constexpr double kQueueJoinDistanceM = 0.5;
 /// Spacing (m) of the waiting slots laid out from a station toward the arena centre.
 inline constexpr double kQueueSlotSpacingM = 0.3;
 /// Spacing (m) of the parking spots beside a station.
-inline constexpr double kParkSpacingM = 0.35;
+inline constexpr double kParkSpacingM = 0.25;
 /// Parking spots per station.
 inline constexpr std::size_t kParkSpotsPerStation = 3;
 
@@ -40,11 +40,11 @@ void refresh_state(WorldState& world, std::size_t i);
 /// Where robot i should drive now (m), or nothing to hold still.
 std::optional<Vec2> robot_target(const Scenario& scenario, const WorldState& world, std::size_t i);
 
-/// Position (m) of waiting slot k of station s.
+/// Position (m) of waiting slot k of station s: along the wall nearest in y, toward the centre.
 Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k);
 
-/// Position (m) of parking spot k of station s: off the pad and the waiting slots, along the
-/// wall side toward the arena's centre line.
+/// Position (m) of parking spot k of station s: along the wall nearest in x, toward the
+/// centre, clear of the pad and of the waiting slots.
 Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k);
 
 /// Index of the station nearest to p.
