@@ -27,9 +27,12 @@ namespace endure {
 
 namespace {
 
+// States in which a robot drives toward a goal. Waiting robots move up their queue too, so
+// they count: two robots swapping places at a station deadlock like any other pair.
 bool is_moving(RobotState s) {
   return s == RobotState::kGoToTreasure || s == RobotState::kGoToBin ||
-         s == RobotState::kGoToCharger || s == RobotState::kReconnecting;
+         s == RobotState::kGoToCharger || s == RobotState::kReconnecting ||
+         s == RobotState::kWaitForCharger;
 }
 
 // (utility, lower id) order of bids: true if bid a beats bid b.
@@ -95,7 +98,15 @@ double EnergyAwarePolicy::expected_wait_iterations(const PolicyView& view, std::
     if (rec.station != s || rec.state == RobotState::kDead) continue;
     const RobotParamsDef& p = view.scenario.robot(k);
     const double net = p.charge_pct - p.static_drain_pct;
-    if (net > 0.0) wait += std::max(0.0, rec.charge_to_pct - rec.energy_pct) / net;
+    // A robot still driving there arrives with less than it has now.
+    double arrival_pct = rec.energy_pct;
+    if (rec.state == RobotState::kGoToCharger) {
+      const double path_m = view.planner.path_length_m(
+          rec.position_m, view.scenario.def().sites.stations[s.index()].position_m);
+      arrival_pct -= travel_energy_pct(p, path_m, cruise_speed_mps(view.scenario, k),
+                                       view.scenario.def().dt_s, false);
+    }
+    if (net > 0.0) wait += std::max(0.0, rec.charge_to_pct - std::max(0.0, arrival_pct)) / net;
   }
   return wait;
 }
@@ -160,7 +171,7 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   const RechargeDecision plan = plan_recharge(in);
   const double planned_wait =
       def.policy.recharge_planner
-          ? static_cast<double>(plan.episode) * a.estimates.avg_recharge_iterations
+          ? static_cast<double>(plan.episode) * a.estimates.avg_recharge_iterations * kPlannedWaitShare
           : 0.0;
   in.wait_pct = std::max(queue_wait, planned_wait) * params.static_drain_pct;
   return in;
@@ -245,6 +256,35 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   a.claim = TreasureId{};
   a.claim_utility = 0.0;
   (d.forced ? forced_recharges_ : planned_recharges_) += 1;
+}
+
+void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
+                                      std::vector<Command>& commands) {
+  // Charge only as much as needed: a charging robot stops early when a robot waiting for its
+  // station would otherwise run dry before the pad frees (it has at least E_min itself).
+  const RobotColumns& r = view.world.robots;
+  const ScenarioDef& def = view.scenario.def();
+  if (r.state[i] != RobotState::kCharging || !def.policy.recharge_planner) return;
+  const Task& task = r.task[i];
+  const RobotParamsDef& mine = view.scenario.robot(i);
+  const double net = mine.charge_pct - mine.static_drain_pct;
+  if (net <= 0.0 || r.energy_pct[i] < def.policy.min_energy_pct + def.policy.arrival_reserve_pct) return;
+  const double remaining_iterations = std::max(0.0, task.charge_to_pct - r.energy_pct[i]) / net;
+  const std::int64_t now = view.world.iteration;
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    const RobotRecord& rec = gossip_.known(i, k);
+    if (k == i || !fresh(i, k, now) || rec.station != task.station ||
+        rec.state != RobotState::kWaitForCharger)
+      continue;
+    const RobotParamsDef& theirs = view.scenario.robot(k);
+    const double left_iterations =
+        (rec.energy_pct - def.policy.arrival_reserve_pct) / theirs.static_drain_pct;
+    if (left_iterations < remaining_iterations + kPadSwapIterations) {
+      commands[i] = Command::charge(task.station, r.energy_pct[i]);
+      ++yields_;
+      return;
+    }
+  }
 }
 
 bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
@@ -402,6 +442,7 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
     if (!r.alive[i]) continue;
     start_iteration(view, i);
     maybe_recharge(view, i, commands);
+    yield_station(view, i, commands);
   }
   // (2) Broadcast, then exchange rounds with re-bidding between them (the auction).
   for (std::size_t i = 0; i < n; ++i) {
@@ -455,7 +496,8 @@ PolicyCounters EnergyAwarePolicy::counters() const {
           {"deadlocks_resolved", static_cast<double>(deadlocks_resolved_)},
           {"reconnections", static_cast<double>(reconnections_started_)},
           {"planned_recharges", static_cast<double>(planned_recharges_)},
-          {"forced_recharges", static_cast<double>(forced_recharges_)}};
+          {"forced_recharges", static_cast<double>(forced_recharges_)},
+          {"station_yields", static_cast<double>(yields_)}};
 }
 
 }  // namespace endure

@@ -19,6 +19,11 @@ namespace endure {
 /// robot that wrote them may have moved on, died or been cut off.
 inline constexpr std::int64_t kStaleRecordIterations = 30;
 
+/// Iterations allowed for the next robot to reach the pad once a charging robot leaves it.
+inline constexpr double kPadSwapIterations = 60.0;
+/// Share of its planned episode wait a robot keeps in reserve.
+inline constexpr double kPlannedWaitShare = 1.0;
+
 class EnergyAwarePolicy final : public Policy {
  public:
   EnergyAwarePolicy(const Scenario& scenario, std::uint64_t seed);
@@ -51,6 +56,7 @@ class EnergyAwarePolicy final : public Policy {
   void start_iteration(const PolicyView& view, std::size_t i);
   void maybe_recharge(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   bool auction_step(const PolicyView& view, std::size_t i);
+  void yield_station(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void maintain_connectivity(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   RobotRecord own_record(const PolicyView& view, std::size_t i) const;
@@ -85,6 +91,7 @@ class EnergyAwarePolicy final : public Policy {
   std::int64_t reconnections_started_ = 0;
   std::int64_t planned_recharges_ = 0;
   std::int64_t forced_recharges_ = 0;
+  std::int64_t yields_ = 0;
 };
 
 }  // namespace endure
