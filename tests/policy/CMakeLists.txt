@@ -1,3 +1,4 @@
 endure_add_test(policy
   greedy_baseline_test.cpp
+  hungarian_test.cpp
 )

@@ -4,4 +4,5 @@ list(APPEND ENDURE_SOURCES
   policy/energy_planning.cpp
   policy/greedy_baseline.cpp
   policy/registry.cpp
+  policy/hungarian.cpp
 )
