@@ -1,3 +1,4 @@
 endure_add_test(sim
+  golden_test.cpp
   trace_test.cpp
 )

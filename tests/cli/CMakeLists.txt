@@ -1,0 +1,4 @@
+endure_add_test(cli
+  cli_test.cpp
+)
+add_dependencies(test_cli endure_cli)

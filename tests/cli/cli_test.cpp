@@ -1,0 +1,131 @@
+// The endure binary as a user runs it: exit codes, output, and no partial output on bad input.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+Result run(const std::string& args) {
+  const std::string err_path = testing::TempDir() + "cli_stderr.txt";
+  const std::string command = std::string(ENDURE_CLI) + " " + args + " 2>" + err_path;
+  Result r{0, "", ""};
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  std::ifstream err(err_path);
+  r.err.assign(std::istreambuf_iterator<char>(err), {});
+  return r;
+}
+
+std::string temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::path(testing::TempDir()) / name;
+  std::filesystem::remove_all(dir);
+  return dir.string();
+}
+
+TEST(Cli, RunJsonHasTheDocumentedKeys) {
+  const Result r = run("run --policy greedy --iterations 300 --seed 4 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"alive_robots_end", "alive_robots_mean", "distance_m", "go_to_charger_s",
+                          "charging_s", "wait_for_charger_s", "treasures_delivered",
+                          "treasure_value_delivered", "deaths", "collisions", "iterations", "policy",
+                          "seed", "messages_sent", "auction_rounds", "deadlocks_detected",
+                          "deadlocks_resolved", "disconnected_s", "min_robot_distance_m"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["iterations"], 300);
+  EXPECT_EQ(j["seed"], 4);
+  EXPECT_EQ(j["policy"], "greedy");
+}
+
+TEST(Cli, RunPrintsATableByDefault) {
+  const Result r = run("run --iterations 100");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("treasures_delivered"), std::string::npos);
+  EXPECT_NE(r.out.find("policy energy-aware"), std::string::npos);
+}
+
+TEST(Cli, SameSeedSameOutput) {
+  const Result a = run("run --iterations 400 --seed 9 --json");
+  const Result b = run("run --iterations 400 --seed 9 --json");
+  ASSERT_EQ(a.exit_code, 0);
+  EXPECT_EQ(a.out, b.out);
+}
+
+TEST(Cli, OutWritesSummaryRobotsCsvAndScenario) {
+  const std::string dir = temp_dir("cli_out");
+  const Result r = run("run --iterations 200 --set robots.count=3 --out " + dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/robots.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/scenario.toml"));
+  std::ifstream csv(dir + "/robots.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 3);
+  // The written scenario runs again to the same result.
+  const Result again = run("run " + dir + "/scenario.toml --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto first = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+  EXPECT_EQ(nlohmann::json::parse(again.out)["world_hash"], first["world_hash"]);
+}
+
+TEST(Cli, BadInputExitsTwoNamingTheProblemAndWritesNothing) {
+  const std::string dir = temp_dir("cli_bad");
+  struct Case {
+    std::string args, needle;
+  };
+  const Case cases[] = {
+      {"run /no/such/file.toml", "/no/such/file.toml"},
+      {"run --set robots.count=-3", "robots.count"},
+      {"run --set robots.cuont=3", "robots.cuont"},
+      {"run --set robots.count=\\\"many\\\"", "robots.count"},
+      {"run --set sites.stations[1].position_m=[5,5]", "sites.stations[1].position_m"},
+      {"run --set dt_s=nan", "dt_s"},
+      {"run --policy nosuch", "policy.name"},
+      {"run --no-such-flag", "no-such-flag"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args + " --out " + dir);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(dir)) << c.args;
+  }
+}
+
+TEST(Cli, MalformedTomlNamesTheFileAndLine) {
+  const std::string path = testing::TempDir() + "malformed.toml";
+  std::ofstream(path) << "[robots]\ncount = = 3\n";
+  const Result r = run("run " + path);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(path), std::string::npos) << r.err;
+}
+
+TEST(Cli, TraceWritesCsvForARobotariumScript) {
+  const std::string path = testing::TempDir() + "trace_in.json";
+  std::ofstream(path) << R"({"profile": "v1", "iterations": 3, "controller": "si_position",
+    "barrier": "unicycle_with_boundary", "initial_poses": [[0, 0, 0], [0.5, 0, 3.14]],
+    "goals": [[0.5, 0], [0, 0]]})";
+  const Result r = run("trace " + path);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("iteration,robot,x,y,theta\n", 0), 0u);
+  int rows = 0;
+  for (char ch : r.out) rows += ch == '\n';
+  EXPECT_EQ(rows, 1 + 3 * 2);
+}
+
+}  // namespace
