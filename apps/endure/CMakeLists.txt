@@ -2,8 +2,12 @@
 # Each subcommand lives in its own cmd_<name>.cpp, listed here explicitly.
 add_executable(endure_cli
   cli_common.cpp
+  cmd_render.cpp
+  cmd_reproduce.cpp
   cmd_run.cpp
+  cmd_sweep.cpp
   cmd_trace.cpp
+  cmd_view.cpp
   main.cpp
 )
 set_target_properties(endure_cli PROPERTIES OUTPUT_NAME endure)

@@ -5,8 +5,12 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
+#include "cmd_render.hpp"
+#include "cmd_reproduce.hpp"
 #include "cmd_run.hpp"
+#include "cmd_sweep.hpp"
 #include "cmd_trace.hpp"
+#include "cmd_view.hpp"
 #include "endure/metrics/run_metrics.hpp"
 
 int main(int argc, char** argv) {
@@ -16,6 +20,10 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   endure::cli::add_run_command(app, exit_code);
   endure::add_trace_command(app, exit_code);
+  endure::cli::add_view_command(app, exit_code);
+  endure::cli::add_render_command(app, exit_code);
+  endure::cli::add_reproduce_command(app, exit_code);
+  endure::cli::add_sweep_commands(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

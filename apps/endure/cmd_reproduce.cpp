@@ -1,0 +1,107 @@
+#include "cmd_reproduce.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "endure/core/errors.hpp"
+#include "endure/experiments/reproduce.hpp"
+#include "endure/io/atomic_file.hpp"
+#include "endure/io/scenario_toml.hpp"
+
+namespace endure::cli {
+
+ProgressBar::ProgressBar(std::string label)
+    : label_(std::move(label)), enabled_(::isatty(STDERR_FILENO) == 1) {}
+
+ProgressBar::~ProgressBar() {
+  if (drawn_) std::cerr << "\n";
+}
+
+void ProgressBar::update(std::size_t done, std::size_t total) {
+  if (!enabled_ || total == 0) return;
+  constexpr std::size_t kWidth = 40;
+  const std::size_t filled = done * kWidth / total;
+  std::cerr << fmt::format("\r{} [{}{}] {}/{}", label_, std::string(filled, '#'),
+                           std::string(kWidth - filled, '.'), done, total)
+            << std::flush;
+  drawn_ = true;
+}
+
+namespace {
+
+struct ReproduceCliOptions {
+  ScenarioOptions scenario;
+  std::size_t seeds = 30;
+  std::vector<std::int64_t> iterations{1000, 10000};
+  unsigned jobs = 0;
+  std::string out_dir;
+};
+
+// The command line that regenerates these results (--jobs is left out: it cannot change them).
+std::string command_line(const ReproduceCliOptions& o) {
+  std::string cmd = "endure reproduce";
+  if (!o.scenario.file.empty()) cmd += " " + o.scenario.file;
+  for (const std::string& s : o.scenario.set) cmd += " --set '" + s + "'";
+  cmd += fmt::format(" --seeds {} --iterations {}", o.seeds, fmt::join(o.iterations, ","));
+  if (!o.out_dir.empty()) cmd += " --out " + o.out_dir;
+  return cmd;
+}
+
+int reproduce(const ReproduceCliOptions& o) {
+  // Load and validate everything before any run or any file, so bad input writes nothing.
+  const Scenario base = load_scenario(o.scenario);
+  ReproduceOptions options;
+  options.seeds = o.seeds;
+  options.iterations = o.iterations;
+  const std::vector<RunSpec> specs = reproduce_runs(options);
+  for (const PaperConfiguration& c : paper_configurations())
+    make_run_scenario(base.def(), {0, c.name, c.overrides, 1, o.iterations.front()},
+                      o.scenario.file);
+
+  std::vector<RunRecord> records;
+  {
+    ProgressBar bar("reproduce");
+    std::size_t done = 0;
+    records = run_all(base.def(), specs, o.jobs,
+                      [&](const RunRecord&) { bar.update(++done, specs.size()); });
+  }
+  const ReproduceReport report =
+      build_reproduce_report(base.def(), records, options, command_line(o));
+  if (!o.out_dir.empty()) {
+    std::filesystem::create_directories(o.out_dir);
+    const std::filesystem::path dir(o.out_dir);
+    write_file_atomically((dir / "runs.csv").string(), csv_text(report.runs));
+    write_file_atomically((dir / "summary.json").string(), report.summary_json);
+    write_file_atomically((dir / "tables.md").string(), report.tables_markdown);
+  }
+  std::cout << report.tables_markdown;
+  return 0;
+}
+
+}  // namespace
+
+void add_reproduce_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<ReproduceCliOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce",
+      "Reproduce the paper's Tables 1 and 2 over many seeds, with 95% CIs and verdicts");
+  add_scenario_options(*cmd, options->scenario);
+  cmd->add_option("--seeds", options->seeds, "Seeds 1..N per configuration (default 30)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+  cmd->add_option("--iterations", options->iterations,
+                  "Run lengths, comma-separated (default 1000,10000)")
+      ->delimiter(',')
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
+  cmd->add_option("--jobs", options->jobs, "Parallel runs (default: all cores)");
+  cmd->add_option("--out", options->out_dir, "Write tables.md, runs.csv and summary.json here");
+  cmd->callback(
+      [options, &exit_code] { exit_code = guarded([&] { return reproduce(*options); }); });
+}
+
+}  // namespace endure::cli

@@ -1,0 +1,85 @@
+#include "cmd_sweep.hpp"
+
+#include <iostream>
+#include <memory>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "cmd_reproduce.hpp"
+#include "endure/experiments/sweep.hpp"
+
+namespace endure::cli {
+namespace {
+
+struct SweepCliOptions {
+  std::string file;
+  std::string out_dir;
+  unsigned jobs = 0;
+  std::string shard = "0/1";
+};
+
+struct CollateCliOptions {
+  std::vector<std::string> dirs;
+  std::string out_dir;
+};
+
+int sweep(const SweepCliOptions& o) {
+  // Parse and check everything first: a bad sweep file must leave no output folder behind.
+  const Shard shard = parse_shard(o.shard);
+  const SweepPlan plan = plan_sweep(load_sweep_file(o.file));
+  SweepOutcome outcome;
+  {
+    ProgressBar bar("sweep");
+    outcome = run_sweep(plan, o.out_dir, o.jobs, shard,
+                        [&](std::size_t done, std::size_t total) { bar.update(done, total); });
+  }
+  std::cout << fmt::format(
+      "endure sweep: {} runs in the sweep, {} in shard {}/{}: {} already done, {} run now{}; "
+      "results in {}/runs.csv\n",
+      plan.runs.size(), outcome.in_shard, shard.k, shard.count, outcome.already_done, outcome.ran,
+      outcome.dropped_torn_line ? " (an interrupted last line was discarded)" : "", o.out_dir);
+  return 0;
+}
+
+int collate_dirs(const CollateCliOptions& o) {
+  const CsvTable merged = collate(o.dirs, o.out_dir);
+  // Gaps are legal (a shard still running) but worth saying: the table is then partial.
+  std::size_t expected = 0;
+  std::size_t gaps = 0;
+  for (const auto& row : merged.rows) {
+    const std::size_t i = std::stoul(row[0]);
+    gaps += i - expected;
+    expected = i + 1;
+  }
+  if (gaps > 0)
+    std::cerr << fmt::format("endure collate: warning: {} run indices below {} are missing\n", gaps,
+                             expected);
+  std::cout << fmt::format("endure collate: {} runs from {} folders into {}/runs.csv\n",
+                           merged.rows.size(), o.dirs.size(), o.out_dir);
+  std::cout << summary_markdown(merged);
+  return 0;
+}
+
+}  // namespace
+
+void add_sweep_commands(CLI::App& app, int& exit_code) {
+  auto so = std::make_shared<SweepCliOptions>();
+  CLI::App* s = app.add_subcommand("sweep", "Run a grid or list of scenarios x seeds (resumable)");
+  s->add_option("sweep", so->file, "Sweep TOML file (see experiments/*.toml)")->required();
+  s->add_option("--out", so->out_dir, "Results folder: runs.csv, summary.md, summary.csv")
+      ->required();
+  s->add_option("--jobs", so->jobs, "Parallel runs (default: all cores)");
+  s->add_option("--shard", so->shard, "Run only indices i with i % N == K (default 0/1)")
+      ->type_name("K/N");
+  s->callback([so, &exit_code] { exit_code = guarded([&] { return sweep(*so); }); });
+
+  auto co = std::make_shared<CollateCliOptions>();
+  CLI::App* c =
+      app.add_subcommand("collate", "Merge sweep shard folders into one runs.csv and table");
+  c->add_option("dirs", co->dirs, "Shard folders, each with a runs.csv")->required();
+  c->add_option("--out", co->out_dir, "Output folder")->required();
+  c->callback([co, &exit_code] { exit_code = guarded([&] { return collate_dirs(*co); }); });
+}
+
+}  // namespace endure::cli

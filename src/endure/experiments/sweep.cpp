@@ -1,0 +1,348 @@
+#include "endure/experiments/sweep.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include <fmt/format.h>
+
+#include "endure/core/errors.hpp"
+#include "endure/experiments/stats.hpp"
+#include "endure/io/atomic_file.hpp"
+#include "endure/io/run_output.hpp"
+#include "endure/io/scenario_toml.hpp"
+#include "endure/metrics/run.hpp"
+#include "endure/scenario/scenario.hpp"
+
+namespace endure {
+namespace {
+
+struct Point {
+  std::string label;
+  std::vector<std::string> overrides;
+};
+
+std::string join(const std::vector<std::string>& parts, std::string_view sep) {
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i > 0 ? std::string(sep) : "") + parts[i];
+  return out;
+}
+
+// Re-labels problems from apply_override ("--set") so they name the sweep file and entry.
+void collect(const InputError& e, const std::string& file, const std::string& where,
+             std::vector<InputProblem>& out) {
+  for (const InputProblem& p : e.problems())
+    out.push_back({file, where, p.key.empty() ? p.message : p.key + ": " + p.message});
+}
+
+std::vector<Point> expand_points(const SweepDef& def) {
+  std::vector<Point> points;
+  const std::vector<SweepRunDef> entries =
+      def.runs.empty() ? std::vector<SweepRunDef>{{}} : def.runs;
+  for (const SweepRunDef& entry : entries) {
+    // Odometer over the grid axes, last axis fastest.
+    std::vector<std::size_t> at(def.grid.size(), 0);
+    for (;;) {
+      Point p;
+      p.overrides = def.set;
+      p.overrides.insert(p.overrides.end(), entry.overrides.begin(), entry.overrides.end());
+      std::vector<std::string> label;
+      if (!entry.name.empty())
+        label.push_back(entry.name);
+      else if (!entry.overrides.empty())
+        label.push_back(join(entry.overrides, " "));
+      for (std::size_t a = 0; a < def.grid.size(); ++a) {
+        const std::string o = def.grid[a].key + "=" + def.grid[a].values[at[a]];
+        p.overrides.push_back(o);
+        label.push_back(o);
+      }
+      p.label = label.empty() ? "base" : join(label, " ");
+      points.push_back(std::move(p));
+      std::size_t a = def.grid.size();
+      while (a > 0 && ++at[a - 1] == def.grid[a - 1].values.size()) at[--a] = 0;
+      if (a == 0) break;
+    }
+  }
+  return points;
+}
+
+std::vector<InputProblem> check_entries(const SweepDef& def, const ScenarioDef& base) {
+  std::vector<InputProblem> problems;
+  ScenarioDef with_set = base;
+  try {
+    apply_overrides(with_set, def.set);
+  } catch (const InputError& e) {
+    collect(e, def.source, "set", problems);
+  }
+  for (const SweepAxis& axis : def.grid)
+    for (std::size_t k = 0; k < axis.values.size(); ++k) {
+      ScenarioDef d = with_set;
+      try {
+        apply_override(d, axis.key + "=" + axis.values[k]);
+      } catch (const InputError& e) {
+        collect(e, def.source, fmt::format("grid.{}[{}]", axis.key, k), problems);
+      }
+    }
+  for (std::size_t r = 0; r < def.runs.size(); ++r) {
+    ScenarioDef d = with_set;
+    try {
+      apply_overrides(d, def.runs[r].overrides);
+    } catch (const InputError& e) {
+      collect(e, def.source, fmt::format("runs[{}]", r), problems);
+    }
+  }
+  return problems;
+}
+
+double parse_number(const std::string& s, bool& ok) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  ok = !s.empty() && end == s.c_str() + s.size();
+  return v;
+}
+
+/// Rows grouped by (configuration, iterations), groups in order of their first row.
+std::vector<std::pair<std::string, std::vector<const std::vector<std::string>*>>> groups_of(
+    const CsvTable& runs, std::size_t config_col, std::size_t iter_col) {
+  std::vector<std::pair<std::string, std::vector<const std::vector<std::string>*>>> groups;
+  std::map<std::string, std::size_t> where;
+  for (const auto& row : runs.rows) {
+    const std::string key = row[config_col] + "\x1f" + row[iter_col];
+    auto [it, fresh] = where.emplace(key, groups.size());
+    if (fresh) groups.push_back({key, {}});
+    groups[it->second].second.push_back(&row);
+  }
+  return groups;
+}
+
+std::vector<double> column_values(const std::vector<const std::vector<std::string>*>& rows,
+                                  std::size_t col) {
+  std::vector<double> xs;
+  for (const auto* row : rows) {
+    bool ok = false;
+    const double v = parse_number((*row)[col], ok);
+    if (ok) xs.push_back(v);
+  }
+  return xs;
+}
+
+std::size_t index_of(const std::vector<std::string>& row, const std::string& file) {
+  bool ok = false;
+  const double v = parse_number(row[0], ok);
+  if (!ok || v < 0 || v != static_cast<double>(static_cast<std::size_t>(v)))
+    throw InputError(file, "index", "not a run index: \"" + row[0] + "\"");
+  return static_cast<std::size_t>(v);
+}
+
+void write_summaries(const std::string& dir, const CsvTable& table) {
+  write_file_atomically((std::filesystem::path(dir) / "summary.csv").string(), summary_csv(table));
+  write_file_atomically((std::filesystem::path(dir) / "summary.md").string(),
+                        summary_markdown(table));
+}
+
+}  // namespace
+
+SweepPlan plan_sweep(const SweepDef& def) {
+  SweepPlan plan;
+  plan.base =
+      def.scenario_file.empty() ? paper_scenario_def() : load_scenario_file(def.scenario_file);
+  std::vector<InputProblem> problems = check_entries(def, plan.base);
+  if (!problems.empty()) throw InputError(std::move(problems));
+  const std::vector<Point> points = expand_points(def);
+  for (const Point& p : points) {
+    ScenarioDef d = plan.base;
+    apply_overrides(d, p.overrides);
+    for (InputProblem& q : validate(d, def.source))
+      problems.push_back({def.source, "point \"" + p.label + "\": " + q.key, q.message});
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  for (const Point& p : points)
+    for (std::int64_t n : def.iterations)
+      for (std::uint64_t s : def.seeds)
+        plan.runs.push_back({plan.runs.size(), p.label, p.overrides, s, n});
+  return plan;
+}
+
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  bool ok_k = false;
+  bool ok_n = false;
+  const double k = slash == std::string::npos ? 0 : parse_number(text.substr(0, slash), ok_k);
+  const double n = slash == std::string::npos ? 0 : parse_number(text.substr(slash + 1), ok_n);
+  if (!ok_k || !ok_n || n < 1 || k < 0 || k >= n ||
+      k != static_cast<double>(static_cast<std::size_t>(k)) ||
+      n != static_cast<double>(static_cast<std::size_t>(n)))
+    throw InputError("", "--shard", "expected K/N with 0 <= K < N, got \"" + text + "\"");
+  return {static_cast<std::size_t>(k), static_cast<std::size_t>(n)};
+}
+
+std::vector<std::string> sweep_header(const ScenarioDef& base, const std::vector<RunSpec>& runs) {
+  std::vector<std::string> names;
+  std::set<std::string> probed;
+  for (const RunSpec& spec : runs) {
+    const Scenario scenario = make_run_scenario(base, spec);
+    if (!probed.insert(scenario.def().policy.name).second) continue;
+    RunRequest request;
+    request.seed = spec.seed;
+    request.iterations = 0;
+    for (const auto& [name, value] : run_simulation(scenario, request).metrics)
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
+  return runs_csv_header(names);
+}
+
+SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsigned jobs,
+                       Shard shard, const SweepProgress& progress) {
+  SweepOutcome outcome;
+  const std::vector<std::string> header = sweep_header(plan.base, plan.runs);
+  const std::string csv_path = (std::filesystem::path(out_dir) / "runs.csv").string();
+  std::filesystem::create_directories(out_dir);
+
+  // Resume: keep every complete row that matches this sweep; refuse rows of another sweep.
+  CsvTable table{header, {}};
+  std::vector<bool> done(plan.runs.size(), false);
+  std::size_t keep_bytes = 0;
+  if (std::filesystem::exists(csv_path)) {
+    RunsCsvFile existing = read_runs_csv(csv_path, true);
+    if (existing.table.header != header)
+      throw InputError(csv_path, "line 1",
+                       "runs.csv has other columns than this sweep writes (another sweep or "
+                       "binary?); use a new --out folder");
+    for (auto& row : existing.table.rows) {
+      const std::size_t i = index_of(row, csv_path);
+      const RunSpec* spec = i < plan.runs.size() ? &plan.runs[i] : nullptr;
+      if (!spec || row[1] != spec->configuration || row[2] != std::to_string(spec->iterations) ||
+          row[3] != std::to_string(spec->seed) ||
+          row[5] != join(spec->overrides, std::string(1, kOverrideSeparator)))
+        throw InputError(
+            csv_path, "index " + row[0],
+            "this row is not run " + row[0] + " of this sweep; use a new --out folder");
+      if (done[i]) throw InputError(csv_path, "index " + row[0], "run listed twice");
+      done[i] = true;
+      table.rows.push_back(std::move(row));
+    }
+    keep_bytes = existing.valid_bytes;
+    outcome.dropped_torn_line = existing.torn_tail;
+  }
+
+  std::vector<RunSpec> todo;
+  for (const RunSpec& spec : plan.runs) {
+    if (!shard.contains(spec.index)) continue;
+    ++outcome.in_shard;
+    if (done[spec.index])
+      ++outcome.already_done;
+    else
+      todo.push_back(spec);
+  }
+
+  {
+    RunsCsvAppender appender(csv_path, header, keep_bytes);
+    std::size_t finished = outcome.already_done;
+    if (progress) progress(finished, outcome.in_shard);
+    run_all(plan.base, todo, jobs, [&](const RunRecord& r) {
+      auto fields = runs_csv_fields(header, r.spec.index, r.spec.configuration, r.spec.overrides,
+                                    r.spec.iterations, r.summary);
+      appender.append(fields);
+      table.rows.push_back(std::move(fields));
+      ++outcome.ran;
+      if (progress) progress(++finished, outcome.in_shard);
+    });
+  }
+
+  // Completion order depends on thread timing; the final file is sorted so it does not.
+  std::sort(table.rows.begin(), table.rows.end(), [&](const auto& a, const auto& b) {
+    return index_of(a, csv_path) < index_of(b, csv_path);
+  });
+  write_file_atomically(csv_path, csv_text(table));
+  write_summaries(out_dir, table);
+  return outcome;
+}
+
+CsvTable collate(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  CsvTable merged;
+  std::map<std::size_t, std::pair<std::vector<std::string>, std::string>> by_index;
+  std::vector<InputProblem> problems;
+  for (const std::string& dir : dirs) {
+    const std::string path = (std::filesystem::path(dir) / "runs.csv").string();
+    const RunsCsvFile file = read_runs_csv(path, false);
+    if (merged.header.empty())
+      merged.header = file.table.header;
+    else if (file.table.header != merged.header)
+      throw InputError(path, "line 1",
+                       "columns differ from those of " + dirs.front() + "/runs.csv");
+    for (const auto& row : file.table.rows) {
+      const std::size_t i = index_of(row, path);
+      auto [it, fresh] = by_index.emplace(i, std::make_pair(row, path));
+      if (fresh) continue;
+      problems.push_back({path, "index " + row[0],
+                          it->second.first == row
+                              ? "duplicate of the row in " + it->second.second
+                              : "conflicts with the row in " + it->second.second});
+    }
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  for (auto& [i, row] : by_index) merged.rows.push_back(std::move(row.first));
+  std::filesystem::create_directories(out_dir);
+  write_file_atomically((std::filesystem::path(out_dir) / "runs.csv").string(), csv_text(merged));
+  write_summaries(out_dir, merged);
+  return merged;
+}
+
+std::string summary_csv(const CsvTable& runs) {
+  CsvTable out{{"configuration", "iterations", "n", "metric", "mean", "sd", "ci_low", "ci_high"},
+               {}};
+  if (runs.rows.empty()) return csv_text(out);
+  const std::size_t config_col = runs.column("configuration");
+  const std::size_t iter_col = runs.column("iterations");
+  for (const auto& [key, rows] : groups_of(runs, config_col, iter_col)) {
+    for (std::size_t c = kRunIdentityColumns.size(); c < runs.header.size(); ++c) {
+      const std::vector<double> xs = column_values(rows, c);
+      const Estimate e = estimate(xs);
+      out.rows.push_back({(*rows.front())[config_col], (*rows.front())[iter_col],
+                          std::to_string(e.n), runs.header[c], format_number(e.mean),
+                          format_number(e.sd), format_number(e.ci_low), format_number(e.ci_high)});
+    }
+  }
+  return csv_text(out);
+}
+
+std::string summary_markdown(const CsvTable& runs) {
+  static const std::vector<std::string> kIndices = {"alive_robots_end",
+                                                    "distance_m",
+                                                    "go_to_charger_iterations",
+                                                    "charging_iterations",
+                                                    "wait_for_charger_iterations",
+                                                    "treasures_delivered",
+                                                    "treasure_value_delivered"};
+  std::string out =
+      "# Sweep summary\n\nMean ± sample sd [Student-t 95% CI] over the n seeds of each "
+      "configuration (times in robot-iterations). Every metric is in summary.csv.\n\n";
+  if (runs.rows.empty()) return out + "(no runs)\n";
+  std::vector<std::size_t> cols;
+  out += "| configuration | iterations | n |";
+  for (const std::string& m : kIndices) {
+    const auto it = std::find(runs.header.begin(), runs.header.end(), m);
+    if (it == runs.header.end()) continue;
+    cols.push_back(static_cast<std::size_t>(it - runs.header.begin()));
+    out += " " + m + " |";
+  }
+  out += "\n|---|---:|---:|";
+  for (std::size_t k = 0; k < cols.size(); ++k) out += "---:|";
+  out += "\n";
+  const std::size_t config_col = runs.column("configuration");
+  const std::size_t iter_col = runs.column("iterations");
+  for (const auto& [key, rows] : groups_of(runs, config_col, iter_col)) {
+    out += fmt::format("| {} | {} | {} |", (*rows.front())[config_col], (*rows.front())[iter_col],
+                       rows.size());
+    for (std::size_t c : cols) {
+      const Estimate e = estimate(column_values(rows, c));
+      out += fmt::format(" {:.4g} ± {:.3g} [{:.4g}, {:.4g}] |", e.mean, e.sd, e.ci_low, e.ci_high);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace endure
