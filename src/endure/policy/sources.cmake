@@ -5,4 +5,6 @@ list(APPEND ENDURE_SOURCES
   policy/greedy_baseline.cpp
   policy/registry.cpp
   policy/hungarian.cpp
+  policy/cbaa.cpp
+  policy/centralized.cpp
 )

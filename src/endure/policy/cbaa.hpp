@@ -1,0 +1,81 @@
+// The CBAA reference policy (issue 3, item 8): the Consensus-Based Auction Algorithm of Choi,
+// Brunet and How (IEEE T-RO 2009), single assignment, on the energy-aware policy's utilities
+// (paper eq. 2) and feasibility, with energy awareness only as a fixed threshold: below
+// policy.cbaa_low_battery_pct an idle robot charges at the nearest station up to
+// policy.cbaa_charge_target_pct. Each robot runs its own agent: its winning-bid list y, its
+// winner list z, and what reached it from its neighbours over the communication graph.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "endure/core/ids.hpp"
+#include "endure/core/rng.hpp"
+#include "endure/policy/energy_planning.hpp"
+#include "endure/policy/policy.hpp"
+
+namespace endure {
+
+/// A winning bid older than this many iterations is not trusted: its winner stopped confirming
+/// it (dead, or cut off), so others may bid on the treasure again.
+inline constexpr std::int64_t kCbaaStaleIterations = 30;
+
+/// A robot with no feasible task tops up only when at least this far (pct) below the charge
+/// target, so a full robot with nothing to do does not shuttle on and off a pad.
+inline constexpr double kCbaaTopUpMarginPct = 5.0;
+
+/// One agent's belief about one treasure: CBAA's y_j (bid) and z_j (winner), plus the
+/// auction's epoch (bumped by the winner when it picks the treasure up or gives it up, so a
+/// persistent site is auctioned again) and when the winner last confirmed its bid.
+struct CbaaEntry {
+  std::int64_t epoch = 0;
+  double bid = 0.0;          ///< y_j: the winning bid (utility U_ij of the winner)
+  std::int32_t winner = -1;  ///< z_j: the winning robot, -1 for none
+  std::int64_t stamp = -1;   ///< iteration the winner last confirmed the bid
+
+  /// Bytes one entry takes on the wire (fixed-size encoding), for the message_bytes metric.
+  static constexpr std::int64_t kWireBytes = 28;
+};
+
+class CbaaPolicy final : public Policy {
+ public:
+  CbaaPolicy(const Scenario& scenario, std::uint64_t seed);
+  std::string_view name() const override { return "cbaa"; }
+  void decide(const PolicyView& view, std::vector<Command>& commands) override;
+  PolicyCounters counters() const override;
+
+  /// Robot i's belief about treasure j (for tests).
+  const CbaaEntry& belief(std::size_t i, std::size_t j) const { return agents_[i].table[j]; }
+  /// The treasure robot i's agent holds in the auction, or invalid.
+  TreasureId claim(std::size_t i) const { return agents_[i].claim; }
+
+ private:
+  struct Agent {
+    explicit Agent(Rng drop_stream) : drop(drop_stream) {}
+    std::vector<CbaaEntry> table;         ///< y and z, one entry per treasure
+    std::vector<TreasureOption> options;  ///< this iteration's bids c_ij and feasibility
+    TreasureId claim;                     ///< the treasure this agent believes it won
+    bool bidding = false;                 ///< idle (or heading to its claim) and not charging
+    bool changed = true;                  ///< table changed since it last sent it
+    Rng drop;                             ///< message loss stream (comms.drop_probability)
+  };
+
+  void start_iteration(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
+  bool bundle_phase(std::size_t i, std::int64_t now);
+  void consensus_round(const PolicyView& view);
+  void give_up_claim(std::size_t i, std::int64_t now);
+
+  std::vector<Agent> agents_;
+  std::vector<std::vector<CbaaEntry>> inbox_;  ///< scratch: tables sent this round
+  double drop_probability_ = 0.0;
+  std::int64_t messages_sent_ = 0;
+  std::int64_t messages_dropped_ = 0;
+  std::int64_t message_bytes_ = 0;
+  std::int64_t exchange_rounds_ = 0;
+  std::int64_t auction_rounds_ = 0;
+  std::int64_t claim_changes_ = 0;
+  std::int64_t self_assignments_ = 0;
+  std::int64_t recharges_ = 0;
+};
+
+}  // namespace endure

@@ -1,0 +1,241 @@
+// Design note. The centralized planner reads the whole world (it is the reference for what
+// distribution costs), but decides with the energy-aware policy's own rules, so the two differ
+// only in knowledge and in how tasks are matched:
+//   (1) per alive robot, Algorithm 1 (plan_recharge) on exact inputs: alive robots, stations in
+//       service, free stations, its rank by energy, and the charging still owed at each station;
+//   (2) the idle robots without a charge order (and robots whose treasure became unaffordable)
+//       get an optimal assignment to the free treasures on U_ij over feasible pairs. Weights are
+//       U_ij plus a shift larger than any spread of totals, so the Hungarian method first keeps
+//       the most robots busy (as energy-aware does: any feasible task beats idling, even one of
+//       negative utility) and then maximises total utility.
+#include "endure/policy/centralized.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "endure/energy/energy.hpp"
+#include "endure/motion/path_planner.hpp"
+#include "endure/policy/hungarian.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/world/transitions.hpp"
+
+namespace endure {
+
+CentralizedPolicy::CentralizedPolicy(const Scenario& scenario)
+    : tracks_(scenario.robot_count()), options_(scenario.robot_count()) {}
+
+void CentralizedPolicy::update_estimates(const PolicyView& view, std::size_t i) {
+  // Running estimates from each robot's completed tasks and charges, as each energy-aware agent
+  // keeps its own (Algorithm 1's avg task energy and time, avg recharge time).
+  const RobotColumns& r = view.world.robots;
+  const std::int64_t now = view.world.iteration;
+  Track& t = tracks_[i];
+  if (r.task[i].kind == Task::Kind::kTreasure && t.task_start_iteration < 0) {
+    t.task_start_iteration = now;
+    t.task_start_energy_pct = r.energy_pct[i];
+  } else if (r.task[i].kind != Task::Kind::kTreasure && t.task_start_iteration >= 0) {
+    if (t.last_state == RobotState::kGoToBin || t.last_state == RobotState::kEscapingDeadlock)
+      t.estimates.add_task(t.task_start_energy_pct - r.energy_pct[i],
+                           static_cast<double>(now - t.task_start_iteration));
+    t.task_start_iteration = -1;
+  }
+  if (r.state[i] == RobotState::kCharging && t.last_state != RobotState::kCharging)
+    t.charge_start_iteration = now;
+  if (r.state[i] != RobotState::kCharging && t.last_state == RobotState::kCharging &&
+      t.charge_start_iteration >= 0)
+    t.estimates.add_recharge(static_cast<double>(now - t.charge_start_iteration));
+  t.last_state = r.state[i];
+}
+
+CentralizedPolicy::StationChoice CentralizedPolicy::best_station(const PolicyView& view,
+                                                                 std::size_t i) const {
+  // The station that costs least to reach and wait at, by the true queues.
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const RobotParamsDef& params = view.scenario.robot(i);
+  const Vec2 p = r.pose[i].position();
+  const double speed = cruise_speed_mps(view.scenario, i);
+  StationChoice best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    if (!view.world.stations[s].in_service) continue;
+    double wait = 0.0;
+    for (std::size_t k = 0; k < r.size(); ++k) {
+      if (k == i || !r.alive[k] || r.task[k].kind != Task::Kind::kCharge ||
+          r.task[k].station != StationId{s})
+        continue;
+      const RobotParamsDef& pk = view.scenario.robot(k);
+      const double net = pk.charge_pct - pk.static_drain_pct;
+      if (net > 0.0) wait += std::max(0.0, r.task[k].charge_to_pct - r.energy_pct[k]) / net;
+    }
+    const double path_m = view.planner.path_length_m(p, def.sites.stations[s].position_m);
+    const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
+    const double cost = travel_pct + wait * params.static_drain_pct;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = StationChoice{StationId{s}, travel_pct, wait};
+    }
+  }
+  return best;
+}
+
+RechargeInputs CentralizedPolicy::recharge_inputs(const PolicyView& view, std::size_t i) const {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const RobotParamsDef& params = view.scenario.robot(i);
+  RechargeInputs in;
+  in.energy_pct = r.energy_pct[i];
+  in.capacity_pct = params.battery_capacity_pct;
+  in.min_energy_pct = def.policy.min_energy_pct;
+  in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
+  in.alive_robots = 0;
+  in.rank = 0;
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    if (!r.alive[k]) continue;
+    ++in.alive_robots;
+    if (k != i && r.task[k].kind != Task::Kind::kCharge &&
+        (r.energy_pct[k] < in.energy_pct || (r.energy_pct[k] == in.energy_pct && k < i)))
+      ++in.rank;
+  }
+  in.stations = 0;
+  in.free_stations = 0;
+  for (std::size_t s = 0; s < view.world.stations.size(); ++s) {
+    if (!view.world.stations[s].in_service) continue;
+    ++in.stations;
+    if (station_is_free(view.world, StationId{s})) ++in.free_stations;
+  }
+  const StationChoice station = best_station(view, i);
+  in.to_station_pct = station.travel_pct;
+  in.estimates = tracks_[i].estimates;
+  // As energy-aware: plan for the longer of the true queue and the robot's place in the
+  // recharge plan (episode k waits k recharges).
+  const RechargeDecision plan = plan_recharge(in);
+  const double planned_wait = def.policy.recharge_planner ? static_cast<double>(plan.episode) *
+                                                                in.estimates.avg_recharge_iterations
+                                                          : 0.0;
+  in.wait_pct = std::max(station.wait_iterations, planned_wait) * params.static_drain_pct;
+  return in;
+}
+
+void CentralizedPolicy::maybe_recharge(const PolicyView& view, std::size_t i,
+                                       const RechargeInputs& base, std::vector<Command>& commands) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  if (r.carrying[i].valid() || r.task[i].kind == Task::Kind::kCharge ||
+      r.state[i] == RobotState::kEscapingDeadlock)
+    return;
+  const std::vector<TreasureOption>& options = options_[i];
+  RechargeInputs in = base;
+  const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
+  in.any_feasible_task = heading_to_treasure ? options[r.task[i].treasure.index()].feasible
+                                             : best_option(options) >= 0;
+  RechargeDecision d;
+  if (def.policy.recharge_planner) {
+    d = plan_recharge(in);
+    if (heading_to_treasure && !d.forced) d.charge_now = false;  // turn back only when it must
+  } else {
+    // The same ablation as energy-aware: fixed threshold, charge to full.
+    d.forced = !in.any_feasible_task;
+    d.charge_now =
+        d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
+    d.charge_to_pct = view.scenario.robot(i).battery_capacity_pct;
+  }
+  const Vec2 p = r.pose[i].position();
+  const auto park = [&] {
+    if (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kPark)
+      commands[i] = Command::park(park_position(view.scenario, nearest_station(view.scenario, p),
+                                                i % kParkSpotsPerStation));
+  };
+  if (d.park) return park();
+  if (!d.charge_now) return;
+  // A planned (not forced) charge only goes to a station nobody else is bound to.
+  const StationChoice station = best_station(view, i);
+  if (!station.station.valid()) return park();
+  if (!d.forced && station.wait_iterations > 0.0) return park();
+  commands[i] = Command::charge(station.station, std::max(d.charge_to_pct, in.energy_pct));
+  (d.forced ? forced_recharges_ : planned_recharges_) += 1;
+}
+
+void CentralizedPolicy::assign_treasures(const PolicyView& view,
+                                         const std::vector<std::size_t>& pool,
+                                         std::vector<Command>& commands) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const std::size_t sites = def.sites.treasures.size();
+  // Free treasures: on offer and claimed by no robot outside the pool.
+  std::vector<std::uint8_t> in_pool(r.size(), 0);
+  for (std::size_t i : pool) in_pool[i] = 1;
+  std::vector<std::size_t> free;
+  for (std::size_t j = 0; j < sites; ++j) {
+    if (!view.world.treasures[j].available) continue;
+    bool claimed = false;
+    for (RobotId k : claimants_of(view.world, TreasureId{j})) claimed |= !in_pool[k.index()];
+    if (!claimed) free.push_back(j);
+  }
+  std::vector<double> weights(pool.size() * free.size(), kForbiddenPair);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t a = 0; a < pool.size(); ++a) {
+    for (std::size_t b = 0; b < free.size(); ++b) {
+      const TreasureOption& o = options_[pool[a]][free[b]];
+      if (!o.feasible) continue;
+      weights[a * free.size() + b] = o.utility;
+      lo = std::min(lo, o.utility);
+      hi = std::max(hi, o.utility);
+    }
+  }
+  if (lo <= hi) {
+    // One more busy robot must outweigh any gain in utility among the others.
+    const double shift = (hi - lo) * static_cast<double>(pool.size()) + 1.0 - lo;
+    for (double& w : weights)
+      if (std::isfinite(w)) w += shift;
+  }
+  const std::vector<std::int64_t> match = max_weight_assignment(pool.size(), free.size(), weights);
+  ++assignments_solved_;
+  for (std::size_t a = 0; a < pool.size(); ++a) {
+    const std::size_t i = pool[a];
+    const bool heading = r.task[i].kind == Task::Kind::kTreasure;
+    if (match[a] >= 0) {
+      const TreasureId j{free[static_cast<std::size_t>(match[a])]};
+      if (!(heading && r.task[i].treasure == j)) commands[i] = Command::fetch(j);
+    } else if (heading) {
+      commands[i] = Command::release();  // its treasure is no longer affordable
+    }
+  }
+}
+
+void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& commands) {
+  const RobotColumns& r = view.world.robots;
+  const std::size_t n = r.size();
+  if (!initialized_) {
+    for (std::size_t i = 0; i < n; ++i)
+      tracks_[i].estimates = seed_estimates(view.scenario, view.planner, i);
+    initialized_ = true;
+  }
+  std::vector<std::size_t> pool;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!r.alive[i]) continue;
+    update_estimates(view, i);
+    const RechargeInputs in = recharge_inputs(view, i);
+    evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i],
+                       in.wait_pct, options_[i]);
+    maybe_recharge(view, i, in, commands);
+    if (commands[i].kind == Command::Kind::kCharge || r.carrying[i].valid() ||
+        r.state[i] == RobotState::kEscapingDeadlock)
+      continue;
+    const Task& task = r.task[i];
+    const bool idle = task.kind == Task::Kind::kNone;
+    const bool unaffordable =
+        task.kind == Task::Kind::kTreasure && !options_[i][task.treasure.index()].feasible;
+    if (idle || unaffordable) pool.push_back(i);
+  }
+  if (!pool.empty()) assign_treasures(view, pool, commands);
+}
+
+PolicyCounters CentralizedPolicy::counters() const {
+  return {{"assignments_solved", static_cast<double>(assignments_solved_)},
+          {"planned_recharges", static_cast<double>(planned_recharges_)},
+          {"forced_recharges", static_cast<double>(forced_recharges_)}};
+}
+
+}  // namespace endure
