@@ -1,4 +1,5 @@
 endure_add_test(policy
   greedy_baseline_test.cpp
   hungarian_test.cpp
+  conformance_test.cpp
 )
