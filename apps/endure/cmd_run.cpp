@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
+#include "endure/io/recording.hpp"
 #include "endure/io/run_output.hpp"
 #include "endure/io/scenario_toml.hpp"
 #include "endure/metrics/run.hpp"
@@ -21,6 +22,8 @@ struct RunOptions {
   std::int64_t iterations = -1;
   bool json = false;
   std::string out_dir;
+  std::string record;             ///< recording file (io/recording.hpp); empty: none
+  std::int64_t record_every = 1;  ///< a recorded frame every k-th iteration
 };
 
 // The paper's seven indices first, then everything else, as a two-column table.
@@ -45,7 +48,15 @@ int run(const RunOptions& o) {
   const Scenario scenario = load_scenario(so);
   RunRequest request;
   request.seed = scenario.def().seed;
-  const RunSummary summary = run_simulation(scenario, request);
+  std::unique_ptr<RecordingWriter> recorder;
+  StepObserver observer;
+  if (!o.record.empty()) {
+    recorder = std::make_unique<RecordingWriter>(make_recording_meta(
+        scenario, scenario.def().policy.name, request.seed, o.record_every));
+    observer = [&recorder](const Simulation& sim) { recorder->observe(sim); };
+  }
+  const RunSummary summary = run_simulation(scenario, request, observer);
+  if (recorder) recorder->write(o.record);
   if (!o.out_dir.empty()) write_run_outputs(o.out_dir, summary, to_toml(scenario.def()));
   if (o.json)
     std::cout << summary_to_json(summary);
@@ -69,6 +80,9 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--json", options->json, "Print one JSON object instead of a table");
   cmd->add_option("--out", options->out_dir, "Write summary.json, robots.csv, scenario.toml here");
+  cmd->add_option("--record", options->record, "Write a recording of the run (endure view/render)");
+  cmd->add_option("--record-every", options->record_every, "Record every k-th iteration")
+      ->check(CLI::PositiveNumber);
   cmd->callback([options, &exit_code] { exit_code = guarded([&] { return run(*options); }); });
 }
 

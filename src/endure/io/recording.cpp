@@ -1,0 +1,475 @@
+#include "endure/io/recording.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "endure/core/errors.hpp"
+#include "endure/io/atomic_file.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/sim/simulation.hpp"
+
+namespace endure {
+
+namespace {
+
+// The trailing newline of the magic catches text-mode mangling (as PNG's does).
+constexpr std::string_view kMagicBytes = kRecordingMagic;
+// Robot, site and station indices are stored as int16.
+constexpr std::size_t kMaxIndexCount = 32767;
+
+// Little-endian encoder, independent of the host's byte order.
+class Encoder {
+ public:
+  explicit Encoder(std::string& out) : out_(out) {}
+  void u8(std::uint8_t v) { out_.push_back(static_cast<char>(v)); }
+  void u16(std::uint16_t v) { uint_le(v, 2); }
+  void i16(std::int32_t v) { u16(static_cast<std::uint16_t>(static_cast<std::int16_t>(v))); }
+  void u32(std::uint32_t v) { uint_le(v, 4); }
+  void i64(std::int64_t v) { uint_le(static_cast<std::uint64_t>(v), 8); }
+  void f32(double v) { u32(std::bit_cast<std::uint32_t>(static_cast<float>(v))); }
+  void f64(double v) { uint_le(std::bit_cast<std::uint64_t>(v), 8); }
+  void raw(std::string_view s) { out_.append(s); }
+
+ private:
+  void uint_le(std::uint64_t v, int n) {
+    for (int k = 0; k < n; ++k) out_.push_back(static_cast<char>((v >> (8 * k)) & 0xffU));
+  }
+  std::string& out_;
+};
+
+// Bounds-checked little-endian decoder; any overrun is an InputError naming the byte offset.
+class Decoder {
+ public:
+  Decoder(std::string_view bytes, const std::string& source) : bytes_(bytes), source_(source) {}
+  std::size_t offset() const { return pos_; }
+  bool done() const { return pos_ == bytes_.size(); }
+  std::uint8_t u8() { return static_cast<std::uint8_t>(uint_le(1)); }
+  std::uint16_t u16() { return static_cast<std::uint16_t>(uint_le(2)); }
+  std::int32_t i16() { return static_cast<std::int16_t>(u16()); }
+  std::uint32_t u32() { return static_cast<std::uint32_t>(uint_le(4)); }
+  std::int64_t i64() { return static_cast<std::int64_t>(uint_le(8)); }
+  double f32() { return static_cast<double>(std::bit_cast<float>(u32())); }
+  double f64() { return std::bit_cast<double>(uint_le(8)); }
+  std::string_view raw(std::size_t n) {
+    need(n);
+    const std::string_view s = bytes_.substr(pos_, n);
+    pos_ += n;
+    return s;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(
+        source_, "",
+        "not a valid endure recording: " + what + " (at byte " + std::to_string(pos_) + ")");
+  }
+  void need(std::size_t n) const {
+    if (bytes_.size() - pos_ < n) fail("truncated");
+  }
+
+ private:
+  std::uint64_t uint_le(int n) {
+    need(static_cast<std::size_t>(n));
+    std::uint64_t v = 0;
+    for (int k = 0; k < n; ++k)
+      v |= static_cast<std::uint64_t>(
+               static_cast<unsigned char>(bytes_[pos_ + static_cast<std::size_t>(k)]))
+           << (8 * k);
+    pos_ += static_cast<std::size_t>(n);
+    return v;
+  }
+  std::string_view bytes_;
+  const std::string& source_;
+  std::size_t pos_ = 0;
+};
+
+nlohmann::json points_json(const std::vector<Vec2>& points) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const Vec2& p : points) a.push_back({p.x, p.y});
+  return a;
+}
+
+std::vector<Vec2> points_from_json(const nlohmann::json& a) {
+  std::vector<Vec2> out;
+  for (const auto& p : a) out.push_back(Vec2{p.at(0).get<double>(), p.at(1).get<double>()});
+  return out;
+}
+
+RecordingMeta meta_from_json(const nlohmann::json& j) {
+  RecordingMeta m;
+  m.scenario_name = j.at("scenario").get<std::string>();
+  m.scenario_hash = j.at("scenario_hash").get<std::string>();
+  m.policy = j.at("policy").get<std::string>();
+  m.seed = j.at("seed").get<std::uint64_t>();
+  m.dt_s = j.at("dt_s").get<double>();
+  m.record_every = j.at("record_every").get<std::int64_t>();
+  m.iterations = j.at("iterations").get<std::int64_t>();
+  const auto& arena = j.at("arena");
+  m.x_min_m = arena.at("x_min_m").get<double>();
+  m.x_max_m = arena.at("x_max_m").get<double>();
+  m.y_min_m = arena.at("y_min_m").get<double>();
+  m.y_max_m = arena.at("y_max_m").get<double>();
+  m.arrival_radius_m = j.at("arrival_radius_m").get<double>();
+  m.comm_range_m = j.at("comm_range_m").get<double>();
+  m.min_energy_pct = j.at("min_energy_pct").get<double>();
+  m.treasure_m = points_from_json(j.at("treasures_m"));
+  m.treasure_value = j.at("treasure_values").get<std::vector<double>>();
+  m.bin_m = points_from_json(j.at("bins_m"));
+  m.station_m = points_from_json(j.at("stations_m"));
+  for (const auto& d : j.at("disc_obstacles"))
+    m.disc_obstacles.emplace_back(Vec2{d.at(0).get<double>(), d.at(1).get<double>()},
+                                  d.at(2).get<double>());
+  for (const auto& poly : j.at("polygon_obstacles"))
+    m.polygon_obstacles.push_back(points_from_json(poly));
+  m.battery_capacity_pct = j.at("battery_capacity_pct").get<std::vector<double>>();
+  return m;
+}
+
+std::int32_t task_target_of(const Task& task) {
+  switch (task.kind) {
+    case Task::Kind::kTreasure:
+      return task.treasure.value;
+    case Task::Kind::kCharge:
+      return task.station.value;
+    case Task::Kind::kNone:
+      break;
+  }
+  return -1;
+}
+
+void append_events(const StepEvents& ev, std::int64_t iteration, std::vector<RecordedEvent>& out) {
+  using Kind = RecordedEvent::Kind;
+  for (RobotId r : ev.deaths) out.push_back({Kind::kDeath, iteration, r.value, -1, -1, 0.0});
+  for (RobotId r : ev.pickups) out.push_back({Kind::kPickup, iteration, r.value, -1, -1, 0.0});
+  for (const Delivery& d : ev.deliveries)
+    out.push_back(
+        {Kind::kDelivery, iteration, d.robot.value, d.treasure.value, d.bin.value, d.value});
+  for (RobotId r : ev.charge_starts)
+    out.push_back({Kind::kChargeStart, iteration, r.value, -1, -1, 0.0});
+  for (RobotId r : ev.charge_ends)
+    out.push_back({Kind::kChargeEnd, iteration, r.value, -1, -1, 0.0});
+}
+
+void check_frame_shape(const RecordingMeta& meta, const RecordingFrame& f) {
+  const std::size_t n = meta.robot_count();
+  const bool ok = f.pose.size() == n && f.energy_pct.size() == n && f.state.size() == n &&
+                  f.task_kind.size() == n && f.task_target.size() == n && f.carrying.size() == n &&
+                  f.alive.size() == n && f.treasure_available.size() == meta.treasure_m.size() &&
+                  f.stations.size() == meta.station_m.size();
+  if (!ok) throw std::invalid_argument("recording frame does not match the header's sizes");
+}
+
+void encode_frame(const RecordingFrame& f, std::string& out) {
+  std::string body;
+  body.reserve(64 + f.pose.size() * 24 + f.edges.size() * 4 + f.events.size() * 19);
+  Encoder e(body);
+  e.i64(f.iteration);
+  for (std::size_t i = 0; i < f.pose.size(); ++i) {
+    e.f32(f.pose[i].x);
+    e.f32(f.pose[i].y);
+    e.f32(f.pose[i].theta);
+    e.f32(f.energy_pct[i]);
+    e.u8(static_cast<std::uint8_t>(f.state[i]));
+    e.u8(static_cast<std::uint8_t>(f.task_kind[i]));
+    e.i16(f.task_target[i]);
+    e.i16(f.carrying[i]);
+    e.u8(f.alive[i]);
+  }
+  for (std::uint8_t a : f.treasure_available) e.u8(a);
+  for (const RecordedStation& s : f.stations) {
+    e.i16(s.occupant);
+    e.u8(s.occupant_charging ? 1 : 0);
+    e.u16(static_cast<std::uint16_t>(s.queue.size()));
+    for (std::int32_t r : s.queue) e.i16(r);
+  }
+  e.u32(static_cast<std::uint32_t>(f.edges.size()));
+  for (const auto& [a, b] : f.edges) {
+    e.u16(static_cast<std::uint16_t>(a));
+    e.u16(static_cast<std::uint16_t>(b));
+  }
+  e.u32(static_cast<std::uint32_t>(f.events.size()));
+  for (const RecordedEvent& ev : f.events) {
+    e.u8(static_cast<std::uint8_t>(ev.kind));
+    e.i64(ev.iteration);
+    e.i16(ev.robot);
+    e.i16(ev.treasure);
+    e.i16(ev.bin);
+    e.f32(ev.value);
+  }
+  e.i64(f.treasures_delivered);
+  e.f64(f.treasure_value_delivered);
+  e.u32(static_cast<std::uint32_t>(f.deaths));
+  Encoder outer(out);
+  outer.u32(static_cast<std::uint32_t>(body.size()));
+  outer.raw(body);
+}
+
+RecordingFrame decode_frame(Decoder& d, const RecordingMeta& meta) {
+  const std::size_t n = meta.robot_count();
+  const std::uint32_t length = d.u32();
+  d.need(length);
+  const std::size_t end = d.offset() + length;
+  RecordingFrame f;
+  f.iteration = d.i64();
+  f.pose.resize(n);
+  f.energy_pct.resize(n);
+  f.state.resize(n);
+  f.task_kind.resize(n);
+  f.task_target.resize(n);
+  f.carrying.resize(n);
+  f.alive.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    f.pose[i].x = d.f32();
+    f.pose[i].y = d.f32();
+    f.pose[i].theta = d.f32();
+    f.energy_pct[i] = d.f32();
+    const std::uint8_t state = d.u8();
+    if (state >= kRobotStateCount) d.fail("robot state out of range");
+    f.state[i] = static_cast<RobotState>(state);
+    const std::uint8_t kind = d.u8();
+    if (kind > static_cast<std::uint8_t>(Task::Kind::kCharge)) d.fail("task kind out of range");
+    f.task_kind[i] = static_cast<Task::Kind>(kind);
+    f.task_target[i] = d.i16();
+    f.carrying[i] = d.i16();
+    f.alive[i] = d.u8();
+  }
+  f.treasure_available.resize(meta.treasure_m.size());
+  for (auto& a : f.treasure_available) a = d.u8();
+  f.stations.resize(meta.station_m.size());
+  for (RecordedStation& s : f.stations) {
+    s.occupant = d.i16();
+    s.occupant_charging = d.u8() != 0;
+    s.queue.resize(d.u16());
+    for (auto& r : s.queue) r = d.i16();
+  }
+  const std::uint32_t edges = d.u32();
+  d.need(std::size_t{edges} * 4);
+  f.edges.resize(edges);
+  for (auto& [a, b] : f.edges) {
+    a = d.u16();
+    b = d.u16();
+    if (static_cast<std::size_t>(a) >= n || static_cast<std::size_t>(b) >= n)
+      d.fail("edge names a robot out of range");
+  }
+  const std::uint32_t events = d.u32();
+  d.need(std::size_t{events} * 19);
+  f.events.resize(events);
+  for (RecordedEvent& ev : f.events) {
+    const std::uint8_t kind = d.u8();
+    if (kind > static_cast<std::uint8_t>(RecordedEvent::Kind::kChargeEnd))
+      d.fail("event kind out of range");
+    ev.kind = static_cast<RecordedEvent::Kind>(kind);
+    ev.iteration = d.i64();
+    ev.robot = d.i16();
+    ev.treasure = d.i16();
+    ev.bin = d.i16();
+    ev.value = d.f32();
+  }
+  f.treasures_delivered = d.i64();
+  f.treasure_value_delivered = d.f64();
+  f.deaths = d.u32();
+  if (d.offset() != end) d.fail("frame length does not match its contents");
+  return f;
+}
+
+}  // namespace
+
+std::size_t Recording::frame_at_iteration(std::int64_t iteration) const {
+  const auto it =
+      std::upper_bound(frames.begin(), frames.end(), iteration,
+                       [](std::int64_t k, const RecordingFrame& f) { return k < f.iteration; });
+  if (it == frames.begin()) return 0;
+  return static_cast<std::size_t>(it - frames.begin()) - 1;
+}
+
+RecordingMeta make_recording_meta(const Scenario& scenario, std::string policy, std::uint64_t seed,
+                                  std::int64_t record_every) {
+  const ScenarioDef& def = scenario.def();
+  RecordingMeta m;
+  m.scenario_name = def.name;
+  m.scenario_hash = scenario.hash_hex();
+  m.policy = std::move(policy);
+  m.seed = seed;
+  m.dt_s = def.dt_s;
+  m.record_every = std::max<std::int64_t>(1, record_every);
+  m.iterations = def.iterations;
+  m.x_min_m = def.arena.x_min_m;
+  m.x_max_m = def.arena.x_max_m;
+  m.y_min_m = def.arena.y_min_m;
+  m.y_max_m = def.arena.y_max_m;
+  m.arrival_radius_m = def.sites.arrival_radius_m;
+  m.comm_range_m = def.comms.comm_range_m;
+  m.min_energy_pct = def.policy.min_energy_pct;
+  for (const TreasureDef& t : def.sites.treasures) {
+    m.treasure_m.push_back(t.position_m);
+    m.treasure_value.push_back(t.value);
+  }
+  for (const BinDef& b : def.sites.bins) m.bin_m.push_back(b.position_m);
+  for (const StationDef& s : def.sites.stations) m.station_m.push_back(s.position_m);
+  for (const DiscObstacleDef& d : def.obstacles.discs)
+    m.disc_obstacles.emplace_back(d.center_m, d.radius_m);
+  for (const PolygonObstacleDef& p : def.obstacles.polygons)
+    m.polygon_obstacles.push_back(p.vertices_m);
+  for (std::size_t i = 0; i < scenario.robot_count(); ++i)
+    m.battery_capacity_pct.push_back(scenario.robot(i).battery_capacity_pct);
+  return m;
+}
+
+RecordingFrame capture_frame(const Simulation& sim) {
+  const WorldState& w = sim.world();
+  const RobotColumns& r = w.robots;
+  RecordingFrame f;
+  f.iteration = w.iteration;
+  f.pose = r.pose;
+  f.energy_pct = r.energy_pct;
+  f.state = r.state;
+  f.alive = r.alive;
+  f.task_kind.reserve(r.size());
+  f.task_target.reserve(r.size());
+  f.carrying.reserve(r.size());
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    f.task_kind.push_back(r.task[i].kind);
+    f.task_target.push_back(task_target_of(r.task[i]));
+    f.carrying.push_back(r.carrying[i].value);
+    if (r.alive[i] == 0) ++f.deaths;
+  }
+  for (const TreasureSiteState& t : w.treasures)
+    f.treasure_available.push_back(t.available ? 1 : 0);
+  for (const StationState& s : w.stations) {
+    RecordedStation rs;
+    rs.occupant = s.occupant.value;
+    rs.occupant_charging = s.occupant_charging;
+    for (RobotId q : s.queue) rs.queue.push_back(q.value);
+    f.stations.push_back(std::move(rs));
+  }
+  const CommGraph& g = sim.graph();
+  for (std::size_t i = 0; i + 1 < g.offsets.size(); ++i)
+    for (std::int32_t j : g.neighbors_of(i))
+      if (static_cast<std::size_t>(j) > i) f.edges.emplace_back(static_cast<std::int32_t>(i), j);
+  append_events(sim.events(), w.iteration, f.events);
+  f.treasures_delivered = w.treasures_delivered;
+  f.treasure_value_delivered = w.treasure_value_delivered;
+  return f;
+}
+
+RecordingWriter::RecordingWriter(RecordingMeta meta) : meta_(std::move(meta)) {
+  if (meta_.robot_count() > kMaxIndexCount || meta_.treasure_m.size() > kMaxIndexCount ||
+      meta_.station_m.size() > kMaxIndexCount || meta_.bin_m.size() > kMaxIndexCount)
+    throw InputError("", "record", "recordings hold at most 32767 robots, sites and stations");
+  meta_.record_every = std::max<std::int64_t>(1, meta_.record_every);
+}
+
+void RecordingWriter::observe(const Simulation& sim) {
+  const std::int64_t iteration = sim.world().iteration;
+  const bool take = !observed_first_ || iteration % meta_.record_every == 0;
+  observed_first_ = true;
+  if (!take) {
+    // Events between frames are not lost: they ride along with the next frame.
+    append_events(sim.events(), iteration, pending_events_);
+    return;
+  }
+  RecordingFrame f = capture_frame(sim);
+  if (!pending_events_.empty()) {
+    pending_events_.insert(pending_events_.end(), f.events.begin(), f.events.end());
+    f.events.swap(pending_events_);
+    pending_events_.clear();
+  }
+  add_frame(f);
+}
+
+void RecordingWriter::add_frame(const RecordingFrame& frame) {
+  check_frame_shape(meta_, frame);
+  encode_frame(frame, body_);
+  ++frame_count_;
+}
+
+std::string recording_meta_json(const RecordingMeta& m) {
+  nlohmann::ordered_json j;
+  j["format"] = "endure-recording";
+  j["version"] = kRecordingVersion;
+  j["scenario"] = m.scenario_name;
+  j["scenario_hash"] = m.scenario_hash;
+  j["policy"] = m.policy;
+  j["seed"] = m.seed;
+  j["dt_s"] = m.dt_s;
+  j["record_every"] = m.record_every;
+  j["iterations"] = m.iterations;
+  j["arena"] = {{"x_min_m", m.x_min_m},
+                {"x_max_m", m.x_max_m},
+                {"y_min_m", m.y_min_m},
+                {"y_max_m", m.y_max_m}};
+  j["arrival_radius_m"] = m.arrival_radius_m;
+  j["comm_range_m"] = m.comm_range_m;
+  j["min_energy_pct"] = m.min_energy_pct;
+  j["treasures_m"] = points_json(m.treasure_m);
+  j["treasure_values"] = m.treasure_value;
+  j["bins_m"] = points_json(m.bin_m);
+  j["stations_m"] = points_json(m.station_m);
+  nlohmann::json discs = nlohmann::json::array();
+  for (const auto& [c, r] : m.disc_obstacles) discs.push_back({c.x, c.y, r});
+  j["disc_obstacles"] = discs;
+  nlohmann::json polys = nlohmann::json::array();
+  for (const auto& p : m.polygon_obstacles) polys.push_back(points_json(p));
+  j["polygon_obstacles"] = polys;
+  j["battery_capacity_pct"] = m.battery_capacity_pct;
+  return j.dump();
+}
+
+std::string RecordingWriter::bytes() const {
+  const std::string meta = recording_meta_json(meta_);
+  std::string out;
+  out.reserve(kMagicBytes.size() + 20 + meta.size() + body_.size());
+  Encoder e(out);
+  e.raw(kMagicBytes);
+  e.u32(kRecordingVersion);
+  e.u32(static_cast<std::uint32_t>(meta.size()));
+  e.raw(meta);
+  e.u32(static_cast<std::uint32_t>(meta_.robot_count()));
+  e.u32(static_cast<std::uint32_t>(meta_.treasure_m.size()));
+  e.u32(static_cast<std::uint32_t>(meta_.station_m.size()));
+  out += body_;
+  return out;
+}
+
+void RecordingWriter::write(const std::string& path) const {
+  write_file_atomically(path, bytes());
+}
+
+Recording parse_recording(std::string_view bytes, const std::string& source) {
+  Decoder d(bytes, source);
+  if (bytes.substr(0, kMagicBytes.size()) != kMagicBytes) d.fail("wrong magic bytes");
+  d.raw(kMagicBytes.size());
+  const std::uint32_t version = d.u32();
+  if (version != kRecordingVersion)
+    d.fail("version " + std::to_string(version) + ", this endure reads version " +
+           std::to_string(kRecordingVersion));
+  const std::string_view meta_text = d.raw(d.u32());
+  Recording rec;
+  try {
+    rec.meta = meta_from_json(nlohmann::json::parse(meta_text));
+  } catch (const nlohmann::json::exception& e) {
+    d.fail(std::string("bad header: ") + e.what());
+  }
+  const std::uint32_t robots = d.u32();
+  const std::uint32_t treasures = d.u32();
+  const std::uint32_t stations = d.u32();
+  if (robots != rec.meta.robot_count() || treasures != rec.meta.treasure_m.size() ||
+      stations != rec.meta.station_m.size() || rec.meta.treasure_value.size() != treasures)
+    d.fail("header counts disagree with the header JSON");
+  while (!d.done()) rec.frames.push_back(decode_frame(d, rec.meta));
+  return rec;
+}
+
+Recording read_recording(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open recording");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  return parse_recording(buffer.str(), path);
+}
+
+}  // namespace endure

@@ -1,0 +1,662 @@
+#include "endure/io/render.hpp"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "endure/core/errors.hpp"
+#include "endure/io/atomic_file.hpp"
+
+namespace endure {
+
+namespace {
+
+using Draw = std::function<void(cairo_t*)>;
+
+struct CairoDeleter {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+  void operator()(cairo_t* c) const { cairo_destroy(c); }
+};
+using SurfacePtr = std::unique_ptr<cairo_surface_t, CairoDeleter>;
+using ContextPtr = std::unique_ptr<cairo_t, CairoDeleter>;
+
+constexpr std::uint32_t kBackground = 0xffffff;
+constexpr std::uint32_t kArenaFill = 0xf3f1ea;
+constexpr std::uint32_t kArenaBorder = 0x555555;
+constexpr std::uint32_t kObstacle = 0x8a8f98;
+constexpr std::uint32_t kEdge = 0x64b5f6;
+constexpr std::uint32_t kTreasure = 0xe0a800;
+constexpr std::uint32_t kBin = 0x2e7d32;
+constexpr std::uint32_t kStation = 0x1565c0;
+constexpr std::uint32_t kInk = 0x212121;
+constexpr double kHeaderPx = 28.0;
+constexpr double kMarginPx = 12.0;
+
+void set_rgb(cairo_t* cr, std::uint32_t rgb, double alpha = 1.0) {
+  cairo_set_source_rgba(cr, ((rgb >> 16) & 0xffU) / 255.0, ((rgb >> 8) & 0xffU) / 255.0,
+                        (rgb & 0xffU) / 255.0, alpha);
+}
+
+void show_text(cairo_t* cr, double x, double y, double size_px, const std::string& text,
+               bool bold = false) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size_px);
+  cairo_move_to(cr, x, y);
+  cairo_show_text(cr, text.c_str());
+}
+
+double text_width(cairo_t* cr, double size_px, const std::string& text) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size_px);
+  cairo_text_extents_t e;
+  cairo_text_extents(cr, text.c_str(), &e);
+  return e.x_advance;
+}
+
+cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+
+// Draws into a PNG or SVG surface chosen by the extension of `path`, then writes it atomically.
+void draw_to_file(const std::string& path, int width_px, int height_px, const Draw& draw) {
+  const std::string ext = lower_extension(path);
+  std::string bytes;
+  if (ext == ".png") {
+    SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width_px, height_px));
+    ContextPtr cr(cairo_create(surface.get()));
+    draw(cr.get());
+    cairo_surface_flush(surface.get());
+    if (cairo_surface_write_to_png_stream(surface.get(), append_to_string, &bytes) !=
+        CAIRO_STATUS_SUCCESS)
+      throw std::runtime_error(path + ": cairo could not encode the PNG");
+  } else if (ext == ".svg") {
+    SurfacePtr surface(
+        cairo_svg_surface_create_for_stream(append_to_string, &bytes, width_px, height_px));
+    {
+      ContextPtr cr(cairo_create(surface.get()));
+      draw(cr.get());
+    }
+    cairo_surface_finish(surface.get());
+    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
+      throw std::runtime_error(path + ": cairo could not encode the SVG");
+  } else {
+    throw InputError(path, "", "unsupported picture format '" + ext + "': use .png or .svg");
+  }
+  write_file_atomically(path, bytes);
+}
+
+// Arena metres to picture pixels: uniform scale, arena centred below the header line.
+struct Mapping {
+  double scale = 1.0;
+  double ox = 0.0;
+  double oy = 0.0;
+  double x_min_m = 0.0;
+  double y_max_m = 0.0;
+  double x(double x_m) const { return ox + (x_m - x_min_m) * scale; }
+  double y(double y_m) const { return oy + (y_max_m - y_m) * scale; }
+};
+
+Mapping make_mapping(const RecordingMeta& meta, const RenderOptions& o) {
+  const double header = o.text ? kHeaderPx : 0.0;
+  const double aw = meta.x_max_m - meta.x_min_m;
+  const double ah = meta.y_max_m - meta.y_min_m;
+  const double avail_w = o.width_px - 2.0 * kMarginPx;
+  const double avail_h = o.height_px - header - 2.0 * kMarginPx;
+  Mapping m;
+  m.scale = std::max(1e-6, std::min(avail_w / aw, avail_h / ah));
+  m.ox = (o.width_px - aw * m.scale) / 2.0;
+  m.oy = header + kMarginPx + (avail_h - ah * m.scale) / 2.0;
+  m.x_min_m = meta.x_min_m;
+  m.y_max_m = meta.y_max_m;
+  return m;
+}
+
+void draw_arena(cairo_t* cr, const RecordingMeta& meta, const Mapping& m) {
+  cairo_rectangle(cr, m.x(meta.x_min_m), m.y(meta.y_max_m), (meta.x_max_m - meta.x_min_m) * m.scale,
+                  (meta.y_max_m - meta.y_min_m) * m.scale);
+  set_rgb(cr, kArenaFill);
+  cairo_fill_preserve(cr);
+  set_rgb(cr, kArenaBorder);
+  cairo_set_line_width(cr, 2.0);
+  cairo_stroke(cr);
+  set_rgb(cr, kObstacle);
+  for (const auto& [c, r] : meta.disc_obstacles) {
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, m.x(c.x), m.y(c.y), r * m.scale, 0.0, 2.0 * kPi);
+    cairo_fill(cr);
+  }
+  for (const auto& poly : meta.polygon_obstacles) {
+    for (const Vec2& v : poly) cairo_line_to(cr, m.x(v.x), m.y(v.y));
+    cairo_close_path(cr);
+    cairo_fill(cr);
+  }
+}
+
+void draw_edges(cairo_t* cr, const RecordingFrame& f, const Mapping& m) {
+  set_rgb(cr, kEdge, 0.6);
+  cairo_set_line_width(cr, 1.2);
+  for (const auto& [a, b] : f.edges) {
+    const Pose& p = f.pose[static_cast<std::size_t>(a)];
+    const Pose& q = f.pose[static_cast<std::size_t>(b)];
+    cairo_move_to(cr, m.x(p.x), m.y(p.y));
+    cairo_line_to(cr, m.x(q.x), m.y(q.y));
+  }
+  cairo_stroke(cr);
+}
+
+void draw_trails(cairo_t* cr, const Recording& rec, std::size_t frame, double trail_s,
+                 const Mapping& m) {
+  const double frame_s = rec.meta.dt_s * static_cast<double>(rec.meta.record_every);
+  const auto back = static_cast<std::size_t>(std::max(0.0, trail_s / std::max(1e-9, frame_s)));
+  const std::size_t first = frame > back ? frame - back : 0;
+  cairo_set_line_width(cr, 2.0);
+  cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+  for (std::size_t i = 0; i < rec.meta.robot_count(); ++i) {
+    for (std::size_t k = first; k <= frame; ++k) {
+      const Pose& p = rec.frames[k].pose[i];
+      cairo_line_to(cr, m.x(p.x), m.y(p.y));
+    }
+    set_rgb(cr, state_color_rgb(rec.frames[frame].state[i]), 0.35);
+    cairo_stroke(cr);
+  }
+}
+
+void draw_diamond(cairo_t* cr, double x, double y, double half) {
+  cairo_move_to(cr, x, y - half);
+  cairo_line_to(cr, x + half, y);
+  cairo_line_to(cr, x, y + half);
+  cairo_line_to(cr, x - half, y);
+  cairo_close_path(cr);
+}
+
+void draw_sites(cairo_t* cr, const RecordingMeta& meta, const RecordingFrame& f, const Mapping& m,
+                bool text) {
+  const double site_px = std::max(5.0, 0.06 * m.scale);
+  for (std::size_t j = 0; j < meta.treasure_m.size(); ++j) {
+    const double x = m.x(meta.treasure_m[j].x);
+    const double y = m.y(meta.treasure_m[j].y);
+    draw_diamond(cr, x, y, site_px);
+    set_rgb(cr, kTreasure, f.treasure_available[j] != 0 ? 1.0 : 0.2);
+    cairo_fill_preserve(cr);
+    set_rgb(cr, 0x8d6e00);
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+    if (text) {
+      set_rgb(cr, kInk);
+      show_text(cr, x + site_px + 2.0, y + 4.0, 11.0, fmt::format("{:g}", meta.treasure_value[j]));
+    }
+  }
+  for (const Vec2& b : meta.bin_m) {
+    cairo_rectangle(cr, m.x(b.x) - site_px, m.y(b.y) - site_px, 2.0 * site_px, 2.0 * site_px);
+    set_rgb(cr, kBin);
+    cairo_fill(cr);
+  }
+  for (std::size_t s = 0; s < meta.station_m.size(); ++s) {
+    const double x = m.x(meta.station_m[s].x);
+    const double y = m.y(meta.station_m[s].y);
+    const double half = site_px * 1.3;
+    cairo_rectangle(cr, x - half, y - half, 2.0 * half, 2.0 * half);
+    set_rgb(cr, kStation, 0.25);
+    cairo_fill_preserve(cr);
+    set_rgb(cr, kStation);
+    cairo_set_line_width(cr, 2.0);
+    cairo_stroke(cr);
+    const RecordedStation& st = f.stations[s];
+    // The occupant is tied to its pad; queued robots show as dots beside the station.
+    if (st.occupant >= 0) {
+      const Pose& p = f.pose[static_cast<std::size_t>(st.occupant)];
+      cairo_move_to(cr, x, y);
+      cairo_line_to(cr, m.x(p.x), m.y(p.y));
+      cairo_set_line_width(cr, st.occupant_charging ? 3.0 : 1.0);
+      cairo_stroke(cr);
+    }
+    for (std::size_t q = 0; q < st.queue.size(); ++q) {
+      cairo_new_sub_path(cr);
+      cairo_arc(cr, x + half + 6.0 + 8.0 * static_cast<double>(q), y - half, 3.0, 0.0, 2.0 * kPi);
+      set_rgb(cr, state_color_rgb(RobotState::kWaitForCharger));
+      cairo_fill_preserve(cr);
+      set_rgb(cr, kInk);
+      cairo_set_line_width(cr, 0.8);
+      cairo_stroke(cr);
+    }
+  }
+}
+
+void draw_claims(cairo_t* cr, const RecordingMeta& meta, const RecordingFrame& f,
+                 const Mapping& m) {
+  const double dashes[] = {4.0, 4.0};
+  cairo_set_dash(cr, dashes, 2, 0.0);
+  cairo_set_line_width(cr, 1.0);
+  for (std::size_t i = 0; i < f.pose.size(); ++i) {
+    const std::int32_t t = f.task_target[i];
+    if (t < 0 || f.alive[i] == 0) continue;
+    Vec2 target;
+    if (f.task_kind[i] == Task::Kind::kTreasure && f.carrying[i] < 0 &&
+        static_cast<std::size_t>(t) < meta.treasure_m.size())
+      target = meta.treasure_m[static_cast<std::size_t>(t)];
+    else if (f.task_kind[i] == Task::Kind::kCharge &&
+             static_cast<std::size_t>(t) < meta.station_m.size())
+      target = meta.station_m[static_cast<std::size_t>(t)];
+    else
+      continue;
+    cairo_move_to(cr, m.x(f.pose[i].x), m.y(f.pose[i].y));
+    cairo_line_to(cr, m.x(target.x), m.y(target.y));
+    set_rgb(cr, state_color_rgb(f.state[i]), 0.6);
+    cairo_stroke(cr);
+  }
+  cairo_set_dash(cr, nullptr, 0, 0.0);
+}
+
+std::uint32_t battery_color(double fraction, double min_fraction) {
+  if (fraction <= min_fraction) return 0xe53935;
+  return fraction < 0.5 ? 0xfb8c00 : 0x43a047;
+}
+
+void draw_robots(cairo_t* cr, const RecordingMeta& meta, const RecordingFrame& f, const Mapping& m,
+                 bool text) {
+  const double r = std::max(4.0, kRobotDrawRadiusM * m.scale);
+  for (std::size_t i = 0; i < f.pose.size(); ++i) {
+    const double x = m.x(f.pose[i].x);
+    const double y = m.y(f.pose[i].y);
+    const bool alive = f.alive[i] != 0;
+    const RobotState state = alive ? f.state[i] : RobotState::kDead;
+    cairo_new_sub_path(cr);
+    cairo_arc(cr, x, y, r, 0.0, 2.0 * kPi);
+    set_rgb(cr, state_color_rgb(state));
+    cairo_fill_preserve(cr);
+    set_rgb(cr, kInk);
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+    // Heading: a bar from halfway out to the rim, so the centre keeps the state colour.
+    const double c = std::cos(f.pose[i].theta);
+    const double s = -std::sin(f.pose[i].theta);  // pixel y points down
+    cairo_move_to(cr, x + 0.45 * r * c, y + 0.45 * r * s);
+    cairo_line_to(cr, x + r * c, y + r * s);
+    cairo_set_line_width(cr, std::max(2.0, 0.25 * r));
+    cairo_stroke(cr);
+    if (f.carrying[i] >= 0) {
+      draw_diamond(cr, x, y, 0.4 * r);
+      set_rgb(cr, kTreasure);
+      cairo_fill(cr);
+    }
+    // Battery bar above the robot.
+    const double cap = meta.battery_capacity_pct[i] > 0.0 ? meta.battery_capacity_pct[i] : 100.0;
+    const double fraction = std::clamp(f.energy_pct[i] / cap, 0.0, 1.0);
+    const double bw = std::max(16.0, 2.0 * r);
+    const double bx = x - bw / 2.0;
+    const double by = y - r - 8.0;
+    cairo_rectangle(cr, bx, by, bw, 4.0);
+    set_rgb(cr, 0x424242);
+    cairo_fill(cr);
+    cairo_rectangle(cr, bx, by, bw * fraction, 4.0);
+    set_rgb(cr, battery_color(fraction, meta.min_energy_pct / cap));
+    cairo_fill(cr);
+    if (text) {
+      set_rgb(cr, kInk);
+      show_text(cr, x + r + 1.0, y + r + 8.0, 10.0, std::to_string(i));
+    }
+  }
+}
+
+void draw_header(cairo_t* cr, const Recording& rec, const RecordingFrame& f) {
+  const RecordingMeta& meta = rec.meta;
+  set_rgb(cr, kInk);
+  show_text(
+      cr, kMarginPx, 19.0, 14.0,
+      fmt::format("{} | {} | seed {} | iteration {} | t = {:.1f} s | delivered {} (value {:g}) "
+                  "| dead {}",
+                  meta.scenario_name, meta.policy, meta.seed, f.iteration,
+                  static_cast<double>(f.iteration) * meta.dt_s, f.treasures_delivered,
+                  f.treasure_value_delivered, f.deaths),
+      true);
+}
+
+void draw_frame(cairo_t* cr, const Recording& rec, std::size_t frame, const RenderOptions& o) {
+  if (frame >= rec.frames.size()) throw std::out_of_range("render: frame index past the recording");
+  const RecordingFrame& f = rec.frames[frame];
+  const Mapping m = make_mapping(rec.meta, o);
+  set_rgb(cr, kBackground);
+  cairo_paint(cr);
+  draw_arena(cr, rec.meta, m);
+  if (o.comm_edges) draw_edges(cr, f, m);
+  if (o.trail_s > 0.0) draw_trails(cr, rec, frame, o.trail_s, m);
+  draw_sites(cr, rec.meta, f, m, o.text);
+  draw_claims(cr, rec.meta, f, m);
+  draw_robots(cr, rec.meta, f, m, o.text);
+  if (o.text) draw_header(cr, rec, f);
+}
+
+// "Nice" axis ticks (1, 2, 5 x 10^k) covering [lo, hi].
+std::vector<double> nice_ticks(double lo, double hi, int target = 6) {
+  if (!(hi > lo)) hi = lo + 1.0;
+  const double raw = (hi - lo) / target;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double k : {1.0, 2.0, 5.0, 10.0})
+    if (k * mag >= raw) {
+      step = k * mag;
+      break;
+    }
+  std::vector<double> ticks;
+  for (double t = std::ceil(lo / step) * step; t <= hi + step * 1e-9; t += step)
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  return ticks;
+}
+
+// A plot frame: data box in pixels and the value ranges mapped onto it.
+struct PlotBox {
+  double left, top, right, bottom;
+  double x_lo, x_hi, y_lo, y_hi;
+  double px(double x) const { return left + (x - x_lo) / (x_hi - x_lo) * (right - left); }
+  double py(double y) const { return bottom - (y - y_lo) / (y_hi - y_lo) * (bottom - top); }
+};
+
+void draw_plot_frame(cairo_t* cr, const PlotBox& b, const std::string& title,
+                     const std::string& y_label, double width_px) {
+  set_rgb(cr, kBackground);
+  cairo_paint(cr);
+  set_rgb(cr, kInk);
+  show_text(cr, (width_px - text_width(cr, 16.0, title)) / 2.0, 24.0, 16.0, title, true);
+  cairo_set_line_width(cr, 1.0);
+  for (double t : nice_ticks(b.y_lo, b.y_hi)) {
+    const double y = b.py(t);
+    set_rgb(cr, 0xe0e0e0);
+    cairo_move_to(cr, b.left, y);
+    cairo_line_to(cr, b.right, y);
+    cairo_stroke(cr);
+    set_rgb(cr, kInk);
+    const std::string label = fmt::format("{:g}", t);
+    show_text(cr, b.left - 6.0 - text_width(cr, 11.0, label), y + 4.0, 11.0, label);
+  }
+  set_rgb(cr, kInk);
+  cairo_rectangle(cr, b.left, b.top, b.right - b.left, b.bottom - b.top);
+  cairo_stroke(cr);
+  cairo_save(cr);
+  cairo_translate(cr, 16.0, (b.top + b.bottom) / 2.0 + text_width(cr, 12.0, y_label) / 2.0);
+  cairo_rotate(cr, -kPi / 2.0);
+  show_text(cr, 0.0, 0.0, 12.0, y_label);
+  cairo_restore(cr);
+}
+
+constexpr std::array<std::uint32_t, 10> kPalette{0x1f77b4, 0xff7f0e, 0x2ca02c, 0xd62728, 0x9467bd,
+                                                 0x8c564b, 0xe377c2, 0x7f7f7f, 0xbcbd22, 0x17becf};
+
+}  // namespace
+
+std::uint32_t state_color_rgb(RobotState state) {
+  static constexpr std::array<std::uint32_t, kRobotStateCount> kColors{
+      0x9e9e9e,  // idle
+      0x1e88e5,  // go_to_treasure
+      0x43a047,  // go_to_bin
+      0xfb8c00,  // go_to_charger
+      0xfdd835,  // wait_for_charger
+      0x8e24aa,  // charging
+      0xe53935,  // escaping_deadlock
+      0x00acc1,  // reconnecting
+      0x424242,  // dead
+  };
+  return kColors[static_cast<std::size_t>(state)];
+}
+
+Vec2 arena_to_pixel(const RecordingMeta& meta, const RenderOptions& options, Vec2 p_m) {
+  const Mapping m = make_mapping(meta, options);
+  return {m.x(p_m.x), m.y(p_m.y)};
+}
+
+Image render_frame_image(const Recording& recording, std::size_t frame,
+                         const RenderOptions& options) {
+  SurfacePtr surface(
+      cairo_image_surface_create(CAIRO_FORMAT_ARGB32, options.width_px, options.height_px));
+  {
+    ContextPtr cr(cairo_create(surface.get()));
+    draw_frame(cr.get(), recording, frame, options);
+  }
+  cairo_surface_flush(surface.get());
+  Image image;
+  image.width_px = options.width_px;
+  image.height_px = options.height_px;
+  image.argb.resize(static_cast<std::size_t>(options.width_px) *
+                    static_cast<std::size_t>(options.height_px));
+  const unsigned char* data = cairo_image_surface_get_data(surface.get());
+  const auto stride = static_cast<std::size_t>(cairo_image_surface_get_stride(surface.get()));
+  const auto row_bytes = static_cast<std::size_t>(options.width_px) * 4;
+  for (std::size_t y = 0; y < static_cast<std::size_t>(options.height_px); ++y)
+    std::memcpy(image.argb.data() + y * static_cast<std::size_t>(options.width_px),
+                data + y * stride, row_bytes);
+  return image;
+}
+
+void render_frame_file(const Recording& recording, std::size_t frame, const std::string& path,
+                       const RenderOptions& options) {
+  draw_to_file(path, options.width_px, options.height_px,
+               [&](cairo_t* cr) { draw_frame(cr, recording, frame, options); });
+}
+
+bool ffmpeg_available() {
+  const char* path = std::getenv("PATH");
+  if (path == nullptr) return false;
+  const std::string dirs(path);
+  std::size_t start = 0;
+  while (start <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const std::filesystem::path candidate =
+        std::filesystem::path(dirs.substr(start, end - start)) / "ffmpeg";
+    std::error_code ec;
+    const auto status = std::filesystem::status(candidate, ec);
+    if (!ec && std::filesystem::is_regular_file(status) &&
+        (status.permissions() & std::filesystem::perms::others_exec) !=
+            std::filesystem::perms::none)
+      return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+namespace {
+std::string shell_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+}  // namespace
+
+void render_video(const Recording& recording, const std::string& path, const RenderOptions& options,
+                  int fps, std::size_t stride) {
+  if (!ffmpeg_available())
+    throw std::runtime_error(
+        "ffmpeg is not installed (not found on PATH): install it (Debian: apt-get install ffmpeg) "
+        "to encode videos, or render single frames with --at ITERATION -o frame.png");
+  if (recording.frames.empty()) throw InputError(path, "", "the recording has no frames");
+  RenderOptions o = options;
+  // yuv420p needs even dimensions.
+  o.width_px -= o.width_px % 2;
+  o.height_px -= o.height_px % 2;
+  const std::filesystem::path target(path);
+  const std::filesystem::path partial =
+      target.parent_path() /
+      ("." + target.stem().string() + ".partial" + target.extension().string());
+  const std::string command = fmt::format(
+      "ffmpeg -y -loglevel error -f rawvideo -pix_fmt bgra -s {}x{} -r {} -i - -pix_fmt yuv420p {}",
+      o.width_px, o.height_px, std::max(1, fps), shell_quote(partial.string()));
+  // A failing ffmpeg closes the pipe; report it instead of dying of SIGPIPE.
+  const auto previous = std::signal(SIGPIPE, SIG_IGN);
+  FILE* pipe = popen(command.c_str(), "w");
+  if (pipe == nullptr) {
+    std::signal(SIGPIPE, previous);
+    throw std::runtime_error("cannot start ffmpeg");
+  }
+  bool write_ok = true;
+  for (std::size_t k = 0; k < recording.frames.size() && write_ok;
+       k += std::max<std::size_t>(1, stride)) {
+    const Image image = render_frame_image(recording, k, o);
+    write_ok = std::fwrite(image.argb.data(), 4, image.argb.size(), pipe) == image.argb.size();
+  }
+  const int status = pclose(pipe);
+  std::signal(SIGPIPE, previous);
+  std::error_code ec;
+  if (!write_ok || status != 0) {
+    std::filesystem::remove(partial, ec);
+    throw std::runtime_error(path + ": ffmpeg failed to encode the video (exit status " +
+                             std::to_string(status) + ")");
+  }
+  std::filesystem::rename(partial, target, ec);
+  if (ec) throw std::runtime_error(path + ": cannot move the video into place: " + ec.message());
+}
+
+void plot_metric_bars(const std::string& path, const std::string& title,
+                      const std::vector<std::string>& labels, const std::vector<double>& means,
+                      const std::vector<double>& ci_low, const std::vector<double>& ci_high) {
+  const std::size_t n = labels.size();
+  if (means.size() != n || ci_low.size() != n || ci_high.size() != n)
+    throw std::invalid_argument("plot_metric_bars: labels, means and CIs differ in length");
+  constexpr int kWidth = 800;
+  constexpr int kHeight = 500;
+  double lo = 0.0;
+  double hi = 0.0;
+  for (std::size_t k = 0; k < n; ++k)
+    for (double v : {means[k], ci_low[k], ci_high[k]})
+      if (std::isfinite(v)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+  if (hi <= lo) hi = lo + 1.0;
+  const double pad = 0.08 * (hi - lo);
+  PlotBox b{70.0,
+            40.0,
+            kWidth - 20.0,
+            kHeight - 90.0,
+            0.0,
+            static_cast<double>(std::max<std::size_t>(1, n)),
+            lo < 0.0 ? lo - pad : 0.0,
+            hi + pad};
+  draw_to_file(path, kWidth, kHeight, [&](cairo_t* cr) {
+    draw_plot_frame(cr, b, title, "", kWidth);
+    for (std::size_t k = 0; k < n; ++k) {
+      const double center = b.px(static_cast<double>(k) + 0.5);
+      const double half = 0.3 * (b.px(1.0) - b.px(0.0));
+      if (std::isfinite(means[k])) {
+        const double y0 = b.py(0.0);
+        const double y1 = b.py(means[k]);
+        cairo_rectangle(cr, center - half, std::min(y0, y1), 2.0 * half, std::abs(y1 - y0));
+        set_rgb(cr, kPalette[k % kPalette.size()], 0.85);
+        cairo_fill(cr);
+      }
+      if (std::isfinite(ci_low[k]) && std::isfinite(ci_high[k])) {
+        const double cap = 0.35 * half;
+        set_rgb(cr, kInk);
+        cairo_set_line_width(cr, 1.5);
+        cairo_move_to(cr, center, b.py(ci_low[k]));
+        cairo_line_to(cr, center, b.py(ci_high[k]));
+        for (double v : {ci_low[k], ci_high[k]}) {
+          cairo_move_to(cr, center - cap, b.py(v));
+          cairo_line_to(cr, center + cap, b.py(v));
+        }
+        cairo_stroke(cr);
+      }
+      // Labels are drawn slanted so that long configuration names still fit.
+      set_rgb(cr, kInk);
+      cairo_save(cr);
+      cairo_translate(cr, center, b.bottom + 14.0);
+      cairo_rotate(cr, n > 4 ? 0.5 : 0.0);
+      const double w = text_width(cr, 11.0, labels[k]);
+      show_text(cr, n > 4 ? -8.0 : -w / 2.0, 0.0, 11.0, labels[k]);
+      cairo_restore(cr);
+    }
+  });
+}
+
+void plot_battery_over_time(const std::string& path, const std::string& title,
+                            const std::vector<double>& time_s,
+                            const std::vector<std::vector<double>>& energy_pct,
+                            const std::vector<std::string>& labels, double min_energy_pct) {
+  for (const auto& series : energy_pct)
+    if (series.size() != time_s.size())
+      throw std::invalid_argument("plot_battery_over_time: a series differs in length from time_s");
+  constexpr int kWidth = 900;
+  constexpr int kHeight = 500;
+  double e_max = 100.0;
+  for (const auto& series : energy_pct)
+    for (double v : series)
+      if (std::isfinite(v)) e_max = std::max(e_max, v);
+  const double t_max = time_s.empty() ? 1.0 : std::max(time_s.back(), 1e-9);
+  const double legend_w = 110.0;
+  PlotBox b{70.0, 40.0, kWidth - 20.0 - legend_w, kHeight - 50.0, 0.0, t_max, 0.0, e_max * 1.02};
+  draw_to_file(path, kWidth, kHeight, [&](cairo_t* cr) {
+    draw_plot_frame(cr, b, title, "battery (%)", kWidth);
+    set_rgb(cr, kInk);
+    for (double t : nice_ticks(0.0, t_max)) {
+      const std::string label = fmt::format("{:g}", t);
+      show_text(cr, b.px(t) - text_width(cr, 11.0, label) / 2.0, b.bottom + 16.0, 11.0, label);
+    }
+    show_text(cr, (b.left + b.right) / 2.0 - 20.0, b.bottom + 36.0, 12.0, "time (s)");
+    if (min_energy_pct > 0.0) {
+      const double dashes[] = {6.0, 4.0};
+      cairo_set_dash(cr, dashes, 2, 0.0);
+      set_rgb(cr, 0xe53935);
+      cairo_move_to(cr, b.left, b.py(min_energy_pct));
+      cairo_line_to(cr, b.right, b.py(min_energy_pct));
+      cairo_stroke(cr);
+      cairo_set_dash(cr, nullptr, 0, 0.0);
+    }
+    cairo_save(cr);
+    cairo_rectangle(cr, b.left, b.top, b.right - b.left, b.bottom - b.top);
+    cairo_clip(cr);
+    cairo_set_line_width(cr, 1.5);
+    for (std::size_t i = 0; i < energy_pct.size(); ++i) {
+      for (std::size_t k = 0; k < time_s.size(); ++k)
+        cairo_line_to(cr, b.px(time_s[k]), b.py(energy_pct[i][k]));
+      set_rgb(cr, kPalette[i % kPalette.size()]);
+      cairo_stroke(cr);
+    }
+    cairo_restore(cr);
+    for (std::size_t i = 0; i < energy_pct.size() && i < 20; ++i) {
+      const double y = b.top + 10.0 + 16.0 * static_cast<double>(i);
+      set_rgb(cr, kPalette[i % kPalette.size()]);
+      cairo_rectangle(cr, b.right + 12.0, y - 8.0, 14.0, 4.0);
+      cairo_fill(cr);
+      set_rgb(cr, kInk);
+      show_text(cr, b.right + 32.0, y - 2.0, 11.0,
+                i < labels.size() ? labels[i] : fmt::format("robot {}", i));
+    }
+  });
+}
+
+void plot_battery_over_time(const std::string& path, const Recording& recording) {
+  const std::size_t n = recording.meta.robot_count();
+  std::vector<double> time_s;
+  std::vector<std::vector<double>> energy(n);
+  for (const RecordingFrame& f : recording.frames) {
+    time_s.push_back(static_cast<double>(f.iteration) * recording.meta.dt_s);
+    for (std::size_t i = 0; i < n; ++i) energy[i].push_back(f.energy_pct[i]);
+  }
+  plot_battery_over_time(
+      path,
+      fmt::format("Battery over time: {}, {}, seed {}", recording.meta.scenario_name,
+                  recording.meta.policy, recording.meta.seed),
+      time_s, energy, {}, recording.meta.min_energy_pct);
+}
+
+}  // namespace endure
