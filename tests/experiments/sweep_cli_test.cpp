@@ -1,0 +1,179 @@
+// The CLI end to end (ENDURE_CLI is the built binary): exit codes, nothing written on bad input,
+// a real kill -9 in the middle of a sweep, and --jobs independence of every output file.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+class SweepCliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("endure_sweep_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+    return dir_ / name;
+  }
+  /// Runs the CLI with `args`; returns its exit code, stderr into `err`.
+  int cli(const std::string& args, std::string* err = nullptr) const {
+    const fs::path err_file = dir_ / "stderr.txt";
+    const std::string cmd = std::string(ENDURE_CLI) + " " + args + " > " +
+                            (dir_ / "stdout.txt").string() + " 2> " + err_file.string();
+    const int status = std::system(cmd.c_str());
+    if (err) *err = read(err_file);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  static std::size_t lines(const fs::path& p) {
+    const std::string s = read(p);
+    return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+  }
+
+  fs::path dir_;
+};
+
+// Long enough that a kill lands mid-sweep: 80 runs, one at a time.
+constexpr const char* kSlowSweep = R"(
+seeds = 40
+iterations = 1500
+[grid]
+policy = ["greedy", "energy-aware"]
+)";
+
+TEST_F(SweepCliTest, MalformedSweepExitsTwoAndWritesNothing) {
+  const fs::path bad =
+      write("bad.toml", "seeds = 3\niterations = 10\n[grid]\n\"comms.nope\" = [1]\n");
+  std::string err;
+  EXPECT_EQ(cli("sweep " + bad.string() + " --out " + (dir_ / "out").string(), &err), 2);
+  EXPECT_NE(err.find("bad.toml"), std::string::npos) << err;
+  EXPECT_NE(err.find("grid.comms.nope"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+
+  const fs::path syntax = write("syntax.toml", "seeds = [1, 2\n");
+  EXPECT_EQ(cli("sweep " + syntax.string() + " --out " + (dir_ / "out").string(), &err), 2);
+  EXPECT_NE(err.find("malformed TOML"), std::string::npos) << err;
+  EXPECT_EQ(
+      cli("sweep " + (dir_ / "missing.toml").string() + " --out " + (dir_ / "out").string(), &err),
+      2);
+  EXPECT_NE(err.find("no such file"), std::string::npos) << err;
+  const fs::path good = write("good.toml", "seeds = 1\niterations = 10\n");
+  EXPECT_EQ(cli("sweep " + good.string() + " --shard 3/2 --out " + (dir_ / "out").string(), &err),
+            2);
+  EXPECT_NE(err.find("--shard"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST_F(SweepCliTest, ResumeAfterKillNineLosesAndDuplicatesNothing) {
+  const fs::path sweep = write("slow.toml", kSlowSweep);
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --jobs 2 --out " + (dir_ / "reference").string()), 0);
+
+  const fs::path out = dir_ / "killed";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::execl(ENDURE_CLI, ENDURE_CLI, "sweep", sweep.c_str(), "--jobs", "1", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Kill once some rows are durable but long before the end.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(fs::exists(out / "runs.csv") && lines(out / "runs.csv") >= 6))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the sweep finished before it could be killed";
+  const std::size_t rows_at_kill = lines(out / "runs.csv") - 1;
+  EXPECT_LT(rows_at_kill, 80u);
+
+  std::string err;
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --jobs 2 --out " + out.string(), &err), 0) << err;
+  const std::string report = read(dir_ / "stdout.txt");
+  EXPECT_NE(report.find(std::to_string(rows_at_kill) + " already done"), std::string::npos)
+      << report;
+  EXPECT_TRUE(read(out / "runs.csv") == read(dir_ / "reference" / "runs.csv"));
+  EXPECT_EQ(read(out / "summary.csv"), read(dir_ / "reference" / "summary.csv"));
+}
+
+TEST_F(SweepCliTest, SweepOutputIsTheSameForOneOrTwoJobs) {
+  const fs::path sweep = write(
+      "s.toml", "seeds = 4\niterations = 200\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n");
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --jobs 1 --out " + (dir_ / "j1").string()), 0);
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --jobs 2 --out " + (dir_ / "j2").string()), 0);
+  EXPECT_EQ(lines(dir_ / "j1" / "runs.csv"), 9u);
+  EXPECT_EQ(read(dir_ / "j1" / "runs.csv"), read(dir_ / "j2" / "runs.csv"));
+  EXPECT_EQ(read(dir_ / "j1" / "summary.md"), read(dir_ / "j2" / "summary.md"));
+}
+
+TEST_F(SweepCliTest, ReproduceWritesTheSameFilesForOneOrTwoJobs) {
+  const std::string args = " --seeds 2 --iterations 100,150 --out ";
+  ASSERT_EQ(cli("reproduce --jobs 1" + args + (dir_ / "j1").string()), 0);
+  ASSERT_EQ(cli("reproduce --jobs 2" + args + (dir_ / "j2").string()), 0);
+  EXPECT_EQ(lines(dir_ / "j1" / "runs.csv"), 1u + 5u * 2u * 2u);
+  EXPECT_EQ(read(dir_ / "j1" / "runs.csv"), read(dir_ / "j2" / "runs.csv"));
+  // The command line written into them names the --out folder; everything else must match.
+  for (const char* name : {"summary.json", "tables.md"}) {
+    std::string two = read(dir_ / "j2" / name);
+    const std::string j2 = (dir_ / "j2").string();
+    two.replace(two.find(j2), j2.size(), (dir_ / "j1").string());
+    EXPECT_TRUE(read(dir_ / "j1" / name) == two) << name << " differs between --jobs 1 and 2";
+  }
+  const std::string tables = read(dir_ / "j1" / "tables.md");
+  EXPECT_NE(tables.find("n = 2 seeds"), std::string::npos);
+  EXPECT_NE(tables.find("reproduce --seeds 2 --iterations 100,150"), std::string::npos);
+}
+
+TEST_F(SweepCliTest, ReproduceRejectsBadFlagsWithExitTwo) {
+  std::string err;
+  EXPECT_EQ(cli("reproduce --seeds 0 --out " + (dir_ / "o").string(), &err), 2);
+  EXPECT_EQ(cli("reproduce --set robots.count=-3 --seeds 2 --out " + (dir_ / "o").string(), &err),
+            2);
+  EXPECT_NE(err.find("robots.count"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+}
+
+TEST_F(SweepCliTest, CollateMergesShardFolders) {
+  const fs::path sweep = write(
+      "s.toml", "seeds = 3\niterations = 100\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n");
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --out " + (dir_ / "all").string()), 0);
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --shard 0/2 --out " + (dir_ / "a").string()), 0);
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --shard 1/2 --out " + (dir_ / "b").string()), 0);
+  ASSERT_EQ(cli("collate " + (dir_ / "a").string() + " " + (dir_ / "b").string() + " --out " +
+                (dir_ / "m").string()),
+            0);
+  EXPECT_EQ(read(dir_ / "m" / "runs.csv"), read(dir_ / "all" / "runs.csv"));
+  std::string err;
+  EXPECT_EQ(cli("collate " + (dir_ / "a").string() + " " + (dir_ / "a").string() + " --out " +
+                    (dir_ / "m2").string(),
+                &err),
+            2);
+  EXPECT_NE(err.find("duplicate"), std::string::npos) << err;
+}
+
+}  // namespace

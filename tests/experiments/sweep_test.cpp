@@ -1,0 +1,194 @@
+#include "endure/experiments/sweep.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "endure/core/errors.hpp"
+#include "endure/io/sweep_toml.hpp"
+
+namespace endure {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kGridSweep = R"(
+seeds = 3
+iterations = 120
+[grid]
+policy = ["greedy", "energy-aware"]
+comms.comm_range_m = [0.6, 2.0]
+)";
+
+class SweepTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("endure_sweep_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  static std::string read(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+  static SweepPlan plan(const char* text) {
+    return plan_sweep(parse_sweep_toml(text, "s.toml", "."));
+  }
+  fs::path dir_;
+};
+
+/// The problems of an InputError as one string, for matching.
+std::string problems_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    std::string all;
+    for (const auto& p : e.problems()) all += p.to_string() + "\n";
+    return all;
+  }
+  return "(no error)";
+}
+
+TEST_F(SweepTest, GridIsTheCartesianProductTimesSeeds) {
+  const SweepPlan p = plan(kGridSweep);
+  ASSERT_EQ(p.runs.size(), 2u * 2u * 3u);
+  // Axes in key order (comms.comm_range_m, then policy.name), the last fastest, seeds innermost.
+  EXPECT_EQ(p.runs[0].configuration, "comms.comm_range_m=0.6 policy.name=\"greedy\"");
+  EXPECT_EQ(p.runs[3].configuration, "comms.comm_range_m=0.6 policy.name=\"energy-aware\"");
+  EXPECT_EQ(p.runs[6].configuration, "comms.comm_range_m=2.0 policy.name=\"greedy\"");
+  EXPECT_EQ(p.runs[2].seed, 3u);
+  EXPECT_EQ(p.runs[11].index, 11u);
+  EXPECT_EQ(p.runs[0].overrides,
+            (std::vector<std::string>{"comms.comm_range_m=0.6", "policy.name=\"greedy\""}));
+}
+
+TEST_F(SweepTest, ListedRunsAreCrossedWithTheGrid) {
+  const SweepPlan p = plan(R"(
+seeds = [5, 9]
+iterations = [100, 200]
+set = ["robots.count=4"]
+[[runs]]
+name = "ea-no-deadlock"
+policy = "energy-aware"
+"policy.deadlock_avoidance" = false
+[[runs]]
+name = "greedy"
+policy = "greedy"
+[grid]
+"safety.barrier" = [true, false]
+)");
+  ASSERT_EQ(p.runs.size(), 2u * 2u * 2u * 2u);
+  EXPECT_EQ(p.runs[0].configuration, "ea-no-deadlock safety.barrier=true");
+  EXPECT_EQ(p.runs[0].seed, 5u);
+  EXPECT_EQ(p.runs[1].seed, 9u);
+  EXPECT_EQ(p.runs[2].iterations, 200);
+  EXPECT_EQ(p.runs[0].overrides.front(), "robots.count=4");
+  EXPECT_EQ(p.runs[8].configuration, "greedy safety.barrier=true");
+}
+
+TEST_F(SweepTest, MalformedFilesNameFileKeyAndProblem) {
+  EXPECT_NE(problems_of([] {
+              plan("seeds = 3\niterations = 10\nbogus = 1\n");
+            }).find("s.toml: bogus: unknown key"),
+            std::string::npos);
+  EXPECT_NE(problems_of([] {
+              plan("seeds = 3\niterations = 10\n[grid]\npolicy = \"greedy\"\n");
+            }).find("s.toml: grid.policy: expected a non-empty array"),
+            std::string::npos);
+  const std::string unknown =
+      problems_of([] { plan("seeds = 3\niterations = 10\n[grid]\ncomms.range = [1.0]\n"); });
+  EXPECT_NE(unknown.find("s.toml: grid.comms.range[0]"), std::string::npos) << unknown;
+  const std::string invalid =
+      problems_of([] { plan("seeds = 2\niterations = 10\n[grid]\n\"robots.count\" = [3, -1]\n"); });
+  EXPECT_NE(invalid.find("s.toml"), std::string::npos) << invalid;
+  EXPECT_NE(invalid.find("robots.count"), std::string::npos) << invalid;
+  EXPECT_NE(problems_of([] { plan("iterations = 10\n"); }).find("seeds: missing"),
+            std::string::npos);
+  EXPECT_NE(problems_of([] {
+              plan("seeds = 2\niterations = 10\n[grid\n");
+            }).find("malformed TOML at line 3"),
+            std::string::npos);
+}
+
+TEST_F(SweepTest, ShardsCollatedEqualTheUnshardedSweep) {
+  const SweepPlan p = plan(kGridSweep);
+  run_sweep(p, (dir_ / "all").string(), 2, {});
+  for (std::size_t k = 0; k < 3; ++k) {
+    const SweepOutcome o = run_sweep(p, (dir_ / ("s" + std::to_string(k))).string(), 1, {k, 3});
+    EXPECT_EQ(o.in_shard, 4u);
+    EXPECT_EQ(o.ran, 4u);
+  }
+  collate({(dir_ / "s2").string(), (dir_ / "s0").string(), (dir_ / "s1").string()},
+          (dir_ / "merged").string());
+  EXPECT_EQ(read(dir_ / "merged" / "runs.csv"), read(dir_ / "all" / "runs.csv"));
+  EXPECT_EQ(read(dir_ / "merged" / "summary.csv"), read(dir_ / "all" / "summary.csv"));
+}
+
+TEST_F(SweepTest, CollateRefusesDuplicatesAndConflicts) {
+  const SweepPlan p = plan(kGridSweep);
+  run_sweep(p, (dir_ / "a").string(), 2, {0, 2});
+  const std::string dup = problems_of([&] {
+    collate({(dir_ / "a").string(), (dir_ / "a").string()}, (dir_ / "m").string());
+  });
+  EXPECT_NE(dup.find("duplicate"), std::string::npos) << dup;
+  // A row that differs (e.g. from another binary) under the same index is a conflict.
+  fs::create_directories(dir_ / "b");
+  std::string text = read(dir_ / "a" / "runs.csv");
+  const auto row0_end = text.find('\n', text.find("\n0,") + 1);
+  text.insert(row0_end, "7");
+  std::ofstream(dir_ / "b" / "runs.csv") << text;
+  const std::string conflict = problems_of([&] {
+    collate({(dir_ / "a").string(), (dir_ / "b").string()}, (dir_ / "m").string());
+  });
+  EXPECT_NE(conflict.find("conflicts"), std::string::npos) << conflict;
+  EXPECT_FALSE(fs::exists(dir_ / "m"));
+}
+
+TEST_F(SweepTest, ResumeDropsATornLineAndRunsOnlyWhatIsMissing) {
+  const SweepPlan p = plan(kGridSweep);
+  run_sweep(p, (dir_ / "full").string(), 2, {});
+  const std::string full = read(dir_ / "full" / "runs.csv");
+  // Keep the header and the first 5 rows, then half of the 6th (a crash mid-write).
+  std::size_t cut = 0;
+  for (int k = 0; k < 6; ++k) cut = full.find('\n', cut) + 1;
+  const std::size_t half = cut + (full.find('\n', cut) - cut) / 2;
+  fs::create_directories(dir_ / "resumed");
+  std::ofstream(dir_ / "resumed" / "runs.csv") << full.substr(0, half);
+  const SweepOutcome o = run_sweep(p, (dir_ / "resumed").string(), 2, {});
+  EXPECT_TRUE(o.dropped_torn_line);
+  EXPECT_EQ(o.already_done, 5u);
+  EXPECT_EQ(o.ran, 7u);
+  EXPECT_EQ(read(dir_ / "resumed" / "runs.csv"), full);
+  // Running a finished sweep again runs nothing and changes nothing.
+  const SweepOutcome again = run_sweep(p, (dir_ / "resumed").string(), 2, {});
+  EXPECT_EQ(again.ran, 0u);
+  EXPECT_EQ(read(dir_ / "resumed" / "runs.csv"), full);
+}
+
+TEST_F(SweepTest, ResumeRefusesAnotherSweepsResults) {
+  run_sweep(plan(kGridSweep), (dir_ / "x").string(), 2, {0, 4});
+  const std::string other = problems_of([&] {
+    run_sweep(
+        plan("seeds = 3\niterations = 130\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n"),
+        (dir_ / "x").string(), 2, {});
+  });
+  EXPECT_NE(other.find("not run 0 of this sweep"), std::string::npos) << other;
+}
+
+TEST(Shard, Parses) {
+  const Shard s = parse_shard("2/5");
+  EXPECT_EQ(s.k, 2u);
+  EXPECT_EQ(s.count, 5u);
+  EXPECT_TRUE(s.contains(7));
+  EXPECT_FALSE(s.contains(8));
+  EXPECT_THROW(parse_shard("5/5"), InputError);
+  EXPECT_THROW(parse_shard("1"), InputError);
+  EXPECT_THROW(parse_shard("a/b"), InputError);
+}
+
+}  // namespace
+}  // namespace endure
