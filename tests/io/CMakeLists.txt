@@ -1,4 +1,6 @@
 endure_add_test(io
   scenario_toml_test.cpp
   atomic_file_test.cpp
+  recording_test.cpp
+  render_test.cpp
 )
