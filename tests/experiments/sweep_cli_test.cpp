@@ -15,6 +15,8 @@
 #include <string>
 #include <thread>
 
+#include "endure/io/results_csv.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -174,6 +176,36 @@ TEST_F(SweepCliTest, CollateMergesShardFolders) {
                 &err),
             2);
   EXPECT_NE(err.find("duplicate"), std::string::npos) << err;
+}
+
+TEST_F(SweepCliTest, EveryRowIsReproducibleWithEndureRun) {
+  ASSERT_EQ(cli("reproduce --seeds 2 --iterations 120 --out " + (dir_ / "r").string()), 0);
+  const std::string text = read(dir_ / "r" / "runs.csv");
+  std::vector<std::string> lines_of_file;
+  for (std::size_t pos = 0, nl; (nl = text.find('\n', pos)) != std::string::npos; pos = nl + 1)
+    lines_of_file.push_back(text.substr(pos, nl - pos));
+  const auto header = *endure::parse_csv_line(lines_of_file.at(0));
+  auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  for (std::size_t k : {1u, 4u, 5u}) {  // baseline, no-deadlock-avoidance, deadlock-avoidance
+    const auto row = *endure::parse_csv_line(lines_of_file.at(k));
+    std::string args =
+        "run --json --seed " + row[col("seed")] + " --iterations " + row[col("iterations")];
+    std::string overrides = row[col("overrides")];
+    for (std::size_t pos = 0; pos <= overrides.size();) {
+      const std::size_t end = std::min(overrides.find(';', pos), overrides.size());
+      args += " --set '" + overrides.substr(pos, end - pos) + "'";
+      pos = end + 1;
+    }
+    ASSERT_EQ(cli(args), 0) << args;
+    const std::string json = read(dir_ / "stdout.txt");
+    EXPECT_NE(json.find("\"scenario_hash\": \"" + row[col("scenario_hash")] + "\""),
+              std::string::npos)
+        << args;
+    EXPECT_NE(json.find("\"world_hash\": \"" + row[col("world_hash")] + "\""), std::string::npos)
+        << args;
+  }
 }
 
 }  // namespace
