@@ -20,8 +20,8 @@ struct RobotParamsDef;
 void apply_energy(const Scenario& scenario, WorldState& world, std::span<const Pose> previous_poses,
                   std::span<double> distance_m, StepEvents& events);
 
-/// Cruise speed (m/s) that energy predictions assume: the SI controller's speed limit, capped
-/// by the robot's own limit. Straight-line travel at this speed is what the controller does.
+/// Speed (m/s) that energy predictions assume: the SI controller's speed limit, capped by the
+/// robot's own limit. Straight-line travel at this speed is what the controller does.
 double cruise_speed_mps(const Scenario& scenario, std::size_t robot);
 
 /// Predicted energy (pct) to travel `distance_m` at cruise speed: per iteration alpha (+gamma

@@ -108,6 +108,7 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
   m.emplace_back("treasure_value_delivered", world.treasure_value_delivered);
   // Extras (paper-spec.md, metrics).
   m.emplace_back("deaths", static_cast<double>(r.size() - alive_end));
+  m.emplace_back("treasures_dropped", static_cast<double>(world.treasures_dropped));
   m.emplace_back("first_death_s", s.death_times_s.empty() ? -1.0 : s.death_times_s.front());
   m.emplace_back("go_to_charger_iterations", iters(RobotState::kGoToCharger));
   m.emplace_back("charging_iterations", iters(RobotState::kCharging));

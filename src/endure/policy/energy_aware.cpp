@@ -133,6 +133,33 @@ EnergyAwarePolicy::StationChoice EnergyAwarePolicy::best_station(const PolicyVie
   return best;
 }
 
+StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i) const {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotParamsDef& params = view.scenario.robot(i);
+  const Vec2 p = view.world.robots.pose[i].position();
+  const std::int64_t now = view.world.iteration;
+  const double speed = cruise_speed_mps(view.scenario, i);
+  StationId best = nearest_station(view.scenario, p);
+  double best_score = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    const Vec2 pad = def.sites.stations[s].position_m;
+    const double travel_pct =
+        travel_energy_pct(params, view.planner.path_length_m(p, pad), speed, def.dt_s, false);
+    if (travel_pct + def.policy.min_energy_pct > view.world.robots.energy_pct[i]) continue;
+    double residents = 0.0;
+    for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+      if (k == i || !believed_alive(i, k, now)) continue;
+      const RobotRecord& rec = gossip_.known(i, k);
+      if (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM) residents += 1.0;
+    }
+    // A resident costs about one charge of waiting (20% of static drain at the paper's rates);
+    // travel is paid once.
+    const double score = residents * 20.0 + travel_pct;
+    if (score < best_score) best_score = score, best = StationId{s};
+  }
+  return best;
+}
+
 RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::size_t i) const {
   const RobotColumns& r = view.world.robots;
   const ScenarioDef& def = view.scenario.def();
@@ -216,11 +243,9 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   const RobotColumns& r = view.world.robots;
   const ScenarioDef& def = view.scenario.def();
   Agent& a = agents_[i];
-  if (r.carrying[i].valid() || r.task[i].kind == Task::Kind::kCharge ||
-      r.state[i] == RobotState::kEscapingDeadlock)
-    return;
+  if (r.task[i].kind == Task::Kind::kCharge || r.state[i] == RobotState::kEscapingDeadlock) return;
+  if (r.carrying[i].valid()) return abandon_if_stranded(view, i, commands);
   const RobotParamsDef& params = view.scenario.robot(i);
-  const Vec2 p = r.pose[i].position();
   RechargeInputs in = recharge_inputs(view, i);
   const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
   in.any_feasible_task = heading_to_treasure
@@ -238,11 +263,11 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
     d.charge_now = d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
     d.charge_to_pct = params.battery_capacity_pct;
   }
-  // Parking: beside the nearest station, on a spot picked by id so no coordination is needed.
+  // Parking: beside the station with the fewest robots around it among those it can afford to
+  // reach (so stations share the team's charging), on a spot picked by id.
   const auto park = [&] {
-    if (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kPark)
-      commands[i] = Command::park(
-          park_position(view.scenario, nearest_station(view.scenario, p), i % kParkSpotsPerStation));
+    if (r.task[i].kind != Task::Kind::kNone || r.detour[i] == Detour::kPark) return;
+    commands[i] = Command::park(park_position(view.scenario, home_station(view, i), i % kParkSpotsPerStation));
   };
   if (d.park) return park();
   if (!d.charge_now) return;
@@ -256,6 +281,30 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   a.claim = TreasureId{};
   a.claim_utility = 0.0;
   (d.forced ? forced_recharges_ : planned_recharges_) += 1;
+}
+
+void EnergyAwarePolicy::abandon_if_stranded(const PolicyView& view, std::size_t i,
+                                            std::vector<Command>& commands) {
+  // A loaded robot slowed down (a crowd at the bin, an escape) may no longer afford the rest
+  // of its trip. At the last moment it can still reach a station, it drops the load.
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const RobotParamsDef& params = view.scenario.robot(i);
+  const Vec2 p = r.pose[i].position();
+  const Vec2 bin = def.sites.bins[r.bin[i].index()].position_m;
+  const double speed = cruise_speed_mps(view.scenario, i);
+  const StationId after = nearest_station(view.scenario, bin);
+  const double finish_pct =
+      travel_energy_pct(params, view.planner.path_length_m(p, bin), speed, def.dt_s, true) +
+      travel_energy_pct(params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
+                        speed, def.dt_s, false) +
+      def.policy.arrival_reserve_pct;
+  const StationChoice station = best_station(view, i);
+  const double must_leave_pct = station.travel_pct + def.policy.arrival_reserve_pct +
+                                station.wait_iterations * params.static_drain_pct + kParkMarginPct;
+  if (r.energy_pct[i] >= finish_pct || r.energy_pct[i] > must_leave_pct) return;
+  commands[i] = Command::charge(station.station, params.battery_capacity_pct);
+  ++forced_recharges_;
 }
 
 void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
@@ -279,7 +328,9 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
     const RobotParamsDef& theirs = view.scenario.robot(k);
     const double left_iterations =
         (rec.energy_pct - def.policy.arrival_reserve_pct) / theirs.static_drain_pct;
-    if (left_iterations < remaining_iterations + kPadSwapIterations) {
+    // Critical: it would run dry before this charge ends.
+    const bool critical = left_iterations < remaining_iterations + kPadSwapIterations;
+    if (critical) {
       commands[i] = Command::charge(task.station, r.energy_pct[i]);
       ++yields_;
       return;
@@ -353,8 +404,12 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
     const double reach_m = cruise_speed_mps(view.scenario, i) * def.policy.escape_time_s;
     const Vec2 goal = clamp_to_arena(p + reach_m * Vec2{std::cos(angle), std::sin(angle)},
                                      def.arena, 0.15);
-    commands[i] = Command::escape(
-        goal, static_cast<std::int64_t>(std::ceil(def.policy.escape_time_s / def.dt_s)));
+    // Symmetric escapes often meet again at the same goal; the robot with more energy (ties:
+    // higher id) yields by escaping three times longer, so the other gets through first.
+    const bool yields = rec.energy_pct < r.energy_pct[i] ||
+                        (rec.energy_pct == r.energy_pct[i] && k < i);
+    const double escape_s = def.policy.escape_time_s * (yields ? 2.0 : 1.0);
+    commands[i] = Command::escape(goal, static_cast<std::int64_t>(std::ceil(escape_s / def.dt_s)));
     detections_.emplace_back(static_cast<std::int32_t>(std::min(i, k)),
                              static_cast<std::int32_t>(std::max(i, k)));
     std::fill(a.close_since.begin(), a.close_since.end(), -1);

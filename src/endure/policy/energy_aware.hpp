@@ -21,6 +21,8 @@ inline constexpr std::int64_t kStaleRecordIterations = 30;
 
 /// Iterations allowed for the next robot to reach the pad once a charging robot leaves it.
 inline constexpr double kPadSwapIterations = 60.0;
+/// Robots within this distance (m) of a station count as living off it.
+inline constexpr double kResidentRadiusM = 0.8;
 /// Share of its planned episode wait a robot keeps in reserve.
 inline constexpr double kPlannedWaitShare = 1.0;
 
@@ -56,6 +58,7 @@ class EnergyAwarePolicy final : public Policy {
   void start_iteration(const PolicyView& view, std::size_t i);
   void maybe_recharge(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   bool auction_step(const PolicyView& view, std::size_t i);
+  void abandon_if_stranded(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void yield_station(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void maintain_connectivity(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
@@ -66,6 +69,8 @@ class EnergyAwarePolicy final : public Policy {
     double wait_iterations = 0.0;  ///< known queue ahead
   };
   StationChoice best_station(const PolicyView& view, std::size_t i) const;
+  /// The station robot i parks beside: fewest robots around it, among those it can reach.
+  StationId home_station(const PolicyView& view, std::size_t i) const;
   /// Algorithm 1's inputs for robot i from what it knows (any_feasible_task left true).
   RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
   bool believed_alive(std::size_t i, std::size_t k, std::int64_t now) const;

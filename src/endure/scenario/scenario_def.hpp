@@ -121,7 +121,7 @@ struct PolicyDef {
   bool recharge_planner = true;   ///< Algorithm 1 on/off (off: fixed-threshold recharging)
   bool deadlock_avoidance = true;
   bool connectivity_maintenance = true;
-  double deadlock_distance_m = 0.25;
+  double deadlock_distance_m = 0.35;  ///< above Ds + look-ahead: a pair stalled at one goal
   double deadlock_time_s = 3.0;
   double deadlock_noise_rad = 0.7;
   double escape_time_s = 1.5;

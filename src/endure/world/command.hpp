@@ -14,7 +14,7 @@ struct Command {
   enum class Kind : std::uint8_t {
     kKeep,            ///< carry on
     kFetch,           ///< claim treasure site `treasure` (allowed when not carrying)
-    kCharge,          ///< go charge at `station` to `charge_to_pct` (not while carrying)
+    kCharge,          ///< go charge at `station` to `charge_to_pct`; a carried load is dropped
     kWaitForStation,  ///< low battery, no station free: wait in place (greedy baseline)
     kEscape,          ///< deadlock escape: drive to `goal_m` for `duration_iterations`
     kReconnect,       ///< idle and cut off: drive to `goal_m` until reconnected

@@ -10,12 +10,17 @@ namespace endure {
 
 namespace {
 
+// The pad goes to the waiting robot with the least energy (ties: the first to arrive): the one
+// that can least afford to wait.
 void promote_queue(WorldState& world, StationId s) {
   StationState& station = world.stations[s.index()];
   if (station.occupant.valid() || station.queue.empty()) return;
-  station.occupant = station.queue.front();
+  auto next = station.queue.begin();
+  for (auto it = station.queue.begin(); it != station.queue.end(); ++it)
+    if (world.robots.energy_pct[it->index()] < world.robots.energy_pct[next->index()]) next = it;
+  station.occupant = *next;
   station.occupant_charging = false;
-  station.queue.erase(station.queue.begin());
+  station.queue.erase(next);
   refresh_state(world, station.occupant.index());
 }
 
@@ -62,11 +67,11 @@ Vec2 wall_spot(const Scenario& scenario, StationId s, std::size_t k, bool along_
 }  // namespace
 
 Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k) {
-  return wall_spot(scenario, s, k, true, kQueueSlotSpacingM, 0.08);
+  return wall_spot(scenario, s, k, true, kQueueSlotSpacingM, 0.0);
 }
 
 Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k) {
-  return wall_spot(scenario, s, k, false, kParkSpacingM, 0.18);
+  return wall_spot(scenario, s, k, false, kParkSpacingM, 0.1);
 }
 
 StationId nearest_station(const Scenario& scenario, Vec2 p) {
@@ -138,8 +143,13 @@ void apply_commands(const Scenario& scenario, WorldState& world, std::span<const
         r.detour[i] = Detour::kNone;
         break;
       case Command::Kind::kCharge: {
-        ENDURE_ASSERT(!r.carrying[i].valid(), "charge while carrying");
-        if (r.carrying[i].valid()) break;
+        if (r.carrying[i].valid()) {
+          // Survival first: a robot that cannot finish its delivery drops the load (lost).
+          r.carrying[i] = TreasureId{};
+          r.carried_value[i] = 0.0;
+          r.task[i] = Task{};
+          ++world.treasures_dropped;
+        }
         Task& task = r.task[i];
         if (task.kind == Task::Kind::kCharge && task.station == c.station) {
           task.charge_to_pct = c.charge_to_pct;  // same station: only the target changes

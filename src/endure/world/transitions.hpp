@@ -16,9 +16,9 @@ class Scenario;
 /// Distance (m) from a busy station within which an arriving robot joins its queue.
 inline constexpr double kQueueJoinDistanceM = 0.5;
 /// Spacing (m) of the waiting slots laid out from a station toward the arena centre.
-inline constexpr double kQueueSlotSpacingM = 0.3;
+inline constexpr double kQueueSlotSpacingM = 0.35;
 /// Spacing (m) of the parking spots beside a station.
-inline constexpr double kParkSpacingM = 0.25;
+inline constexpr double kParkSpacingM = 0.33;
 /// Parking spots per station.
 inline constexpr std::size_t kParkSpotsPerStation = 3;
 

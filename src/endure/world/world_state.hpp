@@ -78,7 +78,7 @@ struct TreasureSiteState {
 struct StationState {
   RobotId occupant;            ///< charging now, or called from the queue and approaching the pad
   bool occupant_charging = false;  ///< occupant has reached the pad and is charging
-  std::vector<RobotId> queue;  ///< arrived and waiting, in arrival order
+  std::vector<RobotId> queue;  ///< arrived and waiting, in arrival order; served lowest energy first
   bool in_service = true;
 };
 
@@ -90,6 +90,7 @@ struct WorldState {
   // Running totals the invariants check against (delivered value == sum of delivered values).
   std::int64_t treasures_delivered = 0;
   double treasure_value_delivered = 0.0;
+  std::int64_t treasures_dropped = 0;  ///< loads abandoned by robots sent to charge
 };
 
 /// A fresh world at iteration 0: poses from the scenario (or drawn from `seed`), full batteries.
