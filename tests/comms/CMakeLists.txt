@@ -1,3 +1,4 @@
 endure_add_test(comms
   comm_graph_test.cpp
+  gossip_test.cpp
 )

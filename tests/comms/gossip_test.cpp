@@ -1,0 +1,118 @@
+// Gossip: records move one hop per exchange round, cut-off robots keep what they last heard,
+// loss and delay behave as configured, and messages and bytes are counted.
+#include "endure/comms/gossip.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "endure/comms/comm_graph.hpp"
+
+namespace endure {
+namespace {
+
+// Robots on the x axis at the given positions, all alive, with comm range `range_m`.
+CommGraph line_graph(const std::vector<double>& xs, double range_m) {
+  std::vector<Pose> poses;
+  for (double x : xs) poses.push_back(Pose{x, 0.0, 0.0});
+  const std::vector<std::uint8_t> alive(xs.size(), 1);
+  return build_comm_graph(poses, alive, range_m);
+}
+
+RobotRecord record_at(std::int64_t stamp, double x) {
+  RobotRecord rec;
+  rec.stamp = stamp;
+  rec.position_m = Vec2{x, 0.0};
+  rec.energy_pct = 50.0;
+  return rec;
+}
+
+// A chain 0 - 1 - 2 - 3, 0.5 m apart, range 0.6 m: robot 3 is three hops from robot 0.
+const std::vector<double> kChain = {0.0, 0.5, 1.0, 1.5};
+
+TEST(Gossip, ARecordCrossesThreeHopsInExactlyThreeRounds) {
+  const CommGraph graph = line_graph(kChain, 0.6);
+  Gossip gossip(4, CommsDef{}, 1);
+  gossip.publish(0, record_at(7, 0.0));
+  for (std::size_t round = 1; round <= 3; ++round) {
+    gossip.exchange_round(graph);
+    for (std::size_t k = 1; k < 4; ++k) {
+      // After `round` rounds, robots within `round` hops know it, and no one farther does.
+      EXPECT_EQ(gossip.known(k, 0).stamp, k <= round ? 7 : -1)
+          << "robot " << k << " round " << round;
+    }
+  }
+  EXPECT_EQ(gossip.known(3, 0).position_m.x, 0.0);
+  EXPECT_EQ(gossip.rounds(), 3);
+}
+
+TEST(Gossip, ACutOffRobotKeepsTheLastRecordItHeard) {
+  Gossip gossip(4, CommsDef{}, 1);
+  const CommGraph chain = line_graph(kChain, 0.6);
+  gossip.publish(0, record_at(7, 0.0));
+  for (int round = 0; round < 3; ++round) gossip.exchange_round(chain);
+  ASSERT_EQ(gossip.known(3, 0).stamp, 7);
+  // Robot 3 drives away; robot 0 moves and publishes a fresher record.
+  const CommGraph split = line_graph({0.0, 0.5, 1.0, 3.0}, 0.6);
+  gossip.publish(0, record_at(8, 0.1));
+  for (int round = 0; round < 5; ++round) gossip.exchange_round(split);
+  EXPECT_EQ(gossip.known(2, 0).stamp, 8);
+  EXPECT_EQ(gossip.known(3, 0).stamp, 7);
+  EXPECT_EQ(gossip.known(3, 0).position_m.x, 0.0);
+}
+
+TEST(Gossip, WithDropProbabilityOneNothingIsDelivered) {
+  CommsDef comms;
+  comms.drop_probability = 1.0;
+  Gossip gossip(4, comms, 1);
+  const CommGraph graph = line_graph(kChain, 0.6);
+  for (std::size_t i = 0; i < 4; ++i) gossip.publish(i, record_at(3, static_cast<double>(i)));
+  for (int round = 0; round < 5; ++round) gossip.exchange_round(graph);
+  for (std::size_t i = 0; i < 4; ++i)
+    for (std::size_t k = 0; k < 4; ++k) {
+      if (k != i) {
+        EXPECT_EQ(gossip.known(i, k).stamp, -1) << i << " of " << k;
+      }
+    }
+  EXPECT_GT(gossip.messages_sent(), 0);
+  EXPECT_EQ(gossip.messages_dropped(), gossip.messages_sent());
+}
+
+TEST(Gossip, DelayRoundsHoldAMessageInTransit) {
+  CommsDef comms;
+  comms.delay_rounds = 2;
+  Gossip gossip(2, comms, 1);
+  const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
+  gossip.publish(0, record_at(4, 0.0));
+  gossip.exchange_round(graph);
+  EXPECT_EQ(gossip.known(1, 0).stamp, -1);
+  gossip.exchange_round(graph);
+  EXPECT_EQ(gossip.known(1, 0).stamp, -1);
+  gossip.exchange_round(graph);  // sent in round 1, two rounds in transit
+  EXPECT_EQ(gossip.known(1, 0).stamp, 4);
+}
+
+TEST(Gossip, CountsOneMessagePerNeighbourAndBytesPerRecordUntilQuiet) {
+  // Chain 0 - 1 - 2; everyone publishes at once.
+  const CommGraph graph = line_graph({0.0, 0.5, 1.0}, 0.6);
+  Gossip gossip(3, CommsDef{}, 1);
+  for (std::size_t i = 0; i < 3; ++i) gossip.publish(i, record_at(1, static_cast<double>(i)));
+  constexpr std::int64_t kHeader = 8, kRec = RobotRecord::kWireBytes;
+  // Round 1: 0->1, 1->0, 1->2, 2->1, one own record each.
+  EXPECT_EQ(gossip.exchange_round(graph), 4);
+  EXPECT_EQ(gossip.bytes_sent(), 4 * (kHeader + kRec));
+  // Round 2: the ends forward robot 1's record to it; robot 1 forwards both ends' records.
+  EXPECT_EQ(gossip.exchange_round(graph), 4);
+  EXPECT_EQ(gossip.bytes_sent(),
+            4 * (kHeader + kRec) + 2 * (kHeader + kRec) + 2 * (kHeader + 2 * kRec));
+  // Round 3: each end forwards the other end's record to robot 1; then nothing is new.
+  EXPECT_EQ(gossip.exchange_round(graph), 2);
+  EXPECT_EQ(gossip.exchange_round(graph), 0);
+  EXPECT_EQ(gossip.messages_sent(), 10);
+  EXPECT_EQ(gossip.rounds(), 4);
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(gossip.known(i, k).stamp, 1);
+}
+
+}  // namespace
+}  // namespace endure

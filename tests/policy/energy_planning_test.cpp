@@ -1,0 +1,205 @@
+// The energy reasoning of the energy-aware policy on hand-built inputs: the recharging planner
+// (paper Algorithm 1, docs/paper-map.md) and treasure utility and feasibility (paper eqs. 1-2).
+#include "endure/policy/energy_planning.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "endure/energy/energy.hpp"
+#include "endure/motion/path_planner.hpp"
+#include "endure/scenario/scenario.hpp"
+
+namespace endure {
+namespace {
+
+// Five robots, two stations; task and recharge averages chosen so episode energy is 30%:
+// ratio = ceil(250 / 100) = 3, episode_energy = 3 * 10.
+RechargeInputs team_inputs() {
+  RechargeInputs in;
+  in.energy_pct = 60.0;
+  in.capacity_pct = 100.0;
+  in.min_energy_pct = 20.0;
+  in.to_station_pct = 8.0;
+  in.arrival_reserve_pct = 5.0;
+  in.wait_pct = 0.0;
+  in.alive_robots = 5;
+  in.stations = 2;
+  in.free_stations = 1;
+  in.rank = 0;
+  in.any_feasible_task = true;
+  in.estimates.avg_task_energy_pct = 10.0;
+  in.estimates.avg_task_iterations = 100.0;
+  in.estimates.avg_recharge_iterations = 250.0;
+  return in;
+}
+
+TEST(PlanRecharge, ARobotAtEMinChargesNowEvenWithAFeasibleTask) {
+  RechargeInputs in = team_inputs();
+  in.energy_pct = 20.0;
+  in.rank = 4;  // last in line: only the floor can send it
+  const RechargeDecision d = plan_recharge(in);
+  EXPECT_TRUE(d.forced);
+  EXPECT_TRUE(d.charge_now);
+  EXPECT_FALSE(d.park);
+}
+
+TEST(PlanRecharge, ARobotWithNoTaskLeftGoesAtTheLastSafeMomentNotBefore) {
+  RechargeInputs in = team_inputs();
+  in.any_feasible_task = false;
+  in.rank = 3;  // episode 2: its turn has not come
+  in.wait_pct = 4.0;
+  // Last safe moment: to_station 8 + reserve 5 + wait 4 + margin 5 = 22.
+  in.energy_pct = 22.0;
+  RechargeDecision d = plan_recharge(in);
+  EXPECT_TRUE(d.forced);
+  EXPECT_TRUE(d.charge_now);
+  in.energy_pct = 22.5;
+  d = plan_recharge(in);
+  EXPECT_FALSE(d.charge_now);
+  EXPECT_TRUE(d.park);
+}
+
+TEST(PlanRecharge, ARobotWithFeasibleTasksWaits) {
+  RechargeInputs in = team_inputs();
+  in.energy_pct = 35.0;
+  const RechargeDecision d = plan_recharge(in);
+  EXPECT_FALSE(d.charge_now);
+  EXPECT_FALSE(d.forced);
+  EXPECT_FALSE(d.park);
+}
+
+TEST(PlanRecharge, NoFeasibleTaskAndAFreeStationChargesALaterEpisodeParks) {
+  RechargeInputs in = team_inputs();
+  in.any_feasible_task = false;
+  in.energy_pct = 60.0;
+  in.rank = 0;  // rank 0 < free_stations 1: episode 0
+  RechargeDecision d = plan_recharge(in);
+  EXPECT_EQ(d.episode, 0);
+  EXPECT_TRUE(d.charge_now);
+  EXPECT_FALSE(d.forced);
+  EXPECT_FALSE(d.park);
+
+  in.rank = 1;  // episode 1 + (1 - 1) / 2 = 1
+  d = plan_recharge(in);
+  EXPECT_EQ(d.episode, 1);
+  EXPECT_FALSE(d.charge_now);
+  EXPECT_TRUE(d.park);
+
+  in.rank = 3;  // episode 1 + (3 - 1) / 2 = 2, predicted 60 - 2 * 30
+  d = plan_recharge(in);
+  EXPECT_EQ(d.episode, 2);
+  EXPECT_DOUBLE_EQ(d.predicted_pct, 0.0);
+  EXPECT_TRUE(d.park);
+}
+
+TEST(PlanRecharge, AFullRobotWithNothingToDoDoesNotQueueForAPad) {
+  RechargeInputs in = team_inputs();
+  in.any_feasible_task = false;
+  in.energy_pct = 99.0;  // above E_max - margin: charging would waste the station
+  const RechargeDecision d = plan_recharge(in);
+  EXPECT_FALSE(d.charge_now);
+  EXPECT_TRUE(d.park);
+}
+
+TEST(PlanRecharge, ChargesOnlyAsMuchAsLastsUntilItsNextTurn) {
+  RechargeInputs in = team_inputs();
+  // episodes = ceil(5 / 2) = 3; episode_energy = 30: 20 + 8 + 90 = 118, capped at E_max.
+  RechargeDecision d = plan_recharge(in);
+  EXPECT_DOUBLE_EQ(d.episode_energy_pct, 30.0);
+  EXPECT_DOUBLE_EQ(d.charge_to_pct, 100.0);
+  // Cheaper tasks: episode energy 15, so 20 + 8 + 3 * 15 = 73.
+  in.estimates.avg_task_energy_pct = 5.0;
+  d = plan_recharge(in);
+  EXPECT_DOUBLE_EQ(d.episode_energy_pct, 15.0);
+  EXPECT_DOUBLE_EQ(d.charge_to_pct, 73.0);
+  // One station for the five: 5 episodes, 20 + 8 + 75 = 103, capped.
+  in.stations = 1;
+  d = plan_recharge(in);
+  EXPECT_DOUBLE_EQ(d.charge_to_pct, 100.0);
+  // Three robots on two stations: 2 episodes, 20 + 8 + 30 = 58.
+  in.stations = 2;
+  in.alive_robots = 3;
+  d = plan_recharge(in);
+  EXPECT_DOUBLE_EQ(d.charge_to_pct, 58.0);
+}
+
+// Hand computation of the paper's energy model at the v1 cruise speed (0.15 m/s, dt 0.033 s).
+struct PaperRates {
+  double iterations_per_m = 1.0 / (0.15 * 0.033);
+  double alpha = 0.1, beta = 2.0, gamma = 0.1;
+  double empty_pct_per_m() const { return alpha * iterations_per_m + beta; }
+  double loaded_pct_per_m() const { return (alpha + gamma) * iterations_per_m + beta; }
+};
+
+TEST(EvaluateTreasures, UtilityIsValueWeightTimesValueMinusReachAndCarryEnergy) {
+  const Scenario scenario = make_scenario(paper_scenario_def());
+  const PathPlanner planner(scenario.def().arena, scenario.def().obstacles);
+  ASSERT_DOUBLE_EQ(cruise_speed_mps(scenario, 0), 0.15);
+  const PaperRates k;
+  std::vector<TreasureOption> options;
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.5}, 100.0, 0.0, options);
+  ASSERT_EQ(options.size(), 5u);
+  // Treasure 0 at (0, 0), value 5, nearest bin (-0.5, -0.7), that bin's station (-1.3, 0.8).
+  const double tau = 0.5 * k.empty_pct_per_m();
+  const double carry = std::sqrt(0.5 * 0.5 + 0.7 * 0.7) * k.loaded_pct_per_m();
+  const double reserve = std::sqrt(0.8 * 0.8 + 1.5 * 1.5) * k.empty_pct_per_m();
+  EXPECT_NEAR(options[0].tau_pct, tau, 1e-9);
+  EXPECT_NEAR(options[0].carry_pct, carry, 1e-9);
+  EXPECT_NEAR(options[0].reserve_pct, reserve, 1e-9);
+  EXPECT_NEAR(options[0].utility, 10.0 * 5.0 - (tau + carry), 1e-9);
+  EXPECT_TRUE(options[0].feasible);  // 100 >= 11.1 + 36.5 + 37.7 + 5
+  // Treasure 1 at (0, 0.8), value 7, nearest bin (-0.5, -0.7): worth more but farther to carry.
+  const double tau1 = 0.3 * k.empty_pct_per_m();
+  const double carry1 = std::sqrt(0.5 * 0.5 + 1.5 * 1.5) * k.loaded_pct_per_m();
+  EXPECT_NEAR(options[1].utility, 70.0 - (tau1 + carry1), 1e-9);
+  EXPECT_FALSE(options[1].feasible);  // the carry alone costs 67%
+}
+
+TEST(EvaluateTreasures, FeasibleExactlyWhenTheTripLeavesTheWayToAStationAndTheReserve) {
+  const Scenario scenario = make_scenario(paper_scenario_def());
+  const PathPlanner planner(scenario.def().arena, scenario.def().obstacles);
+  std::vector<TreasureOption> options;
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.5}, 100.0, 0.0, options);
+  const TreasureOption& o = options[0];
+  const double need = o.tau_pct + o.carry_pct + o.reserve_pct + 5.0;  // arrival_reserve_pct
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.5}, need + 1e-9, 0.0, options);
+  EXPECT_TRUE(options[0].feasible);
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.5}, need - 0.01, 0.0, options);
+  EXPECT_FALSE(options[0].feasible);
+  // An expected wait at the station is kept in reserve too.
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.5}, need + 1.0, 2.0, options);
+  EXPECT_FALSE(options[0].feasible);
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.5}, need + 2.0 + 1e-9, 2.0, options);
+  EXPECT_TRUE(options[0].feasible);
+}
+
+TEST(EvaluateTreasures, AtEMinNoTaskIsFeasibleHoweverCheap) {
+  ScenarioDef def = paper_scenario_def();
+  def.robots.params.static_drain_pct = 0.01;  // paper-slow rates: the trip costs under 10%
+  def.robots.params.move_drain_pct_per_m = 0.2;
+  def.robots.params.carry_drain_pct = 0.01;
+  const Scenario scenario = make_scenario(def);
+  const PathPlanner planner(def.arena, def.obstacles);
+  std::vector<TreasureOption> options;
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.1}, 20.0, 0.0, options);
+  EXPECT_FALSE(options[0].feasible);
+  evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.1}, 20.01, 0.0, options);
+  EXPECT_TRUE(options[0].feasible);
+}
+
+TEST(BestOption, PicksTheHighestFeasibleAllowedUtilityTiesToTheLowerIndex) {
+  std::vector<TreasureOption> options(4);
+  const double utilities[] = {5.0, 9.0, 9.0, 20.0};
+  for (std::size_t j = 0; j < 4; ++j) {
+    options[j].treasure = TreasureId{j};
+    options[j].utility = utilities[j];
+    options[j].feasible = j != 3;  // the best one is out of reach
+  }
+  EXPECT_EQ(best_option(options), 1);
+  EXPECT_EQ(best_option(options, {1, 0, 1, 1}), 2);
+  EXPECT_EQ(best_option(options, {0, 0, 0, 1}), -1);
+}
+
+}  // namespace
+}  // namespace endure
