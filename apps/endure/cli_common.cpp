@@ -17,14 +17,16 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& options) {
 Scenario load_scenario(const ScenarioOptions& options) {
   ScenarioDef def = options.file.empty() ? paper_scenario_def() : load_scenario_file(options.file);
   apply_overrides(def, options.set);
-  return make_scenario(std::move(def), options.file.empty() ? "<embedded paper scenario>" : options.file);
+  return make_scenario(std::move(def),
+                       options.file.empty() ? "<embedded paper scenario>" : options.file);
 }
 
 int guarded(const std::function<int()>& body) {
   try {
     return body();
   } catch (const InputError& e) {
-    for (const InputProblem& p : e.problems()) std::cerr << "endure: error: " << p.to_string() << "\n";
+    for (const InputProblem& p : e.problems())
+      std::cerr << "endure: error: " << p.to_string() << "\n";
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "endure: error: " << e.what() << "\n";

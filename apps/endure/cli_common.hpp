@@ -16,8 +16,8 @@ inline constexpr int kExitBadInput = 2;
 
 /// The scenario options most subcommands take.
 struct ScenarioOptions {
-  std::string file;                ///< empty: the embedded paper scenario
-  std::vector<std::string> set;    ///< "key=value" overrides, applied in order
+  std::string file;              ///< empty: the embedded paper scenario
+  std::vector<std::string> set;  ///< "key=value" overrides, applied in order
 };
 
 /// Adds the positional SCENARIO argument and --set to `cmd`.

@@ -32,7 +32,8 @@ void print_table(const RunSummary& s, std::ostream& out) {
                      s.scenario_hash, s.seed);
   out << fmt::format("{:<32} {:>14}\n", "metric", "value");
   out << std::string(47, '-') << "\n";
-  for (const auto& [key, value] : s.metrics) out << fmt::format("{:<32} {:>14}\n", key, format_number(value));
+  for (const auto& [key, value] : s.metrics)
+    out << fmt::format("{:<32} {:>14}\n", key, format_number(value));
   if (!s.death_times_s.empty()) {
     out << "deaths at (s):";
     for (double t : s.death_times_s) out << " " << format_number(t);
@@ -51,8 +52,8 @@ int run(const RunOptions& o) {
   std::unique_ptr<RecordingWriter> recorder;
   StepObserver observer;
   if (!o.record.empty()) {
-    recorder = std::make_unique<RecordingWriter>(make_recording_meta(
-        scenario, scenario.def().policy.name, request.seed, o.record_every));
+    recorder = std::make_unique<RecordingWriter>(
+        make_recording_meta(scenario, scenario.def().policy.name, request.seed, o.record_every));
     observer = [&recorder](const Simulation& sim) { recorder->observe(sim); };
   }
   const RunSummary summary = run_simulation(scenario, request, observer);

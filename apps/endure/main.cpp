@@ -14,7 +14,8 @@
 #include "endure/metrics/run_metrics.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"endure: energy-aware multi-robot task allocation on a Robotarium-faithful simulator"};
+  CLI::App app{
+      "endure: energy-aware multi-robot task allocation on a Robotarium-faithful simulator"};
   app.set_version_flag("--version", endure::endure_version());
   app.require_subcommand(1);
   int exit_code = 0;

@@ -40,11 +40,11 @@ TEST(Cli, RunJsonHasTheDocumentedKeys) {
   const Result r = run("run --policy greedy --iterations 300 --seed 4 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"alive_robots_end", "alive_robots_mean", "distance_m", "go_to_charger_s",
-                          "charging_s", "wait_for_charger_s", "treasures_delivered",
-                          "treasure_value_delivered", "deaths", "collisions", "iterations", "policy",
-                          "seed", "messages_sent", "auction_rounds", "deadlocks_detected",
-                          "deadlocks_resolved", "disconnected_s", "min_robot_distance_m"})
+  for (const char* key :
+       {"alive_robots_end", "alive_robots_mean", "distance_m", "go_to_charger_s", "charging_s",
+        "wait_for_charger_s", "treasures_delivered", "treasure_value_delivered", "deaths",
+        "collisions", "iterations", "policy", "seed", "messages_sent", "auction_rounds",
+        "deadlocks_detected", "deadlocks_resolved", "disconnected_s", "min_robot_distance_m"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["iterations"], 300);
   EXPECT_EQ(j["seed"], 4);

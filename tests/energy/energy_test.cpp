@@ -95,7 +95,8 @@ TEST(Energy, AccountingOverARunAddsUp) {
       if (state_before[i] == RobotState::kCharging) expected[i] += 0.5;
       if (expected[i] > 100.0) expected[i] = 100.0;
       if (expected[i] < 0.0) expected[i] = 0.0;
-      ASSERT_NEAR(sim.world().robots.energy_pct[i], expected[i], 1e-9) << "robot " << i << " at " << k;
+      ASSERT_NEAR(sim.world().robots.energy_pct[i], expected[i], 1e-9)
+          << "robot " << i << " at " << k;
     }
   }
 }

@@ -4,4 +4,7 @@ endure_add_test(policy
   conformance_test.cpp
   cbaa_test.cpp
   centralized_test.cpp
+  energy_aware_test.cpp
+  energy_planning_test.cpp
+  no_death_test.cpp
 )

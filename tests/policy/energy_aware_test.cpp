@@ -241,3 +241,79 @@ TEST(EnergyAware, AnIsolatedIdleRobotDrivesBackTowardTheRobotItLastHeard) {
 
 }  // namespace
 }  // namespace endure
+
+// The paper scenario with one station (-1.3, 0.8) and three robots near it, too low on energy
+// for any trip (24, 22 and 26%).
+ScenarioDef one_station_queue() {
+  ScenarioDef def = paper_with_robots({{-0.9, 0.4, 0.0}, {-0.7, 0.2, 0.0}, {-1.0, 0.1, 0.0}});
+  def.sites.stations = {def.sites.stations[0]};
+  const double energies[] = {24.0, 22.0, 26.0};
+  for (std::int64_t i = 0; i < 3; ++i) {
+    RobotOverrideDef o;
+    o.robot = i;
+    o.initial_energy_pct = energies[i];
+    def.robots.overrides.push_back(o);
+  }
+  return def;
+}
+
+TEST(EnergyAware, AQueueAtOneStationIsServedOneAtATimeLowestEnergyFirstAndNobodyDies) {
+  Simulation sim(make_scenario(one_station_queue()), "energy-aware", 1);
+  std::vector<std::size_t> order;
+  for (std::int64_t t = 0; t < 3000 && order.size() < 3; ++t) {
+    sim.step();
+    int charging = 0;
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (sim.world().robots.state[i] != RobotState::kCharging) continue;
+      ++charging;
+      if (std::find(order.begin(), order.end(), i) == order.end()) order.push_back(i);
+    }
+    ASSERT_LE(charging, 1) << "iteration " << t;
+    for (std::size_t i = 0; i < 3; ++i) ASSERT_TRUE(sim.world().robots.alive[i]) << "robot " << i << " at " << t;
+  }
+  EXPECT_EQ(order, (std::vector<std::size_t>{1, 0, 2}));
+}
+
+// Two robots on one line, each driving where the other is: robot 0 carries from the central
+// treasure to the only bin (-0.5, -0.7); robot 1 starts beyond that bin and heads for the
+// treasure once robot 0 has picked it up.
+ScenarioDef head_on(bool deadlock_avoidance) {
+  ScenarioDef def = one_treasure({{0.0, 0.02, -2.19}, {-0.64, -0.9, 0.95}});
+  def.sites.bins = {def.sites.bins[4]};
+  def.policy.deadlock_avoidance = deadlock_avoidance;
+  def.robots.params.static_drain_pct = 0.01;  // paper-slow rates: every trip is affordable
+  def.robots.params.move_drain_pct_per_m = 0.2;
+  def.robots.params.carry_drain_pct = 0.01;
+  return def;
+}
+
+struct HeadOnOutcome {
+  double detected = 0.0, resolved = 0.0;
+  std::int64_t delivered = 0, picked_up_by_1 = 0;
+};
+
+HeadOnOutcome run_head_on(bool deadlock_avoidance) {
+  Simulation sim(make_scenario(head_on(deadlock_avoidance)), "energy-aware", 1);
+  HeadOnOutcome out;
+  for (std::int64_t t = 0; t < 1500; ++t) {
+    sim.step();
+    for (const auto& p : sim.events().pickups)
+      if (p.robot == RobotId{1}) ++out.picked_up_by_1;
+  }
+  out.detected = sim.policy().counters().at("deadlocks_detected");
+  out.resolved = sim.policy().counters().at("deadlocks_resolved");
+  out.delivered = sim.world().treasures_delivered;
+  return out;
+}
+
+TEST(EnergyAware, AHeadOnDeadlockIsDetectedAndResolved) {
+  const HeadOnOutcome on = run_head_on(true);
+  const HeadOnOutcome off = run_head_on(false);
+  std::printf("DBG on %f %f %ld %ld off %f %f %ld %ld\n", on.detected, on.resolved, (long)on.delivered,
+              (long)on.picked_up_by_1, off.detected, off.resolved, (long)off.delivered, (long)off.picked_up_by_1);
+  EXPECT_GE(on.detected, 1.0);
+  EXPECT_GE(on.resolved, 1.0);
+  EXPECT_GE(on.delivered, 1);
+  EXPECT_GE(on.picked_up_by_1, 1);
+  EXPECT_EQ(off.detected, 0.0);
+}

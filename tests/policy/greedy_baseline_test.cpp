@@ -85,9 +85,8 @@ TEST(GreedyBaseline, ARobotWithATaskDoesNotCheckItsBattery) {
 }
 
 TEST(GreedyMatch, StopsWhenSitesRunOut) {
-  const auto matches = greedy_match({0, 1, 2}, {0}, [](std::size_t r, std::size_t) {
-    return static_cast<double>(3 - r);
-  });
+  const auto matches = greedy_match(
+      {0, 1, 2}, {0}, [](std::size_t r, std::size_t) { return static_cast<double>(3 - r); });
   ASSERT_EQ(matches.size(), 1u);
   EXPECT_EQ(matches[0], (std::pair<std::size_t, std::size_t>{2, 0}));
 }

@@ -12,7 +12,8 @@ namespace {
 
 constexpr const char* kGoldenGreedyHash = "d3b91adff731c941";
 
-std::uint64_t hash_after(const Scenario& scenario, const char* policy, std::uint64_t seed, int steps) {
+std::uint64_t hash_after(const Scenario& scenario, const char* policy, std::uint64_t seed,
+                         int steps) {
   Simulation sim(scenario, policy, seed);
   for (int k = 0; k < steps; ++k) sim.step();
   return world_hash(sim.world());
@@ -21,8 +22,10 @@ std::uint64_t hash_after(const Scenario& scenario, const char* policy, std::uint
 TEST(Determinism, SameSeedGivesBitIdenticalWorlds) {
   const Scenario scenario = make_scenario(paper_scenario_def());
   for (const char* policy : {"greedy", "energy-aware"}) {
-    EXPECT_EQ(hash_after(scenario, policy, 7, 1500), hash_after(scenario, policy, 7, 1500)) << policy;
-    EXPECT_NE(hash_after(scenario, policy, 7, 1500), hash_after(scenario, policy, 8, 1500)) << policy;
+    EXPECT_EQ(hash_after(scenario, policy, 7, 1500), hash_after(scenario, policy, 7, 1500))
+        << policy;
+    EXPECT_NE(hash_after(scenario, policy, 7, 1500), hash_after(scenario, policy, 8, 1500))
+        << policy;
   }
 }
 

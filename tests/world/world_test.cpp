@@ -9,7 +9,9 @@ namespace {
 using test::paper_with_robots;
 using test::Situation;
 
-Command fetch(std::size_t j) { return Command::fetch(TreasureId{j}); }
+Command fetch(std::size_t j) {
+  return Command::fetch(TreasureId{j});
+}
 Command charge(std::size_t s, double to) {
   return Command::charge(StationId{s}, to);
 }
@@ -63,7 +65,8 @@ TEST(World, StationServesOneRobotAtATimeAndQueuesTheRest) {
   Situation s(paper_with_robots({{-1.3, 0.8, 0.0}, {-1.1, 0.6, 0.0}, {-1.0, 0.5, 0.0}}));
   for (auto& e : s.world.robots.energy_pct) e = 30.0;
   StepEvents events;
-  apply_commands(s.scenario, s.world, std::vector<Command>{charge(0, 31.0), charge(0, 90.0), charge(0, 90.0)});
+  apply_commands(s.scenario, s.world,
+                 std::vector<Command>{charge(0, 31.0), charge(0, 90.0), charge(0, 90.0)});
   resolve_arrivals(s.scenario, s.world, events);
   EXPECT_EQ(s.world.robots.state[0], RobotState::kCharging);
   EXPECT_EQ(s.world.robots.state[1], RobotState::kWaitForCharger);

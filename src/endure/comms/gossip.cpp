@@ -7,7 +7,9 @@
 namespace endure {
 
 Gossip::Gossip(std::size_t robot_count, const CommsDef& comms, std::uint64_t seed)
-    : n_(robot_count), comms_(comms), table_(robot_count * robot_count),
+    : n_(robot_count),
+      comms_(comms),
+      table_(robot_count * robot_count),
       fresh_(robot_count * robot_count, 0) {
   drop_rng_.reserve(n_);
   for (std::size_t i = 0; i < n_; ++i) drop_rng_.emplace_back(seed, RngPurpose::kMessageDrop, i);

@@ -70,11 +70,11 @@ class Gossip {
 
   std::size_t n_;
   CommsDef comms_;
-  std::vector<RobotRecord> table_;         ///< n x n: table_[i*n + k] = i's record of k
-  std::vector<std::uint8_t> fresh_;        ///< n x n: 1 if i must still forward its record of k
-  std::vector<Outgoing> outgoing_;         ///< scratch: fresh records to send this round
+  std::vector<RobotRecord> table_;   ///< n x n: table_[i*n + k] = i's record of k
+  std::vector<std::uint8_t> fresh_;  ///< n x n: 1 if i must still forward its record of k
+  std::vector<Outgoing> outgoing_;   ///< scratch: fresh records to send this round
   std::vector<InFlight> in_flight_;
-  std::vector<Rng> drop_rng_;              ///< one loss stream per sending robot
+  std::vector<Rng> drop_rng_;  ///< one loss stream per sending robot
   std::int64_t messages_sent_ = 0;
   std::int64_t messages_dropped_ = 0;
   std::int64_t bytes_sent_ = 0;

@@ -5,13 +5,12 @@
 #include <cstdlib>
 
 #if !defined(NDEBUG) || defined(ENDURE_FORCE_ASSERTS)
-#define ENDURE_ASSERT(cond, msg)                                                          \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
-      std::fprintf(stderr, "%s:%d: invariant broken: %s (%s)\n", __FILE__, __LINE__, msg, \
-                   #cond);                                                                \
-      std::abort();                                                                       \
-    }                                                                                     \
+#define ENDURE_ASSERT(cond, msg)                                                                  \
+  do {                                                                                            \
+    if (!(cond)) {                                                                                \
+      std::fprintf(stderr, "%s:%d: invariant broken: %s (%s)\n", __FILE__, __LINE__, msg, #cond); \
+      std::abort();                                                                               \
+    }                                                                                             \
   } while (false)
 #define ENDURE_ASSERTS_ON 1
 #else

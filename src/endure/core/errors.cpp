@@ -28,6 +28,7 @@ InputError::InputError(std::vector<InputProblem> problems)
     : std::runtime_error(join(problems)), problems_(std::move(problems)) {}
 
 InputError::InputError(std::string file, std::string key, std::string message)
-    : InputError(std::vector<InputProblem>{{std::move(file), std::move(key), std::move(message)}}) {}
+    : InputError(std::vector<InputProblem>{{std::move(file), std::move(key), std::move(message)}}) {
+}
 
 }  // namespace endure

@@ -49,7 +49,9 @@ double distance_to_polygon(Vec2 p, std::span<const Vec2> polygon) {
 }
 
 namespace {
-double orient(Vec2 a, Vec2 b, Vec2 c) { return cross(b - a, c - a); }
+double orient(Vec2 a, Vec2 b, Vec2 c) {
+  return cross(b - a, c - a);
+}
 bool on_segment(Vec2 a, Vec2 b, Vec2 p) {
   return std::min(a.x, b.x) <= p.x && p.x <= std::max(a.x, b.x) && std::min(a.y, b.y) <= p.y &&
          p.y <= std::max(a.y, b.y);

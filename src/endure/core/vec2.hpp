@@ -23,11 +23,21 @@ struct Vec2 {
   }
 };
 
-inline constexpr double dot(Vec2 a, Vec2 b) { return a.x * b.x + a.y * b.y; }
-inline constexpr double cross(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
-inline constexpr double norm_sq(Vec2 a) { return dot(a, a); }
-inline double norm(Vec2 a) { return std::sqrt(norm_sq(a)); }
-inline double distance(Vec2 a, Vec2 b) { return norm(a - b); }
+inline constexpr double dot(Vec2 a, Vec2 b) {
+  return a.x * b.x + a.y * b.y;
+}
+inline constexpr double cross(Vec2 a, Vec2 b) {
+  return a.x * b.y - a.y * b.x;
+}
+inline constexpr double norm_sq(Vec2 a) {
+  return dot(a, a);
+}
+inline double norm(Vec2 a) {
+  return std::sqrt(norm_sq(a));
+}
+inline double distance(Vec2 a, Vec2 b) {
+  return norm(a - b);
+}
 
 /// A unicycle pose: position (m) and heading (rad, wrapped to [-pi, pi]).
 struct Pose {
@@ -49,6 +59,8 @@ struct Twist {
 inline constexpr double kPi = 3.14159265358979323846;
 
 /// Wraps an angle to [-pi, pi] exactly as the Robotarium does: atan2(sin a, cos a).
-inline double wrap_angle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+inline double wrap_angle(double a) {
+  return std::atan2(std::sin(a), std::cos(a));
+}
 
 }  // namespace endure

@@ -12,7 +12,7 @@
 namespace endure {
 
 struct RunRequest {
-  std::string policy;          ///< registry name; empty: the scenario's policy.name
+  std::string policy;  ///< registry name; empty: the scenario's policy.name
   std::uint64_t seed = 0;
   std::int64_t iterations = -1;  ///< -1: the scenario's iterations
 };

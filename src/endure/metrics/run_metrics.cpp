@@ -13,7 +13,9 @@ double RunSummary::at(const std::string& name) const {
   throw std::out_of_range("no metric named " + name);
 }
 
-std::string endure_version() { return std::string(ENDURE_VERSION) + "+" + ENDURE_GIT_DESCRIBE; }
+std::string endure_version() {
+  return std::string(ENDURE_VERSION) + "+" + ENDURE_GIT_DESCRIBE;
+}
 
 RunMetrics::RunMetrics(std::size_t robot_count)
     : state_iterations_(robot_count),
@@ -51,7 +53,8 @@ void RunMetrics::record(const Simulation& sim) {
     if (static_cast<std::size_t>(g.component[i]) != largest) ++disconnected_iterations_;
     if (g.neighbors_of(i).empty() && alive > 1) ++isolated_iterations_;
   }
-  if (alive > 0 && static_cast<std::size_t>(component_size_[largest]) == alive) ++connected_iterations_;
+  if (alive > 0 && static_cast<std::size_t>(component_size_[largest]) == alive)
+    ++connected_iterations_;
   ++iterations_;
 }
 
@@ -129,11 +132,15 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
   m.emplace_back("barrier_failures", static_cast<double>(sim.barrier_stats().failures));
   m.emplace_back("disconnected_s", static_cast<double>(disconnected_iterations_) * dt_s);
   m.emplace_back("isolated_s", static_cast<double>(isolated_iterations_) * dt_s);
-  m.emplace_back("connected_fraction", n > 0 ? static_cast<double>(connected_iterations_) / n : 1.0);
+  m.emplace_back("connected_fraction",
+                 n > 0 ? static_cast<double>(connected_iterations_) / n : 1.0);
   // Every policy reports the same communication and deadlock columns (0 when it has none), so
   // runs of different policies share one CSV schema.
-  PolicyCounters counters{{"messages_sent", 0.0}, {"message_bytes", 0.0}, {"auction_rounds", 0.0},
-                          {"deadlocks_detected", 0.0}, {"deadlocks_resolved", 0.0}};
+  PolicyCounters counters{{"messages_sent", 0.0},
+                          {"message_bytes", 0.0},
+                          {"auction_rounds", 0.0},
+                          {"deadlocks_detected", 0.0},
+                          {"deadlocks_resolved", 0.0}};
   for (const auto& [key, value] : sim.policy().counters()) counters[key] = value;
   for (const auto& [key, value] : counters) m.emplace_back(key, value);
   return s;

@@ -6,7 +6,9 @@
 
 namespace endure {
 
-RobotariumProfile robotarium_v1() { return RobotariumProfile{}; }
+RobotariumProfile robotarium_v1() {
+  return RobotariumProfile{};
+}
 
 RobotariumProfile robotarium_v2() {
   RobotariumProfile p;

@@ -122,7 +122,8 @@ EnergyAwarePolicy::StationChoice EnergyAwarePolicy::best_station(const PolicyVie
   double best_cost = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
     const double path_m = view.planner.path_length_m(p, def.sites.stations[s].position_m);
-    const double wait = def.policy.recharge_planner ? expected_wait_iterations(view, i, StationId{s}) : 0.0;
+    const double wait =
+        def.policy.recharge_planner ? expected_wait_iterations(view, i, StationId{s}) : 0.0;
     const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
     const double cost = travel_pct + wait * params.static_drain_pct;
     if (cost < best_cost) {
@@ -150,7 +151,8 @@ StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i)
     for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
       if (k == i || !believed_alive(i, k, now)) continue;
       const RobotRecord& rec = gossip_.known(i, k);
-      if (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM) residents += 1.0;
+      if (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM)
+        residents += 1.0;
     }
     // A resident costs about one charge of waiting (20% of static drain at the paper's rates);
     // travel is paid once.
@@ -196,10 +198,10 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   // The wait to plan for: the queue it knows of, or its place in the recharge plan (episode k
   // waits k recharges), whichever is longer.
   const RechargeDecision plan = plan_recharge(in);
-  const double planned_wait =
-      def.policy.recharge_planner
-          ? static_cast<double>(plan.episode) * a.estimates.avg_recharge_iterations * kPlannedWaitShare
-          : 0.0;
+  const double planned_wait = def.policy.recharge_planner
+                                  ? static_cast<double>(plan.episode) *
+                                        a.estimates.avg_recharge_iterations * kPlannedWaitShare
+                                  : 0.0;
   in.wait_pct = std::max(queue_wait, planned_wait) * params.static_drain_pct;
   return in;
 }
@@ -248,9 +250,8 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   const RobotParamsDef& params = view.scenario.robot(i);
   RechargeInputs in = recharge_inputs(view, i);
   const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
-  in.any_feasible_task = heading_to_treasure
-                             ? a.options[r.task[i].treasure.index()].feasible
-                             : best_option(a.options) >= 0;
+  in.any_feasible_task = heading_to_treasure ? a.options[r.task[i].treasure.index()].feasible
+                                             : best_option(a.options) >= 0;
 
   RechargeDecision d;
   if (def.policy.recharge_planner) {
@@ -260,14 +261,16 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   } else {
     // Ablation: fixed threshold, charge to full (no planning, no station awareness).
     d.forced = !in.any_feasible_task;
-    d.charge_now = d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
+    d.charge_now =
+        d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
     d.charge_to_pct = params.battery_capacity_pct;
   }
   // Parking: beside the station with the fewest robots around it among those it can afford to
   // reach (so stations share the team's charging), on a spot picked by id.
   const auto park = [&] {
     if (r.task[i].kind != Task::Kind::kNone || r.detour[i] == Detour::kPark) return;
-    commands[i] = Command::park(park_position(view.scenario, home_station(view, i), i % kParkSpotsPerStation));
+    commands[i] = Command::park(
+        park_position(view.scenario, home_station(view, i), i % kParkSpotsPerStation));
   };
   if (d.park) return park();
   if (!d.charge_now) return;
@@ -296,8 +299,9 @@ void EnergyAwarePolicy::abandon_if_stranded(const PolicyView& view, std::size_t 
   const StationId after = nearest_station(view.scenario, bin);
   const double finish_pct =
       travel_energy_pct(params, view.planner.path_length_m(p, bin), speed, def.dt_s, true) +
-      travel_energy_pct(params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
-                        speed, def.dt_s, false) +
+      travel_energy_pct(
+          params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
+          speed, def.dt_s, false) +
       def.policy.arrival_reserve_pct;
   const StationChoice station = best_station(view, i);
   const double must_leave_pct = station.travel_pct + def.policy.arrival_reserve_pct +
@@ -317,7 +321,8 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
   const Task& task = r.task[i];
   const RobotParamsDef& mine = view.scenario.robot(i);
   const double net = mine.charge_pct - mine.static_drain_pct;
-  if (net <= 0.0 || r.energy_pct[i] < def.policy.min_energy_pct + def.policy.arrival_reserve_pct) return;
+  if (net <= 0.0 || r.energy_pct[i] < def.policy.min_energy_pct + def.policy.arrival_reserve_pct)
+    return;
   const double remaining_iterations = std::max(0.0, task.charge_to_pct - r.energy_pct[i]) / net;
   const std::int64_t now = view.world.iteration;
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
@@ -402,12 +407,12 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
     const double angle =
         base + a.noise.uniform(-def.policy.deadlock_noise_rad, def.policy.deadlock_noise_rad);
     const double reach_m = cruise_speed_mps(view.scenario, i) * def.policy.escape_time_s;
-    const Vec2 goal = clamp_to_arena(p + reach_m * Vec2{std::cos(angle), std::sin(angle)},
-                                     def.arena, 0.15);
+    const Vec2 goal =
+        clamp_to_arena(p + reach_m * Vec2{std::cos(angle), std::sin(angle)}, def.arena, 0.15);
     // Symmetric escapes often meet again at the same goal; the robot with more energy (ties:
     // higher id) yields by escaping three times longer, so the other gets through first.
-    const bool yields = rec.energy_pct < r.energy_pct[i] ||
-                        (rec.energy_pct == r.energy_pct[i] && k < i);
+    const bool yields =
+        rec.energy_pct < r.energy_pct[i] || (rec.energy_pct == r.energy_pct[i] && k < i);
     const double escape_s = def.policy.escape_time_s * (yields ? 2.0 : 1.0);
     commands[i] = Command::escape(goal, static_cast<std::int64_t>(std::ceil(escape_s / def.dt_s)));
     detections_.emplace_back(static_cast<std::int32_t>(std::min(i, k)),
@@ -440,7 +445,8 @@ void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k)
     if (a.lost[k] && fresh(i, k, now)) a.lost[k] = 0;  // heard again: no longer lost
   if (r.detour[i] == Detour::kReconnect) {
-    const bool target_heard = a.reconnect_target < 0 || fresh(i, static_cast<std::size_t>(a.reconnect_target), now);
+    const bool target_heard =
+        a.reconnect_target < 0 || fresh(i, static_cast<std::size_t>(a.reconnect_target), now);
     if (closest < 0 || target_heard) {
       commands[i] = Command::release();  // reconnected: rejoin the auction
       a.reconnect_target = -1;
@@ -467,8 +473,10 @@ void EnergyAwarePolicy::track_deadlock_resolution(const PolicyView& view) {
   const std::int64_t now = view.world.iteration;
   std::sort(detections_.begin(), detections_.end());
   detections_.erase(std::unique(detections_.begin(), detections_.end()), detections_.end());
-  const auto escape_iterations = static_cast<std::int64_t>(std::ceil(def.policy.escape_time_s / def.dt_s));
-  const auto hold_iterations = static_cast<std::int64_t>(std::ceil(def.policy.deadlock_time_s / def.dt_s));
+  const auto escape_iterations =
+      static_cast<std::int64_t>(std::ceil(def.policy.escape_time_s / def.dt_s));
+  const auto hold_iterations =
+      static_cast<std::int64_t>(std::ceil(def.policy.deadlock_time_s / def.dt_s));
   for (const auto& [a, b] : detections_)
     pending_.push_back({a, b, now + escape_iterations, now + escape_iterations + hold_iterations});
   deadlocks_detected_ += static_cast<std::int64_t>(detections_.size());
@@ -476,7 +484,8 @@ void EnergyAwarePolicy::track_deadlock_resolution(const PolicyView& view) {
   std::erase_if(pending_, [&](const PendingDeadlock& d) {
     if (now < d.check_from) return false;
     const auto a = static_cast<std::size_t>(d.a), b = static_cast<std::size_t>(d.b);
-    const bool apart = distance(r.pose[a].position(), r.pose[b].position()) >= def.policy.deadlock_distance_m;
+    const bool apart =
+        distance(r.pose[a].position(), r.pose[b].position()) >= def.policy.deadlock_distance_m;
     if (apart || !is_moving(r.state[a]) || !is_moving(r.state[b])) {
       ++deadlocks_resolved_;
       return true;
@@ -489,7 +498,8 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
   const RobotColumns& r = view.world.robots;
   const std::size_t n = r.size();
   if (!initialized_) {
-    for (std::size_t i = 0; i < n; ++i) agents_[i].estimates = seed_estimates(view.scenario, view.planner, i);
+    for (std::size_t i = 0; i < n; ++i)
+      agents_[i].estimates = seed_estimates(view.scenario, view.planner, i);
     initialized_ = true;
   }
   // (1) Own bookkeeping and the recharging planner, on last iteration's knowledge.

@@ -14,15 +14,15 @@ namespace endure {
 namespace {
 
 // Energy from p to the nearest station, by planned path.
-double to_nearest_station_pct(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
-                              Vec2 p, bool carrying) {
+double to_nearest_station_pct(const Scenario& scenario, const PathPlanner& planner,
+                              std::size_t robot, Vec2 p, bool carrying) {
   const ScenarioDef& def = scenario.def();
   double best_m = std::numeric_limits<double>::infinity();
   for (const StationDef& s : def.sites.stations)
     best_m = std::min(best_m, planner.path_length_m(p, s.position_m));
   if (!std::isfinite(best_m)) return std::numeric_limits<double>::infinity();
-  return travel_energy_pct(scenario.robot(robot), best_m, cruise_speed_mps(scenario, robot), def.dt_s,
-                           carrying);
+  return travel_energy_pct(scenario.robot(robot), best_m, cruise_speed_mps(scenario, robot),
+                           def.dt_s, carrying);
 }
 
 }  // namespace
@@ -111,20 +111,22 @@ EnergyEstimates seed_estimates(const Scenario& scenario, const PathPlanner& plan
 RechargeDecision plan_recharge(const RechargeInputs& in) {
   RechargeDecision d;
   const std::int64_t stations = std::max<std::int64_t>(1, in.stations);
-  const std::int64_t episodes = (std::max<std::int64_t>(1, in.alive_robots) + stations - 1) / stations;
-  const double ratio = std::max(
-      1.0, std::ceil(in.estimates.avg_recharge_iterations / std::max(1.0, in.estimates.avg_task_iterations)));
+  const std::int64_t episodes =
+      (std::max<std::int64_t>(1, in.alive_robots) + stations - 1) / stations;
+  const double ratio = std::max(1.0, std::ceil(in.estimates.avg_recharge_iterations /
+                                               std::max(1.0, in.estimates.avg_task_iterations)));
   d.episode_energy_pct = ratio * in.estimates.avg_task_energy_pct;
   d.episode = in.rank < in.free_stations ? 0 : 1 + (in.rank - in.free_stations) / stations;
   d.predicted_pct = in.energy_pct - static_cast<double>(d.episode) * d.episode_energy_pct;
-  d.charge_to_pct = std::min(in.capacity_pct, in.min_energy_pct + in.to_station_pct +
-                                                  static_cast<double>(episodes) * d.episode_energy_pct);
+  d.charge_to_pct =
+      std::min(in.capacity_pct, in.min_energy_pct + in.to_station_pct +
+                                    static_cast<double>(episodes) * d.episode_energy_pct);
   // No task fits any more: charge now if its turn has come (episode 0: a station is free for
   // it, so waiting would waste the station), else park until the last safe moment, when
   // waiting longer would leave too little to reach a station and wait there. E_min always
   // sends a robot to charge (paper Sec. 3).
-  const double must_leave_pct = in.to_station_pct + in.arrival_reserve_pct + in.wait_pct +
-                                kParkMarginPct;
+  const double must_leave_pct =
+      in.to_station_pct + in.arrival_reserve_pct + in.wait_pct + kParkMarginPct;
   d.forced = in.energy_pct <= in.min_energy_pct ||
              (!in.any_feasible_task && in.energy_pct <= must_leave_pct);
   d.charge_now = d.forced || (!in.any_feasible_task && d.episode == 0 &&

@@ -18,11 +18,11 @@ class PathPlanner;
 /// A treasure as one robot sees it (paper eqs. 1-2, energies in percent of battery).
 struct TreasureOption {
   TreasureId treasure;
-  double tau_pct = 0.0;      ///< tau_ij: energy to reach the treasure
-  double carry_pct = 0.0;    ///< c_j: energy to carry it to the bin nearest the treasure
-  double reserve_pct = 0.0;  ///< energy from that bin to its nearest station
-  double utility = 0.0;      ///< U_ij = value_weight * v_j - (tau_ij + c_j)
-  bool feasible = false;     ///< b_i >= tau_ij + c_j + reserve + E_min + extra_reserve
+  double tau_pct = 0.0;          ///< tau_ij: energy to reach the treasure
+  double carry_pct = 0.0;        ///< c_j: energy to carry it to the bin nearest the treasure
+  double reserve_pct = 0.0;      ///< energy from that bin to its nearest station
+  double utility = 0.0;          ///< U_ij = value_weight * v_j - (tau_ij + c_j)
+  bool feasible = false;         ///< b_i >= tau_ij + c_j + reserve + E_min + extra_reserve
   double task_iterations = 0.0;  ///< predicted duration of the trip (iterations)
 };
 
@@ -64,14 +64,15 @@ inline constexpr double kParkMarginPct = 5.0;
 struct RechargeInputs {
   double energy_pct = 100.0;
   double capacity_pct = 100.0;
-  double min_energy_pct = 20.0;        ///< E_min
-  double to_station_pct = 0.0;         ///< energy to reach the nearest station from here
-  double arrival_reserve_pct = 5.0;    ///< energy to keep on arrival at a station
-  double wait_pct = 0.0;               ///< energy the expected wait at the station costs
-  std::int64_t alive_robots = 1;       ///< no-robot (alive ones)
-  std::int64_t stations = 1;           ///< no-recharger (in service)
-  std::int64_t free_stations = 1;      ///< stations with nobody charging, queued or heading
-  std::int64_t rank = 0;  ///< 0-based place among alive robots not charging, by energy, lowest first
+  double min_energy_pct = 20.0;      ///< E_min
+  double to_station_pct = 0.0;       ///< energy to reach the nearest station from here
+  double arrival_reserve_pct = 5.0;  ///< energy to keep on arrival at a station
+  double wait_pct = 0.0;             ///< energy the expected wait at the station costs
+  std::int64_t alive_robots = 1;     ///< no-robot (alive ones)
+  std::int64_t stations = 1;         ///< no-recharger (in service)
+  std::int64_t free_stations = 1;    ///< stations with nobody charging, queued or heading
+  std::int64_t rank =
+      0;  ///< 0-based place among alive robots not charging, by energy, lowest first
   bool any_feasible_task = true;
   EnergyEstimates estimates;
 };

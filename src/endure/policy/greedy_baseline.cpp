@@ -36,7 +36,8 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
       available.push_back(i);
   }
 
-  for (const auto& [i, s] : greedy_match(needs_charge, free_stations, [&](std::size_t i, std::size_t s) {
+  for (const auto& [i, s] :
+       greedy_match(needs_charge, free_stations, [&](std::size_t i, std::size_t s) {
          return path_m(i, def.sites.stations[s].position_m);
        })) {
     commands[i] = Command::charge(StationId{s}, charge_target_pct_);
@@ -49,7 +50,8 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
     if (view.world.treasures[j].available && claimants_of(view.world, TreasureId{j}).empty())
       free_treasures.push_back(j);
-  for (const auto& [i, j] : greedy_match(available, free_treasures, [&](std::size_t i, std::size_t j) {
+  for (const auto& [i, j] :
+       greedy_match(available, free_treasures, [&](std::size_t i, std::size_t j) {
          return path_m(i, def.sites.treasures[j].position_m);
        })) {
     commands[i] = Command::fetch(TreasureId{j});

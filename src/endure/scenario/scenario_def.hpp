@@ -113,12 +113,12 @@ struct SafetyDef {
 /// Policy parameters. One table shared by all policies; each reads the keys it needs.
 struct PolicyDef {
   std::string name = "energy-aware";
-  double value_weight = 10.0;     ///< energy-% per value unit, multiplies v_j in U_ij (eq. 2)
-  double min_energy_pct = 20.0;   ///< E_min: at or below it a robot heads to a station
+  double value_weight = 10.0;    ///< energy-% per value unit, multiplies v_j in U_ij (eq. 2)
+  double min_energy_pct = 20.0;  ///< E_min: at or below it a robot heads to a station
   /// Energy a task must leave on arrival at a station, on top of the expected wait there
   /// (docs/paper-map.md explains why this is not E_min).
   double arrival_reserve_pct = 5.0;
-  bool recharge_planner = true;   ///< Algorithm 1 on/off (off: fixed-threshold recharging)
+  bool recharge_planner = true;  ///< Algorithm 1 on/off (off: fixed-threshold recharging)
   bool deadlock_avoidance = true;
   bool connectivity_maintenance = true;
   double deadlock_distance_m = 0.35;  ///< above Ds + look-ahead: a pair stalled at one goal

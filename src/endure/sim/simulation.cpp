@@ -56,13 +56,16 @@ void track_goals(const Scenario& scenario, const WorldState& world, const PathPl
       continue;
     }
     const Pose& pose = r.pose[i];
-    const Vec2 goal = planner.has_obstacles() ? planner.next_waypoint(pose.position(), *target) : *target;
+    const Vec2 goal =
+        planner.has_obstacles() ? planner.next_waypoint(pose.position(), *target) : *target;
     Twist u;
     if (unicycle) {
-      u = profile.version == RobotariumVersion::kV1 ? clf_unicycle_position_controller(pose, goal, profile)
-                                                    : uni_position_controller(pose, goal, profile);
+      u = profile.version == RobotariumVersion::kV1
+              ? clf_unicycle_position_controller(pose, goal, profile)
+              : uni_position_controller(pose, goal, profile);
     } else {
-      u = si_to_uni_dynamics(si_position_controller(pose.position(), goal, profile), pose.theta, profile);
+      u = si_to_uni_dynamics(si_position_controller(pose.position(), goal, profile), pose.theta,
+                             profile);
     }
     // Heterogeneous teams: a slower robot scales its whole command, keeping the curvature.
     const double cap = scenario.robot(i).max_speed_mps;

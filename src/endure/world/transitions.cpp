@@ -50,8 +50,8 @@ std::int64_t queue_index(const StationState& station, RobotId id) {
 namespace {
 // Spots laid out from a station along the arena wall nearest to it in y (`along_x`) or in x,
 // pushed `outward_m` toward that wall: out of the way of robots driving to the pad.
-Vec2 wall_spot(const Scenario& scenario, StationId s, std::size_t k, bool along_x,
-               double spacing_m, double outward_m) {
+Vec2 wall_spot(const Scenario& scenario, StationId s, std::size_t k, bool along_x, double spacing_m,
+               double outward_m) {
   const ScenarioDef& def = scenario.def();
   const ArenaDef& a = def.arena;
   const Vec2 station = def.sites.stations[s.index()].position_m;
@@ -125,7 +125,8 @@ void refresh_state(WorldState& world, std::size_t i) {
   }
 }
 
-void apply_commands(const Scenario& scenario, WorldState& world, std::span<const Command> commands) {
+void apply_commands(const Scenario& scenario, WorldState& world,
+                    std::span<const Command> commands) {
   (void)scenario;
   RobotColumns& r = world.robots;
   ENDURE_ASSERT(commands.size() == r.size(), "one command per robot");
@@ -251,7 +252,8 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
           station.occupant_charging = true;
           events.charge_starts.push_back(id);
         } else if (station.occupant_charging &&
-                   r.energy_pct[i] >= std::min(task.charge_to_pct, scenario.robot(i).battery_capacity_pct)) {
+                   r.energy_pct[i] >=
+                       std::min(task.charge_to_pct, scenario.robot(i).battery_capacity_pct)) {
           events.charge_ends.push_back(id);
           leave_station(world, i);
         }
@@ -272,7 +274,8 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
     }
   }
   for (std::size_t i = 0; i < r.size(); ++i) {
-    if (r.alive[i] && r.escape_until_iteration[i] != 0 && r.escape_until_iteration[i] <= next_iteration)
+    if (r.alive[i] && r.escape_until_iteration[i] != 0 &&
+        r.escape_until_iteration[i] <= next_iteration)
       r.escape_until_iteration[i] = 0;
     refresh_state(world, i);
   }
@@ -308,7 +311,8 @@ std::optional<Vec2> robot_target(const Scenario& scenario, const WorldState& wor
       const StationId s = r.task[i].station;
       if (!s.valid()) return std::nullopt;
       const std::int64_t k = queue_index(world.stations[s.index()], RobotId{i});
-      return queue_slot_position(scenario, s, static_cast<std::size_t>(std::max<std::int64_t>(k, 0)));
+      return queue_slot_position(scenario, s,
+                                 static_cast<std::size_t>(std::max<std::int64_t>(k, 0)));
     }
   }
   return std::nullopt;

@@ -12,7 +12,7 @@ namespace endure {
 
 std::string_view to_string(RobotState state) {
   static constexpr std::array<std::string_view, kRobotStateCount> kNames{
-      "idle",     "go_to_treasure",     "go_to_bin",    "go_to_charger", "wait_for_charger",
+      "idle",     "go_to_treasure",    "go_to_bin",    "go_to_charger", "wait_for_charger",
       "charging", "escaping_deadlock", "reconnecting", "dead"};
   return kNames[static_cast<std::size_t>(state)];
 }
@@ -80,9 +80,10 @@ WorldState make_world(const Scenario& scenario, std::uint64_t seed) {
   WorldState world;
   const std::size_t n = scenario.robot_count();
   world.robots.resize(n);
-  world.robots.pose =
-      def.robots.initial_poses.empty() ? random_initial_poses(scenario, seed) : def.robots.initial_poses;
-  for (std::size_t i = 0; i < n; ++i) world.robots.energy_pct[i] = scenario.robot(i).initial_energy_pct;
+  world.robots.pose = def.robots.initial_poses.empty() ? random_initial_poses(scenario, seed)
+                                                       : def.robots.initial_poses;
+  for (std::size_t i = 0; i < n; ++i)
+    world.robots.energy_pct[i] = scenario.robot(i).initial_energy_pct;
   world.treasures.resize(def.sites.treasures.size());
   world.stations.resize(def.sites.stations.size());
   return world;
@@ -92,7 +93,8 @@ std::vector<RobotId> claimants_of(const WorldState& world, TreasureId j) {
   std::vector<RobotId> out;
   const RobotColumns& r = world.robots;
   for (std::size_t i = 0; i < r.size(); ++i)
-    if (r.task[i].kind == Task::Kind::kTreasure && r.task[i].treasure == j && !r.carrying[i].valid())
+    if (r.task[i].kind == Task::Kind::kTreasure && r.task[i].treasure == j &&
+        !r.carrying[i].valid())
       out.push_back(RobotId{i});
   return out;
 }

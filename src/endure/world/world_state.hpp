@@ -54,14 +54,14 @@ struct RobotColumns {
   std::vector<double> energy_pct;
   std::vector<RobotState> state;
   std::vector<Task> task;
-  std::vector<TreasureId> carrying;     ///< treasure site the carried item came from, or invalid
-  std::vector<double> carried_value;    ///< value of the carried item (fixed at pick-up)
-  std::vector<BinId> bin;               ///< delivery bin chosen at pick-up (nearest)
+  std::vector<TreasureId> carrying;   ///< treasure site the carried item came from, or invalid
+  std::vector<double> carried_value;  ///< value of the carried item (fixed at pick-up)
+  std::vector<BinId> bin;             ///< delivery bin chosen at pick-up (nearest)
   std::vector<std::int64_t> escape_until_iteration;  ///< escaping while iteration < this
   std::vector<Vec2> escape_goal_m;
-  std::vector<Detour> detour;      ///< a drive to detour_goal_m while the robot has no task
+  std::vector<Detour> detour;  ///< a drive to detour_goal_m while the robot has no task
   std::vector<Vec2> detour_goal_m;
-  std::vector<std::uint8_t> alive;         ///< 1 until the battery first reaches 0
+  std::vector<std::uint8_t> alive;  ///< 1 until the battery first reaches 0
 
   std::size_t size() const { return pose.size(); }
   void resize(std::size_t n);
@@ -76,9 +76,10 @@ struct TreasureSiteState {
 
 /// A recharging station serves one robot at a time; the others queue near it (FIFO).
 struct StationState {
-  RobotId occupant;            ///< charging now, or called from the queue and approaching the pad
+  RobotId occupant;  ///< charging now, or called from the queue and approaching the pad
   bool occupant_charging = false;  ///< occupant has reached the pad and is charging
-  std::vector<RobotId> queue;  ///< arrived and waiting, in arrival order; served lowest energy first
+  std::vector<RobotId>
+      queue;  ///< arrived and waiting, in arrival order; served lowest energy first
   bool in_service = true;
 };
 
