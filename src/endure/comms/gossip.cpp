@@ -16,13 +16,15 @@ Gossip::Gossip(std::size_t robot_count, const CommsDef& comms, std::uint64_t see
 }
 
 void Gossip::publish(std::size_t i, const RobotRecord& record) {
+  const std::int64_t version = table_[i * n_ + i].version + 1;
   table_[i * n_ + i] = record;
+  table_[i * n_ + i].version = version;
   fresh_[i * n_ + i] = 1;
 }
 
 bool Gossip::learn(std::size_t i, std::size_t about, const RobotRecord& record) {
   RobotRecord& mine = table_[i * n_ + about];
-  if (about == i || record.stamp <= mine.stamp) return false;
+  if (about == i || record.version <= mine.version) return false;
   mine = record;
   fresh_[i * n_ + about] = 1;
   return true;

@@ -22,7 +22,8 @@ struct CommGraph;
 
 /// What a robot broadcasts about itself; relayed unchanged by others.
 struct RobotRecord {
-  std::int64_t stamp = -1;  ///< iteration the robot wrote it; -1: never heard of
+  std::int64_t stamp = -1;   ///< iteration the robot wrote it; -1: never heard of
+  std::int64_t version = 0;  ///< publications by its robot so far: orders records of one stamp
   Vec2 position_m;
   double energy_pct = 0.0;
   RobotState state = RobotState::kIdle;
@@ -39,7 +40,8 @@ class Gossip {
  public:
   Gossip(std::size_t robot_count, const CommsDef& comms, std::uint64_t seed);
 
-  /// Robot i writes its own record (stamped now); it is sent in the next round.
+  /// Robot i writes its own record (stamped now; its version is set here, so a re-bid between
+  /// two rounds of one iteration supersedes the earlier record); it is sent in the next round.
   void publish(std::size_t i, const RobotRecord& record);
 
   /// One exchange round over `graph`: every alive robot sends the records it has freshly learnt

@@ -228,9 +228,7 @@ void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
     a.estimates.add_recharge(static_cast<double>(now - a.charge_start_iteration));
   a.last_state = state;
 
-  const bool bidding = !r.carrying[i].valid() &&
-                       (r.task[i].kind == Task::Kind::kTreasure ||
-                        (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kReconnect));
+  const bool bidding = is_bidding(view, i);
   if (!bidding) {
     a.claim = TreasureId{};
     a.claim_utility = 0.0;
@@ -343,13 +341,35 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
   }
 }
 
-bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
+std::int32_t EnergyAwarePolicy::closest_unheard(const PolicyView& view, std::size_t i) const {
+  // Cut off: a robot it believes alive (and has not given up on) has not been heard lately.
+  const std::int64_t now = view.world.iteration;
+  const Vec2 p = view.world.robots.pose[i].position();
+  const Agent& a = agents_[i];
+  std::int32_t closest = -1;
+  double closest_m = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    if (k == i || a.lost[k] || !believed_alive(i, k, now) || fresh(i, k, now)) continue;
+    const double d = distance(p, gossip_.known(i, k).position_m);
+    if (d < closest_m) closest = static_cast<std::int32_t>(k), closest_m = d;
+  }
+  return closest;
+}
+
+bool EnergyAwarePolicy::is_bidding(const PolicyView& view, std::size_t i) const {
+  // Bidders: robots heading to a treasure, and idle ones; with connectivity maintenance an idle
+  // robot that is cut off reconnects first (paper Sec. 2.4) and bids once it hears the others.
   const RobotColumns& r = view.world.robots;
+  if (r.carrying[i].valid()) return false;
+  if (r.task[i].kind == Task::Kind::kTreasure) return true;
+  if (r.task[i].kind != Task::Kind::kNone || r.detour[i] == Detour::kReconnect) return false;
+  return !view.scenario.def().policy.connectivity_maintenance || closest_unheard(view, i) < 0;
+}
+
+bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
   const std::int64_t now = view.world.iteration;
   Agent& a = agents_[i];
-  const bool bidding = !r.carrying[i].valid() &&
-                       (r.task[i].kind == Task::Kind::kTreasure ||
-                        (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kReconnect));
+  const bool bidding = is_bidding(view, i);
   if (!bidding) return false;
   const std::size_t treasures = a.options.size();
   std::vector<std::uint8_t> allowed(treasures, 1);
@@ -434,14 +454,7 @@ void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_
       commands[i].kind != Command::Kind::kKeep || a.claim.valid() || r.detour[i] == Detour::kPark)
     return;
   const Vec2 p = r.pose[i].position();
-  // Cut off: some robot it believes alive has not been heard from lately.
-  std::int32_t closest = -1;
-  double closest_m = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (k == i || a.lost[k] || !believed_alive(i, k, now) || fresh(i, k, now)) continue;
-    const double d = distance(p, gossip_.known(i, k).position_m);
-    if (d < closest_m) closest = static_cast<std::int32_t>(k), closest_m = d;
-  }
+  const std::int32_t closest = closest_unheard(view, i);
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k)
     if (a.lost[k] && fresh(i, k, now)) a.lost[k] = 0;  // heard again: no longer lost
   if (r.detour[i] == Detour::kReconnect) {

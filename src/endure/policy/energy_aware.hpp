@@ -58,6 +58,9 @@ class EnergyAwarePolicy final : public Policy {
   void start_iteration(const PolicyView& view, std::size_t i);
   void maybe_recharge(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   bool auction_step(const PolicyView& view, std::size_t i);
+  bool is_bidding(const PolicyView& view, std::size_t i) const;
+  /// The closest robot that robot i believes alive but has not heard from lately, or -1.
+  std::int32_t closest_unheard(const PolicyView& view, std::size_t i) const;
   void abandon_if_stranded(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void yield_station(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);

@@ -225,6 +225,13 @@ QpResult QpSolver::iterate(const DenseQp& qp, std::span<double> x) {
         return res;
       }
       const double t = std::min(t1, t2);
+      // Near-dependent rows can make the step NaN (0/0) or ask for a drop with nothing to
+      // drop; report a numerical failure rather than corrupt the factors.
+      if (std::isnan(t) || (!(t2 <= t1) && drop < 0)) {
+        res.status = QpStatus::kInfeasible;
+        res.objective = objective(qp, x);
+        return res;
+      }
       for (int i = 0; i < q_; ++i) u_[i] -= t * rdual_[i];
       u_p += t;
       if (!dependent) {

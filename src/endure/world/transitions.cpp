@@ -48,18 +48,22 @@ std::int64_t queue_index(const StationState& station, RobotId id) {
 }  // namespace
 
 namespace {
-// Spots laid out from a station along the arena wall nearest to it in y (`along_x`) or in x,
-// pushed `outward_m` toward that wall: out of the way of robots driving to the pad.
-Vec2 wall_spot(const Scenario& scenario, StationId s, std::size_t k, bool along_x, double spacing_m,
-               double outward_m) {
+// Spots on an arc around a station, inside the quadrant that faces away from the two nearest
+// walls, so each robot drives to the pad along its own radius and no spot lies on another's
+// way in. Waiting slots and parking spots alternate in angle.
+Vec2 arc_spot(const Scenario& scenario, StationId s, std::size_t k, double radius_m,
+              double first_deg) {
   const ScenarioDef& def = scenario.def();
   const ArenaDef& a = def.arena;
   const Vec2 station = def.sites.stations[s.index()].position_m;
   const double sx = station.x <= 0.5 * (a.x_min_m + a.x_max_m) ? 1.0 : -1.0;  // toward the centre
   const double sy = station.y <= 0.5 * (a.y_min_m + a.y_max_m) ? 1.0 : -1.0;
-  const double step = spacing_m * static_cast<double>(k + 1);
-  const Vec2 p = along_x ? Vec2{station.x + sx * step, station.y - sy * outward_m}
-                         : Vec2{station.x - sx * outward_m, station.y + sy * step};
+  // Angle measured from the horizontal toward the centre, turning toward the vertical.
+  const double step_deg = kSpotArcStepDeg * static_cast<double>(k % kSpotsPerArc);
+  const double ring = 1.0 + static_cast<double>(k / kSpotsPerArc) * 0.6;
+  const double angle = (first_deg + step_deg) * kPi / 180.0;
+  const Vec2 p{station.x + sx * radius_m * ring * std::cos(angle),
+               station.y + sy * radius_m * ring * std::sin(angle)};
   constexpr double kWallMarginM = 0.12;
   return {std::clamp(p.x, a.x_min_m + kWallMarginM, a.x_max_m - kWallMarginM),
           std::clamp(p.y, a.y_min_m + kWallMarginM, a.y_max_m - kWallMarginM)};
@@ -67,11 +71,11 @@ Vec2 wall_spot(const Scenario& scenario, StationId s, std::size_t k, bool along_
 }  // namespace
 
 Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k) {
-  return wall_spot(scenario, s, k, true, kQueueSlotSpacingM, 0.0);
+  return arc_spot(scenario, s, k, kQueueSlotSpacingM, 10.0);
 }
 
 Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k) {
-  return wall_spot(scenario, s, k, false, kParkSpacingM, 0.1);
+  return arc_spot(scenario, s, k, kParkSpacingM, 10.0 + 0.5 * kSpotArcStepDeg);
 }
 
 StationId nearest_station(const Scenario& scenario, Vec2 p) {

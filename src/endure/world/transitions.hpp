@@ -15,10 +15,13 @@ class Scenario;
 
 /// Distance (m) from a busy station within which an arriving robot joins its queue.
 inline constexpr double kQueueJoinDistanceM = 0.5;
-/// Spacing (m) of the waiting slots laid out from a station toward the arena centre.
-inline constexpr double kQueueSlotSpacingM = 0.35;
-/// Spacing (m) of the parking spots beside a station.
-inline constexpr double kParkSpacingM = 0.33;
+/// Radius (m) of the arc of waiting slots around a station.
+inline constexpr double kQueueSlotSpacingM = 0.45;
+/// Radius (m) of the arc of parking spots around a station.
+inline constexpr double kParkSpacingM = 0.85;
+/// Angle between neighbouring spots on an arc, and spots per arc before the next ring.
+inline constexpr double kSpotArcStepDeg = 30.0;
+inline constexpr std::size_t kSpotsPerArc = 3;
 /// Parking spots per station.
 inline constexpr std::size_t kParkSpotsPerStation = 3;
 
@@ -40,11 +43,11 @@ void refresh_state(WorldState& world, std::size_t i);
 /// Where robot i should drive now (m), or nothing to hold still.
 std::optional<Vec2> robot_target(const Scenario& scenario, const WorldState& world, std::size_t i);
 
-/// Position (m) of waiting slot k of station s: along the wall nearest in y, toward the centre.
+/// Position (m) of waiting slot k of station s: on an arc around it, facing away from the walls.
 Vec2 queue_slot_position(const Scenario& scenario, StationId s, std::size_t k);
 
-/// Position (m) of parking spot k of station s: along the wall nearest in x, toward the
-/// centre, clear of the pad and of the waiting slots.
+/// Position (m) of parking spot k of station s: on a wider arc, between the waiting slots'
+/// radii, so neither blocks the other's way to the pad.
 Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k);
 
 /// Index of the station nearest to p.
