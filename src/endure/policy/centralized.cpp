@@ -48,36 +48,22 @@ void CentralizedPolicy::update_estimates(const PolicyView& view, std::size_t i) 
   t.last_state = r.state[i];
 }
 
-CentralizedPolicy::StationChoice CentralizedPolicy::best_station(const PolicyView& view,
-                                                                 std::size_t i) const {
-  // The station that costs least to reach and wait at, by the true queues.
-  const ScenarioDef& def = view.scenario.def();
+StationChoice CentralizedPolicy::best_station(const PolicyView& view, std::size_t i) const {
+  // By the true queues: the charging still owed to every robot bound for the station.
   const RobotColumns& r = view.world.robots;
-  const RobotParamsDef& params = view.scenario.robot(i);
-  const Vec2 p = r.pose[i].position();
-  const double speed = cruise_speed_mps(view.scenario, i);
-  StationChoice best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
-    if (!view.world.stations[s].in_service) continue;
-    double wait = 0.0;
+  const auto wait = [&](StationId s) {
+    double owed = 0.0;
     for (std::size_t k = 0; k < r.size(); ++k) {
-      if (k == i || !r.alive[k] || r.task[k].kind != Task::Kind::kCharge ||
-          r.task[k].station != StationId{s})
+      if (k == i || !r.alive[k] || r.task[k].kind != Task::Kind::kCharge || r.task[k].station != s)
         continue;
       const RobotParamsDef& pk = view.scenario.robot(k);
       const double net = pk.charge_pct - pk.static_drain_pct;
-      if (net > 0.0) wait += std::max(0.0, r.task[k].charge_to_pct - r.energy_pct[k]) / net;
+      if (net > 0.0) owed += std::max(0.0, r.task[k].charge_to_pct - r.energy_pct[k]) / net;
     }
-    const double path_m = view.planner.path_length_m(p, def.sites.stations[s].position_m);
-    const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
-    const double cost = travel_pct + wait * params.static_drain_pct;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = StationChoice{StationId{s}, travel_pct, wait};
-    }
-  }
-  return best;
+    return owed;
+  };
+  return cheapest_station(view.scenario, view.planner, i, r.pose[i].position(), wait,
+                          [&](StationId s) { return view.world.stations[s.index()].in_service; });
 }
 
 RechargeInputs CentralizedPolicy::recharge_inputs(const PolicyView& view, std::size_t i) const {

@@ -31,11 +31,6 @@ class CentralizedPolicy final : public Policy {
     double task_start_energy_pct = 0.0;
     std::int64_t charge_start_iteration = -1;
   };
-  struct StationChoice {
-    StationId station;
-    double travel_pct = 0.0;       ///< energy to drive there
-    double wait_iterations = 0.0;  ///< charging still owed to the robots bound there
-  };
 
   void update_estimates(const PolicyView& view, std::size_t i);
   StationChoice best_station(const PolicyView& view, std::size_t i) const;

@@ -111,27 +111,12 @@ double EnergyAwarePolicy::expected_wait_iterations(const PolicyView& view, std::
   return wait;
 }
 
-EnergyAwarePolicy::StationChoice EnergyAwarePolicy::best_station(const PolicyView& view,
-                                                                 std::size_t i) const {
-  // The station that costs least to reach and wait at, by what robot i knows of the queues.
-  const ScenarioDef& def = view.scenario.def();
-  const RobotParamsDef& params = view.scenario.robot(i);
-  const Vec2 p = view.world.robots.pose[i].position();
-  const double speed = cruise_speed_mps(view.scenario, i);
-  StationChoice best;
-  double best_cost = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
-    const double path_m = view.planner.path_length_m(p, def.sites.stations[s].position_m);
-    const double wait =
-        def.policy.recharge_planner ? expected_wait_iterations(view, i, StationId{s}) : 0.0;
-    const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
-    const double cost = travel_pct + wait * params.static_drain_pct;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = StationChoice{StationId{s}, travel_pct, wait};
-    }
-  }
-  return best;
+StationChoice EnergyAwarePolicy::best_station(const PolicyView& view, std::size_t i) const {
+  // By what robot i knows of the queues.
+  const bool planner = view.scenario.def().policy.recharge_planner;
+  return cheapest_station(
+      view.scenario, view.planner, i, view.world.robots.pose[i].position(),
+      [&](StationId s) { return planner ? expected_wait_iterations(view, i, s) : 0.0; });
 }
 
 StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i) const {

@@ -66,11 +66,6 @@ class EnergyAwarePolicy final : public Policy {
   void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void maintain_connectivity(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   RobotRecord own_record(const PolicyView& view, std::size_t i) const;
-  struct StationChoice {
-    StationId station;
-    double travel_pct = 0.0;       ///< energy to drive there
-    double wait_iterations = 0.0;  ///< known queue ahead
-  };
   StationChoice best_station(const PolicyView& view, std::size_t i) const;
   /// The station robot i parks beside: fewest robots around it, among those it can reach.
   StationId home_station(const PolicyView& view, std::size_t i) const;

@@ -54,6 +54,30 @@ void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, st
   }
 }
 
+StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& planner,
+                               std::size_t robot, Vec2 position,
+                               const std::function<double(StationId)>& wait_iterations,
+                               const std::function<bool(StationId)>& usable) {
+  const ScenarioDef& def = scenario.def();
+  const RobotParamsDef& params = scenario.robot(robot);
+  const double speed = cruise_speed_mps(scenario, robot);
+  StationChoice best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    const StationId id{s};
+    if (usable && !usable(id)) continue;
+    const double path_m = planner.path_length_m(position, def.sites.stations[s].position_m);
+    const double wait = wait_iterations(id);
+    const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
+    const double cost = travel_pct + wait * params.static_drain_pct;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = StationChoice{id, travel_pct, wait};
+    }
+  }
+  return best;
+}
+
 std::int64_t best_option(const std::vector<TreasureOption>& options,
                          const std::vector<std::uint8_t>& allowed) {
   std::int64_t best = -1;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "endure/core/ids.hpp"
@@ -32,6 +33,21 @@ struct TreasureOption {
 void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
                         Vec2 position, double energy_pct, double extra_reserve_pct,
                         std::vector<TreasureOption>& out);
+
+/// A station as one robot sees it.
+struct StationChoice {
+  StationId station;
+  double travel_pct = 0.0;       ///< energy to drive there
+  double wait_iterations = 0.0;  ///< expected wait before its charge starts
+};
+
+/// The station that costs robot `robot` at `position` the least energy to reach and wait at:
+/// travel energy plus alpha times `wait_iterations(s)`. Stations for which `usable(s)` is false
+/// are skipped (an invalid station is returned if none is usable).
+StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& planner,
+                               std::size_t robot, Vec2 position,
+                               const std::function<double(StationId)>& wait_iterations,
+                               const std::function<bool(StationId)>& usable = {});
 
 /// Index into `options` of the feasible option with the highest utility (ties: lower
 /// treasure index) among those with allowed[j] != 0 (empty: all allowed); -1 if none.
