@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,7 @@
 
 #include "cli_common.hpp"
 #include "endure/core/errors.hpp"
+#include "endure/experiments/plots.hpp"
 #include "endure/experiments/reproduce.hpp"
 #include "endure/io/atomic_file.hpp"
 #include "endure/io/scenario_toml.hpp"
@@ -53,6 +55,19 @@ std::string command_line(const ReproduceCliOptions& o) {
   return cmd;
 }
 
+// DIR/plots/<iterations>/<metric>.png for the paper's indices, and the battery of each robot
+// for seed 1 of each configuration at the longest run length (rerun, sampled every 10 steps).
+void write_reproduce_plots(const ScenarioDef& base, const ReproduceReport& report,
+                           const ReproduceCliOptions& o, const std::filesystem::path& dir) {
+  std::vector<std::string> metrics;
+  for (const PaperIndex& index : paper_indices()) metrics.push_back(index.metric);
+  write_metric_plots_by_iterations(report.runs, metrics, dir.string());
+  const std::int64_t longest = *std::max_element(o.iterations.begin(), o.iterations.end());
+  for (const PaperConfiguration& c : paper_configurations())
+    write_battery_plot(base, {0, c.name, c.overrides, 1, longest},
+                       (dir / ("battery_" + c.name + ".png")).string());
+}
+
 int reproduce(const ReproduceCliOptions& o) {
   // Load and validate everything before any run or any file, so bad input writes nothing.
   const Scenario base = load_scenario(o.scenario);
@@ -79,6 +94,7 @@ int reproduce(const ReproduceCliOptions& o) {
     write_file_atomically((dir / "runs.csv").string(), csv_text(report.runs));
     write_file_atomically((dir / "summary.json").string(), report.summary_json);
     write_file_atomically((dir / "tables.md").string(), report.tables_markdown);
+    write_reproduce_plots(base.def(), report, o, dir / "plots");
   }
   std::cout << report.tables_markdown;
   return 0;
@@ -99,7 +115,8 @@ void add_reproduce_command(CLI::App& app, int& exit_code) {
       ->delimiter(',')
       ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
   cmd->add_option("--jobs", options->jobs, "Parallel runs (default: all cores)");
-  cmd->add_option("--out", options->out_dir, "Write tables.md, runs.csv and summary.json here");
+  cmd->add_option("--out", options->out_dir,
+                  "Write tables.md, runs.csv, summary.json and plots/ here");
   cmd->callback(
       [options, &exit_code] { exit_code = guarded([&] { return reproduce(*options); }); });
 }

@@ -1,5 +1,6 @@
 #include "cmd_sweep.hpp"
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -7,7 +8,9 @@
 
 #include "cli_common.hpp"
 #include "cmd_reproduce.hpp"
+#include "endure/experiments/plots.hpp"
 #include "endure/experiments/sweep.hpp"
+#include "endure/io/results_csv.hpp"
 
 namespace endure::cli {
 namespace {
@@ -34,6 +37,11 @@ int sweep(const SweepCliOptions& o) {
     outcome = run_sweep(plan, o.out_dir, o.jobs, shard,
                         [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   }
+  // Plots from the whole runs.csv (this run and any resumed rows), written after every result.
+  const CsvTable runs =
+      read_runs_csv((std::filesystem::path(o.out_dir) / "runs.csv").string(), false).table;
+  write_metric_plots(runs, sweep_plot_metrics(),
+                     (std::filesystem::path(o.out_dir) / "plots").string());
   std::cout << fmt::format(
       "endure sweep: {} runs in the sweep, {} in shard {}/{}: {} already done, {} run now{}; "
       "results in {}/runs.csv\n",
@@ -44,6 +52,8 @@ int sweep(const SweepCliOptions& o) {
 
 int collate_dirs(const CollateCliOptions& o) {
   const CsvTable merged = collate(o.dirs, o.out_dir);
+  write_metric_plots(merged, sweep_plot_metrics(),
+                     (std::filesystem::path(o.out_dir) / "plots").string());
   // Gaps are legal (a shard still running) but worth saying: the table is then partial.
   std::size_t expected = 0;
   std::size_t gaps = 0;
@@ -67,7 +77,7 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
   auto so = std::make_shared<SweepCliOptions>();
   CLI::App* s = app.add_subcommand("sweep", "Run a grid or list of scenarios x seeds (resumable)");
   s->add_option("sweep", so->file, "Sweep TOML file (see experiments/*.toml)")->required();
-  s->add_option("--out", so->out_dir, "Results folder: runs.csv, summary.md, summary.csv")
+  s->add_option("--out", so->out_dir, "Results folder: runs.csv, summary.md, summary.csv, plots/")
       ->required();
   s->add_option("--jobs", so->jobs, "Parallel runs (default: all cores)");
   s->add_option("--shard", so->shard, "Run only indices i with i % N == K (default 0/1)")

@@ -6,6 +6,7 @@ list(APPEND ENDURE_SOURCES
   experiments/runner.cpp
   experiments/sweep.cpp
   experiments/reproduce.cpp
+  experiments/plots.cpp
   io/sweep_toml.cpp
   io/results_csv.cpp
 )
