@@ -218,7 +218,8 @@ void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
     a.claim = TreasureId{};
     a.claim_utility = 0.0;
   }
-  a.wait_pct = recharge_inputs(view, i).wait_pct;
+  a.recharge = recharge_inputs(view, i);
+  a.wait_pct = a.recharge.wait_pct;
   evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i],
                      a.wait_pct, a.options);
 }
@@ -231,7 +232,7 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   if (r.task[i].kind == Task::Kind::kCharge || r.state[i] == RobotState::kEscapingDeadlock) return;
   if (r.carrying[i].valid()) return abandon_if_stranded(view, i, commands);
   const RobotParamsDef& params = view.scenario.robot(i);
-  RechargeInputs in = recharge_inputs(view, i);
+  RechargeInputs in = a.recharge;  // gathered this iteration by start_iteration()
   const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
   in.any_feasible_task = heading_to_treasure ? a.options[r.task[i].treasure.index()].feasible
                                              : best_option(a.options) >= 0;
@@ -357,7 +358,8 @@ bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
   const bool bidding = is_bidding(view, i);
   if (!bidding) return false;
   const std::size_t treasures = a.options.size();
-  std::vector<std::uint8_t> allowed(treasures, 1);
+  std::vector<std::uint8_t>& allowed = a.allowed;
+  allowed.assign(treasures, 1);
   bool heard_anyone = false;
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
     if (k == i || !fresh(i, k, now)) continue;
@@ -396,7 +398,8 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
   const Vec2 p = r.pose[i].position();
   const auto hold_iterations =
       static_cast<std::int64_t>(std::ceil(def.policy.deadlock_time_s / def.dt_s));
-  std::vector<std::uint8_t> near(gossip_.robot_count(), 0);
+  std::vector<std::uint8_t>& near = a.near;
+  near.assign(gossip_.robot_count(), 0);
   for (std::int32_t k32 : view.graph.neighbors_of(i)) {
     const auto k = static_cast<std::size_t>(k32);
     const RobotRecord& rec = gossip_.known(i, k);

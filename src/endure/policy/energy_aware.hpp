@@ -45,6 +45,9 @@ class EnergyAwarePolicy final : public Policy {
     TreasureId claim;                     ///< the treasure this agent holds in the auction
     double claim_utility = 0.0;
     double wait_pct = 0.0;  ///< energy the shortest expected station wait would cost
+    RechargeInputs recharge;  ///< this iteration's planner inputs (any_feasible_task unset)
+    std::vector<std::uint8_t> allowed;  ///< scratch: treasures it may bid on this round
+    std::vector<std::uint8_t> near;     ///< scratch: robots too close this iteration
     RobotState last_state = RobotState::kIdle;
     std::int64_t task_start_iteration = -1;
     double task_start_energy_pct = 0.0;
