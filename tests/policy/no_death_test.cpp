@@ -30,8 +30,8 @@ std::vector<RunSummary> run_seeds(const Scenario& scenario, const std::string& p
   return out;
 }
 
-// KNOWN TO FAIL, so disabled until the policy is fixed (issue 3 stays open): on 3 of 100 seeds
-// one robot dies after about 230-260 s, stuck behind others at a station pad. Run it with
+// KNOWN TO FAIL, so disabled until the policy is fixed (issue 3 stays open): on 1 of 100 seeds
+// (seed 26) one robot dies after about 264 s, stuck behind others at a station pad. Run it with
 // `build/bin/test_policy --gtest_also_run_disabled_tests --gtest_filter='*NoDeath*'`.
 // The assertion is the paper's claim and must not be loosened.
 TEST(NoDeath, DISABLED_EnergyAwareKeepsEveryRobotAliveOnPaperSlowOver100Seeds) {

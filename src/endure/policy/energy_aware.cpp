@@ -305,8 +305,7 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
   const Task& task = r.task[i];
   const RobotParamsDef& mine = view.scenario.robot(i);
   const double net = mine.charge_pct - mine.static_drain_pct;
-  if (net <= 0.0 || r.energy_pct[i] < def.policy.min_energy_pct + def.policy.arrival_reserve_pct)
-    return;
+  if (net <= 0.0) return;
   const double remaining_iterations = std::max(0.0, task.charge_to_pct - r.energy_pct[i]) / net;
   const std::int64_t now = view.world.iteration;
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
@@ -318,8 +317,9 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
     const double left_iterations =
         (rec.energy_pct - def.policy.arrival_reserve_pct) / theirs.static_drain_pct;
     // Critical: it would run dry before this charge ends.
+    // It yields only if it is clearly better off than the waiting robot.
     const bool critical = left_iterations < remaining_iterations + kPadSwapIterations;
-    if (critical) {
+    if (critical && r.energy_pct[i] > rec.energy_pct + 10.0) {
       commands[i] = Command::charge(task.station, r.energy_pct[i]);
       ++yields_;
       return;
