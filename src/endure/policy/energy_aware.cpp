@@ -183,10 +183,9 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   // The wait to plan for: the queue it knows of, or its place in the recharge plan (episode k
   // waits k recharges), whichever is longer.
   const RechargeDecision plan = plan_recharge(in);
-  const double planned_wait = def.policy.recharge_planner
-                                  ? static_cast<double>(plan.episode) *
-                                        a.estimates.avg_recharge_iterations * kPlannedWaitShare
-                                  : 0.0;
+  const double planned_wait = def.policy.recharge_planner ? static_cast<double>(plan.episode) *
+                                                                a.estimates.avg_recharge_iterations
+                                                          : 0.0;
   in.wait_pct = std::max(queue_wait, planned_wait) * params.static_drain_pct;
   return in;
 }

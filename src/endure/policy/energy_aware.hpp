@@ -23,8 +23,6 @@ inline constexpr std::int64_t kStaleRecordIterations = 30;
 inline constexpr double kPadSwapIterations = 60.0;
 /// Robots within this distance (m) of a station count as living off it.
 inline constexpr double kResidentRadiusM = 0.8;
-/// Share of its planned episode wait a robot keeps in reserve.
-inline constexpr double kPlannedWaitShare = 1.0;
 
 class EnergyAwarePolicy final : public Policy {
  public:
@@ -44,7 +42,7 @@ class EnergyAwarePolicy final : public Policy {
     std::vector<TreasureOption> options;  ///< this iteration's utilities
     TreasureId claim;                     ///< the treasure this agent holds in the auction
     double claim_utility = 0.0;
-    double wait_pct = 0.0;  ///< energy the shortest expected station wait would cost
+    double wait_pct = 0.0;    ///< energy the shortest expected station wait would cost
     RechargeInputs recharge;  ///< this iteration's planner inputs (any_feasible_task unset)
     std::vector<std::uint8_t> allowed;  ///< scratch: treasures it may bid on this round
     std::vector<std::uint8_t> near;     ///< scratch: robots too close this iteration
