@@ -27,7 +27,10 @@ void apply_energy(const Scenario& scenario, WorldState& world, std::span<const P
 }
 
 double cruise_speed_mps(const Scenario& scenario, std::size_t robot) {
-  const RobotariumProfile profile = robotarium_profile(scenario.def().robotarium_profile);
+  // Built once: this runs for every prediction a policy makes.
+  static const RobotariumProfile kV1 = robotarium_v1();
+  static const RobotariumProfile kV2 = robotarium_v2();
+  const RobotariumProfile& profile = scenario.def().robotarium_profile == "v2" ? kV2 : kV1;
   return std::min(profile.si_velocity_limit_mps, scenario.robot(robot).max_speed_mps);
 }
 

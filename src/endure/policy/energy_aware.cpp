@@ -212,8 +212,9 @@ void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
     a.estimates.add_recharge(static_cast<double>(now - a.charge_start_iteration));
   a.last_state = state;
 
-  const bool bidding = is_bidding(view, i);
-  if (!bidding) {
+  // Whether it takes part in this iteration's auction is settled at its start.
+  a.bidding = is_bidding(view, i);
+  if (!a.bidding) {
     a.claim = TreasureId{};
     a.claim_utility = 0.0;
   }
@@ -354,8 +355,7 @@ bool EnergyAwarePolicy::is_bidding(const PolicyView& view, std::size_t i) const 
 bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
   const std::int64_t now = view.world.iteration;
   Agent& a = agents_[i];
-  const bool bidding = is_bidding(view, i);
-  if (!bidding) return false;
+  if (!a.bidding) return false;
   const std::size_t treasures = a.options.size();
   std::vector<std::uint8_t>& allowed = a.allowed;
   allowed.assign(treasures, 1);

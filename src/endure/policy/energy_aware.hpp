@@ -44,6 +44,7 @@ class EnergyAwarePolicy final : public Policy {
     double claim_utility = 0.0;
     double wait_pct = 0.0;    ///< energy the shortest expected station wait would cost
     RechargeInputs recharge;  ///< this iteration's planner inputs (any_feasible_task unset)
+    bool bidding = false;     ///< takes part in this iteration's auction
     std::vector<std::uint8_t> allowed;  ///< scratch: treasures it may bid on this round
     std::vector<std::uint8_t> near;     ///< scratch: robots too close this iteration
     RobotState last_state = RobotState::kIdle;

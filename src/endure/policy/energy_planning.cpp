@@ -36,7 +36,7 @@ void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, st
   out.resize(def.sites.treasures.size());
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
     const TreasureDef& t = def.sites.treasures[j];
-    const Vec2 bin = def.sites.bins[nearest_bin(scenario, t.position_m).index()].position_m;
+    const Vec2 bin = def.sites.bins[scenario.treasure_bin(j).index()].position_m;
     const double reach_m = planner.path_length_m(position, t.position_m);
     const double carry_m = planner.path_length_m(t.position_m, bin);
     TreasureOption& o = out[j];
@@ -112,8 +112,9 @@ EnergyEstimates seed_estimates(const Scenario& scenario, const PathPlanner& plan
   double energy = 0.0, iterations = 0.0;
   std::size_t trips = 0;
   for (const BinDef& from : def.sites.bins) {
-    for (const TreasureDef& t : def.sites.treasures) {
-      const Vec2 bin = def.sites.bins[nearest_bin(scenario, t.position_m).index()].position_m;
+    for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
+      const TreasureDef& t = def.sites.treasures[j];
+      const Vec2 bin = def.sites.bins[scenario.treasure_bin(j).index()].position_m;
       const double reach_m = planner.path_length_m(from.position_m, t.position_m);
       const double carry_m = planner.path_length_m(t.position_m, bin);
       energy += travel_energy_pct(params, reach_m, speed, def.dt_s, false) +

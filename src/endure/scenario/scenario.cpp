@@ -126,6 +126,15 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
     auto& params = scenario.robot_params_[static_cast<std::size_t>(o.robot)];
     params = merge_robot_params(def.robots.params, o);
   }
+  // Derived geometry that policies ask for every iteration: the bin nearest each treasure site.
+  for (const TreasureDef& t : def.sites.treasures) {
+    std::size_t best = 0;
+    for (std::size_t b = 1; b < def.sites.bins.size(); ++b)
+      if (norm_sq(def.sites.bins[b].position_m - t.position_m) <
+          norm_sq(def.sites.bins[best].position_m - t.position_m))
+        best = b;
+    scenario.treasure_bin_.push_back(BinId{best});
+  }
   scenario.hash_ = scenario_def_hash(def);
   scenario.def_ = std::move(def);
   return scenario;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "endure/core/errors.hpp"
+#include "endure/core/ids.hpp"
 #include "endure/scenario/scenario_def.hpp"
 
 namespace endure {
@@ -21,6 +22,8 @@ class Scenario {
   /// Resolved parameters of robot i: defaults with its overrides applied.
   const RobotParamsDef& robot(std::size_t i) const { return robot_params_[i]; }
   std::size_t robot_count() const { return robot_params_.size(); }
+  /// The bin nearest to treasure site j (where a robot picking up there delivers).
+  BinId treasure_bin(std::size_t j) const { return treasure_bin_[j]; }
   /// Stable 64-bit hash of every field of the def (the scenario's identity in results).
   std::uint64_t hash() const { return hash_; }
   /// hash() as 16 lower-case hex digits.
@@ -31,6 +34,7 @@ class Scenario {
   Scenario() = default;
   ScenarioDef def_;
   std::vector<RobotParamsDef> robot_params_;
+  std::vector<BinId> treasure_bin_;
   std::uint64_t hash_ = 0;
 };
 
