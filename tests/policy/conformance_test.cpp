@@ -103,7 +103,8 @@ class InvariantChecker {
       const std::vector<RobotId> c = claimants_of(w, TreasureId{j});
       for (std::size_t x = 0; x < c.size(); ++x)
         for (std::size_t y = x + 1; y < c.size(); ++y) {
-          const auto key = std::minmax(c[x].index(), c[y].index());
+          // Copied: std::minmax returns references, here to temporaries (found by ASan).
+          const std::pair<std::size_t, std::size_t> key = std::minmax(c[x].index(), c[y].index());
           const auto it = together_.find(key);
           if (it == together_.end()) continue;
           if (!distributed_ || it->second >= kConsensusGraceIterations)
