@@ -16,30 +16,15 @@
 #include <thread>
 
 #include "endure/io/results_csv.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-class SweepCliTest : public ::testing::Test {
+class SweepCliTest : public endure::test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("endure_sweep_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
+  SweepCliTest() : TempDirTest("endure_sweep_cli_") {}
   /// Runs the CLI with `args`; returns its exit code, stderr into `err`.
   int cli(const std::string& args, std::string* err = nullptr) const {
     const fs::path err_file = dir_ / "stderr.txt";
@@ -53,8 +38,6 @@ class SweepCliTest : public ::testing::Test {
     const std::string s = read(p);
     return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
   }
-
-  fs::path dir_;
 };
 
 // Long enough that a kill lands mid-sweep: 80 runs, one at a time.

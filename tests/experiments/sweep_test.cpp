@@ -7,6 +7,7 @@
 
 #include "endure/core/errors.hpp"
 #include "endure/io/sweep_toml.hpp"
+#include "support/temp_dir.hpp"
 
 namespace endure {
 namespace {
@@ -21,24 +22,12 @@ policy = ["greedy", "energy-aware"]
 comms.comm_range_m = [0.6, 2.0]
 )";
 
-class SweepTest : public ::testing::Test {
+class SweepTest : public test::TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("endure_sweep_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
+  SweepTest() : TempDirTest("endure_sweep_") {}
   static SweepPlan plan(const char* text) {
     return plan_sweep(parse_sweep_toml(text, "s.toml", "."));
   }
-  fs::path dir_;
 };
 
 /// The problems of an InputError as one string, for matching.
