@@ -29,23 +29,7 @@ void CentralizedPolicy::update_estimates(const PolicyView& view, std::size_t i) 
   // Running estimates from each robot's completed tasks and charges, as each energy-aware agent
   // keeps its own (Algorithm 1's avg task energy and time, avg recharge time).
   const RobotColumns& r = view.world.robots;
-  const std::int64_t now = view.world.iteration;
-  Track& t = tracks_[i];
-  if (r.task[i].kind == Task::Kind::kTreasure && t.task_start_iteration < 0) {
-    t.task_start_iteration = now;
-    t.task_start_energy_pct = r.energy_pct[i];
-  } else if (r.task[i].kind != Task::Kind::kTreasure && t.task_start_iteration >= 0) {
-    if (t.last_state == RobotState::kGoToBin || t.last_state == RobotState::kEscapingDeadlock)
-      t.estimates.add_task(t.task_start_energy_pct - r.energy_pct[i],
-                           static_cast<double>(now - t.task_start_iteration));
-    t.task_start_iteration = -1;
-  }
-  if (r.state[i] == RobotState::kCharging && t.last_state != RobotState::kCharging)
-    t.charge_start_iteration = now;
-  if (r.state[i] != RobotState::kCharging && t.last_state == RobotState::kCharging &&
-      t.charge_start_iteration >= 0)
-    t.estimates.add_recharge(static_cast<double>(now - t.charge_start_iteration));
-  t.last_state = r.state[i];
+  tracks_[i].observe(r.task[i].kind, r.state[i], r.energy_pct[i], view.world.iteration);
 }
 
 StationChoice CentralizedPolicy::best_station(const PolicyView& view, std::size_t i) const {

@@ -24,13 +24,7 @@ class CentralizedPolicy final : public Policy {
 
  private:
   /// What the planner tracks per robot to keep Algorithm 1's running estimates.
-  struct Track {
-    EnergyEstimates estimates;
-    RobotState last_state = RobotState::kIdle;
-    std::int64_t task_start_iteration = -1;
-    double task_start_energy_pct = 0.0;
-    std::int64_t charge_start_iteration = -1;
-  };
+  using Track = EstimateTracker;
 
   void update_estimates(const PolicyView& view, std::size_t i);
   StationChoice best_station(const PolicyView& view, std::size_t i) const;

@@ -194,23 +194,8 @@ void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
   const RobotColumns& r = view.world.robots;
   const std::int64_t now = view.world.iteration;
   Agent& a = agents_[i];
-  const RobotState state = r.state[i];
   // Running estimates from the robot's own completed tasks and charges (Algorithm 1 inputs).
-  if (r.task[i].kind == Task::Kind::kTreasure && a.task_start_iteration < 0) {
-    a.task_start_iteration = now;
-    a.task_start_energy_pct = r.energy_pct[i];
-  } else if (r.task[i].kind != Task::Kind::kTreasure && a.task_start_iteration >= 0) {
-    if (a.last_state == RobotState::kGoToBin || a.last_state == RobotState::kEscapingDeadlock)
-      a.estimates.add_task(a.task_start_energy_pct - r.energy_pct[i],
-                           static_cast<double>(now - a.task_start_iteration));
-    a.task_start_iteration = -1;
-  }
-  if (state == RobotState::kCharging && a.last_state != RobotState::kCharging)
-    a.charge_start_iteration = now;
-  if (state != RobotState::kCharging && a.last_state == RobotState::kCharging &&
-      a.charge_start_iteration >= 0)
-    a.estimates.add_recharge(static_cast<double>(now - a.charge_start_iteration));
-  a.last_state = state;
+  a.observe(r.task[i].kind, r.state[i], r.energy_pct[i], now);
 
   // Whether it takes part in this iteration's auction is settled at its start.
   a.bidding = is_bidding(view, i);

@@ -36,21 +36,16 @@ class EnergyAwarePolicy final : public Policy {
 
  private:
   /// One robot's private memory: what its own agent remembers between iterations.
-  struct Agent {
+  struct Agent : EstimateTracker {
     explicit Agent(Rng noise_stream) : noise(noise_stream) {}
-    EnergyEstimates estimates;
     std::vector<TreasureOption> options;  ///< this iteration's utilities
     TreasureId claim;                     ///< the treasure this agent holds in the auction
     double claim_utility = 0.0;
     double wait_pct = 0.0;    ///< energy the shortest expected station wait would cost
     RechargeInputs recharge;  ///< this iteration's planner inputs (any_feasible_task unset)
     bool bidding = false;     ///< takes part in this iteration's auction
-    std::vector<std::uint8_t> allowed;  ///< scratch: treasures it may bid on this round
-    std::vector<std::uint8_t> near;     ///< scratch: robots too close this iteration
-    RobotState last_state = RobotState::kIdle;
-    std::int64_t task_start_iteration = -1;
-    double task_start_energy_pct = 0.0;
-    std::int64_t charge_start_iteration = -1;
+    std::vector<std::uint8_t> allowed;      ///< scratch: treasures it may bid on this round
+    std::vector<std::uint8_t> near;         ///< scratch: robots too close this iteration
     std::vector<std::int64_t> close_since;  ///< per robot: iteration it came too close, or -1
     std::int32_t reconnect_target = -1;
     std::vector<std::uint8_t> lost;  ///< robots given up on after a failed reconnection

@@ -103,6 +103,26 @@ void EnergyEstimates::add_recharge(double iterations) {
   ++recharges;
 }
 
+void EstimateTracker::observe(Task::Kind task, RobotState state, double energy_pct,
+                              std::int64_t now) {
+  if (task == Task::Kind::kTreasure && task_start_iteration < 0) {
+    task_start_iteration = now;
+    task_start_energy_pct = energy_pct;
+  } else if (task != Task::Kind::kTreasure && task_start_iteration >= 0) {
+    // Only a delivery completes a task; a released claim does not.
+    if (last_state == RobotState::kGoToBin || last_state == RobotState::kEscapingDeadlock)
+      estimates.add_task(task_start_energy_pct - energy_pct,
+                         static_cast<double>(now - task_start_iteration));
+    task_start_iteration = -1;
+  }
+  if (state == RobotState::kCharging && last_state != RobotState::kCharging)
+    charge_start_iteration = now;
+  if (state != RobotState::kCharging && last_state == RobotState::kCharging &&
+      charge_start_iteration >= 0)
+    estimates.add_recharge(static_cast<double>(now - charge_start_iteration));
+  last_state = state;
+}
+
 EnergyEstimates seed_estimates(const Scenario& scenario, const PathPlanner& planner,
                                std::size_t robot) {
   const ScenarioDef& def = scenario.def();

@@ -10,6 +10,7 @@
 
 #include "endure/core/ids.hpp"
 #include "endure/core/vec2.hpp"
+#include "endure/world/world_state.hpp"
 
 namespace endure {
 
@@ -65,6 +66,19 @@ struct EnergyEstimates {
 
   void add_task(double energy_pct, double iterations);
   void add_recharge(double iterations);
+};
+
+/// Keeps one robot's EnergyEstimates from what it sees of itself: a task runs from taking a
+/// treasure task to delivering it, a recharge from reaching the pad to leaving it.
+struct EstimateTracker {
+  EnergyEstimates estimates;
+  RobotState last_state = RobotState::kIdle;
+  std::int64_t task_start_iteration = -1;
+  double task_start_energy_pct = 0.0;
+  std::int64_t charge_start_iteration = -1;
+
+  /// Call once per iteration with the robot's task kind, state and energy.
+  void observe(Task::Kind task, RobotState state, double energy_pct, std::int64_t now);
 };
 
 /// Seeds for robot `robot`: the mean trip over all treasures from a typical bin, and a charge
