@@ -137,7 +137,8 @@ inline RobotOverrideDef override_for(std::int64_t robot) {
 }
 
 /// The paper def with every kind of element present (override with every key, initial poses,
-/// a disc and a polygon), so that visiting it reaches every key in fields.hpp.
+/// a disc and a polygon, a robot failure and a station outage), so that visiting it reaches every
+/// key in fields.hpp.
 inline ScenarioDef rich_def() {
   ScenarioDef d = paper_scenario_def();
   d.robots.initial_poses = {
@@ -154,6 +155,9 @@ inline ScenarioDef rich_def() {
   d.robots.overrides = {o};
   d.obstacles.discs = {{{0.4, 0.4}, 0.15}};
   d.obstacles.polygons = {{{{-0.4, -0.45}, {0.4, -0.45}, {0.4, -0.35}, {-0.4, -0.35}}}};
+  d.faults.robot_failures = {{3, 12.5}};
+  d.faults.robot_failure_rate_per_s = 0.001;
+  d.faults.station_outages = {{1, 20.0, 80.0}};
   return d;
 }
 

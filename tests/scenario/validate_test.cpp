@@ -182,6 +182,33 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
        "policy.greedy_charge_target_pct", "above greedy_low_battery_pct"},
       {"zero escape time", [](ScenarioDef& d) { d.policy.escape_time_s = 0; },
        "policy.escape_time_s", "must be positive"},
+      {"failure of a robot that does not exist",
+       [](ScenarioDef& d) {
+         d.faults.robot_failures = {{0, 1.0}, {5, 2.0}};
+       },
+       "faults.robot_failures[1].robot", "robot 5 does not exist (robots.count is 5)"},
+      {"failure before the start",
+       [](ScenarioDef& d) {
+         d.faults.robot_failures = {{1, -2.0}};
+       },
+       "faults.robot_failures[0].at_s", "must not be negative"},
+      {"negative failure rate", [](ScenarioDef& d) { d.faults.robot_failure_rate_per_s = -0.1; },
+       "faults.robot_failure_rate_per_s", "must not be negative"},
+      {"outage of a station that does not exist",
+       [](ScenarioDef& d) {
+         d.faults.station_outages = {{2, 0.0, 5.0}};
+       },
+       "faults.station_outages[0].station", "station 2 does not exist (there are 2 stations)"},
+      {"outage that ends before it starts",
+       [](ScenarioDef& d) {
+         d.faults.station_outages = {{0, 10.0, 10.0}};
+       },
+       "faults.station_outages[0].until_s", "must be after from_s (10)"},
+      {"outage starting before the run",
+       [](ScenarioDef& d) {
+         d.faults.station_outages = {{0, -1.0, 10.0}};
+       },
+       "faults.station_outages[0].from_s", "must not be negative"},
   };
   for (const Case& c : cases) {
     ScenarioDef def = paper_scenario_def();

@@ -39,6 +39,8 @@ void RunMetrics::record(const Simulation& sim) {
   }
   for (RobotId id : sim.events().deaths)
     death_time_s_[id.index()] = static_cast<double>(world.iteration) * dt_s;
+  robots_failed_ += static_cast<std::int64_t>(sim.events().failures.size());
+  for (const StationState& station : world.stations) outage_iterations_ += !station.in_service;
 
   // Connectivity: alive robots outside the largest component count as disconnected.
   const CommGraph& g = sim.graph();
@@ -111,6 +113,11 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
   m.emplace_back("treasure_value_delivered", world.treasure_value_delivered);
   // Extras (paper-spec.md, metrics).
   m.emplace_back("deaths", static_cast<double>(r.size() - alive_end));
+  // Fault injection (issue 7): deaths split by cause, and station-seconds out of service.
+  m.emplace_back("robots_failed", static_cast<double>(robots_failed_));
+  m.emplace_back("energy_deaths", static_cast<double>(r.size() - alive_end) -
+                                      static_cast<double>(robots_failed_));
+  m.emplace_back("station_outage_s", static_cast<double>(outage_iterations_) * dt_s);
   m.emplace_back("treasures_dropped", static_cast<double>(world.treasures_dropped));
   m.emplace_back("first_death_s", s.death_times_s.empty() ? -1.0 : s.death_times_s.front());
   m.emplace_back("go_to_charger_iterations", iters(RobotState::kGoToCharger));

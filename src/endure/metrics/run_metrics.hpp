@@ -67,6 +67,8 @@ class RunMetrics {
   std::int64_t disconnected_iterations_ = 0;  ///< robot-iterations outside the largest component
   std::int64_t isolated_iterations_ = 0;      ///< robot-iterations with no neighbour
   std::int64_t connected_iterations_ = 0;     ///< iterations with all alive robots in one component
+  std::int64_t robots_failed_ = 0;            ///< deaths injected by faults
+  std::int64_t outage_iterations_ = 0;        ///< station-iterations out of service
 };
 
 /// The version string recorded in every summary ("0.1.0+<git describe>").

@@ -112,11 +112,13 @@ double EnergyAwarePolicy::expected_wait_iterations(const PolicyView& view, std::
 }
 
 StationChoice EnergyAwarePolicy::best_station(const PolicyView& view, std::size_t i) const {
-  // By what robot i knows of the queues.
+  // By what robot i knows of the queues. Stations out of service are known to all (they
+  // report it, docs/paper-map.md): none is chosen while out.
   const bool planner = view.scenario.def().policy.recharge_planner;
   return cheapest_station(
       view.scenario, view.planner, i, view.world.robots.pose[i].position(),
-      [&](StationId s) { return planner ? expected_wait_iterations(view, i, s) : 0.0; });
+      [&](StationId s) { return planner ? expected_wait_iterations(view, i, s) : 0.0; },
+      [&](StationId s) { return view.world.stations[s.index()].in_service; });
 }
 
 StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i) const {
@@ -128,6 +130,7 @@ StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i)
   StationId best = nearest_station(view.scenario, p);
   double best_score = std::numeric_limits<double>::infinity();
   for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    if (!view.world.stations[s].in_service) continue;
     const Vec2 pad = def.sites.stations[s].position_m;
     const double travel_pct =
         travel_energy_pct(params, view.planner.path_length_m(p, pad), speed, def.dt_s, false);
@@ -158,7 +161,7 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   in.capacity_pct = params.battery_capacity_pct;
   in.min_energy_pct = def.policy.min_energy_pct;
   in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
-  in.stations = static_cast<std::int64_t>(def.sites.stations.size());
+  in.stations = 0;  // in service
   in.alive_robots = 0;
   in.rank = 0;
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
@@ -171,6 +174,8 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   }
   in.free_stations = 0;
   for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+    if (!view.world.stations[s].in_service) continue;
+    ++in.stations;
     bool busy = false;
     for (std::size_t k = 0; k < gossip_.robot_count() && !busy; ++k)
       busy = k != i && fresh(i, k, now) && gossip_.known(i, k).station == StationId{s};
@@ -247,6 +252,7 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   // The station that costs least to reach and wait at. A planned (not forced) charge only
   // goes where nobody else is bound: that free station is why its turn came; else it parks.
   const StationChoice station = best_station(view, i);
+  if (!station.station.valid()) return park();  // every station out of service
   if (!d.forced && station.wait_iterations > 0.0) return park();
   const StationId best = station.station;
   commands[i] = Command::charge(best, std::max(d.charge_to_pct, in.energy_pct));
@@ -273,6 +279,7 @@ void EnergyAwarePolicy::abandon_if_stranded(const PolicyView& view, std::size_t 
           speed, def.dt_s, false) +
       def.policy.arrival_reserve_pct;
   const StationChoice station = best_station(view, i);
+  if (!station.station.valid()) return;  // every station out of service: keep the load
   const double must_leave_pct = station.travel_pct + def.policy.arrival_reserve_pct +
                                 station.wait_iterations * params.static_drain_pct + kParkMarginPct;
   if (r.energy_pct[i] >= finish_pct || r.energy_pct[i] > must_leave_pct) return;

@@ -105,6 +105,21 @@ void visit_fields(D& p, V& v) {
   v.field("vertices_m", p.vertices_m);
 }
 
+/// Keys of one [[faults.robot_failures]] element.
+template <DefOf<RobotFailureDef> D, class V>
+void visit_fields(D& f, V& v) {
+  v.field("robot", f.robot);
+  v.field("at_s", f.at_s);
+}
+
+/// Keys of one [[faults.station_outages]] element.
+template <DefOf<StationOutageDef> D, class V>
+void visit_fields(D& o, V& v) {
+  v.field("station", o.station);
+  v.field("from_s", o.from_s);
+  v.field("until_s", o.until_s);
+}
+
 /// Every key of a scenario, in the order the canonical TOML writes them.
 template <DefOf<ScenarioDef> D, class V>
 void visit_fields(D& d, V& v) {
@@ -158,6 +173,10 @@ void visit_fields(D& d, V& v) {
   v.field("policy.greedy_charge_target_pct", d.policy.greedy_charge_target_pct);
   v.field("policy.cbaa_low_battery_pct", d.policy.cbaa_low_battery_pct);
   v.field("policy.cbaa_charge_target_pct", d.policy.cbaa_charge_target_pct);
+
+  v.table_array("faults.robot_failures", d.faults.robot_failures);
+  v.field("faults.robot_failure_rate_per_s", d.faults.robot_failure_rate_per_s);
+  v.table_array("faults.station_outages", d.faults.station_outages);
 }
 
 }  // namespace endure

@@ -133,6 +133,32 @@ struct PolicyDef {
   double cbaa_charge_target_pct = 100.0;
 };
 
+/// A robot that fails for good at a given time (a motor, a controller): it stops where it is,
+/// as a robot that runs dry does, and loses any load it carries.
+struct RobotFailureDef {
+  std::int64_t robot = 0;  ///< robot index, 0-based
+  double at_s = 0.0;       ///< fails at the first iteration starting at or after this time
+};
+
+/// A recharging station out of service over [from_s, until_s): it charges nobody and sends away
+/// every robot on its pad, in its queue or heading to it; every robot knows (docs/paper-map.md).
+struct StationOutageDef {
+  std::int64_t station = 0;  ///< station index, 0-based
+  double from_s = 0.0;
+  double until_s = 0.0;
+};
+
+/// Fault injection (issue 7). Message loss and delay are comms.drop_probability and
+/// comms.delay_rounds. The defaults inject nothing: a fault-free run is bit-identical to one
+/// without this section.
+struct FaultsDef {
+  std::vector<RobotFailureDef> robot_failures;
+  /// Random failures: each robot fails at an exponentially distributed time of this rate,
+  /// drawn once per robot from the run's seed (0: never).
+  double robot_failure_rate_per_s = 0.0;
+  std::vector<StationOutageDef> station_outages;
+};
+
 struct ScenarioDef {
   std::string name = "paper";
   std::uint64_t seed = 1;
@@ -147,6 +173,7 @@ struct ScenarioDef {
   MotionDef motion;
   SafetyDef safety;
   PolicyDef policy;
+  FaultsDef faults;
 };
 
 /// The paper scenario of paper-spec.md: 5 robots, 5 treasures, 5 bins, 2 stations.

@@ -313,6 +313,34 @@ void validate_policy(const PolicyDef& q, Problems& p) {
     p.add("policy.cbaa_charge_target_pct", "must be above cbaa_low_battery_pct");
 }
 
+void validate_faults(const ScenarioDef& d, Problems& p) {
+  const FaultsDef& f = d.faults;
+  for (std::size_t i = 0; i < f.robot_failures.size(); ++i) {
+    const RobotFailureDef& failure = f.robot_failures[i];
+    const std::string key = indexed("faults.robot_failures", i);
+    if (failure.robot < 0 || failure.robot >= d.robots.count)
+      p.add(key + ".robot", "robot " + std::to_string(failure.robot) +
+                                " does not exist (robots.count is " +
+                                std::to_string(d.robots.count) + ")");
+    require_non_negative(p, key + ".at_s", failure.at_s);
+  }
+  require_non_negative(p, "faults.robot_failure_rate_per_s", f.robot_failure_rate_per_s);
+  const auto stations = static_cast<std::int64_t>(d.sites.stations.size());
+  for (std::size_t i = 0; i < f.station_outages.size(); ++i) {
+    const StationOutageDef& outage = f.station_outages[i];
+    const std::string key = indexed("faults.station_outages", i);
+    if (outage.station < 0 || outage.station >= stations)
+      p.add(key + ".station", "station " + std::to_string(outage.station) +
+                                  " does not exist (there are " + std::to_string(stations) +
+                                  " stations)");
+    require_non_negative(p, key + ".from_s", outage.from_s);
+    if (std::isfinite(outage.from_s) && std::isfinite(outage.until_s) &&
+        outage.until_s <= outage.from_s)
+      p.add(key + ".until_s", "must be after from_s (" + fmt_num(outage.from_s) + "), got " +
+                                  fmt_num(outage.until_s));
+  }
+}
+
 }  // namespace
 
 std::vector<InputProblem> validate(const ScenarioDef& def, const std::string& file) {
@@ -327,6 +355,7 @@ std::vector<InputProblem> validate(const ScenarioDef& def, const std::string& fi
   validate_comms(def.comms, problems);
   require_one_of(problems, "motion.controller", def.motion.controller, kControllerNames);
   validate_policy(def.policy, problems);
+  validate_faults(def, problems);
   return problems.take();
 }
 

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 
+#include "endure/core/assert.hpp"
 #include "endure/energy/energy.hpp"
+#include "endure/world/invariants.hpp"
 #include "endure/world/transitions.hpp"
 
 namespace endure {
@@ -14,7 +16,8 @@ Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uin
       world_(make_world(scenario_, seed)),
       planner_(scenario_.def().arena, scenario_.def().obstacles),
       barrier_(profile_, scenario_.def().obstacles),
-      policy_(make_policy(policy_name, scenario_, seed)) {
+      policy_(make_policy(policy_name, scenario_, seed)),
+      faults_(make_fault_schedule(scenario_, seed)) {
   const std::size_t n = world_.robots.size();
   commands_.resize(n);
   twists_.resize(n);
@@ -27,6 +30,7 @@ Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uin
 
 void Simulation::step() {
   events_.clear();
+  apply_faults(faults_, world_, events_);
   RobotColumns& robots = world_.robots;
   build_comm_graph(robots.pose, robots.alive, scenario_.def().comms.comm_range_m, graph_);
   std::fill(commands_.begin(), commands_.end(), Command{});
@@ -43,6 +47,9 @@ void Simulation::step() {
   apply_energy(scenario_, world_, previous_poses_, distance_m_, events_);
   resolve_arrivals(scenario_, world_, events_);
   ++world_.iteration;
+#if ENDURE_ASSERTS_ON
+  assert_invariants(scenario_, world_);
+#endif
 }
 
 void track_goals(const Scenario& scenario, const WorldState& world, const PathPlanner& planner,

@@ -16,6 +16,7 @@
 #include "endure/safety/barrier.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/events.hpp"
+#include "endure/world/faults.hpp"
 #include "endure/world/world_state.hpp"
 
 namespace endure {
@@ -25,7 +26,8 @@ class Simulation {
   /// A run of `scenario` under policy `policy_name` with random streams keyed by `seed`.
   Simulation(Scenario scenario, std::string_view policy_name, std::uint64_t seed);
 
-  /// One iteration: graph, decisions, goals, barrier, motion, energy, arrivals.
+  /// One iteration: faults, graph, decisions, goals, barrier, motion, energy, arrivals; then,
+  /// in debug and sanitizer builds, every world invariant (world/invariants.hpp).
   void step();
 
   const Scenario& scenario() const { return scenario_; }
@@ -49,6 +51,7 @@ class Simulation {
   PathPlanner planner_;
   UnicycleBarrier barrier_;
   std::unique_ptr<Policy> policy_;
+  FaultSchedule faults_;
   // Per-iteration buffers, kept to avoid allocation in the loop.
   CommGraph graph_;
   std::vector<Command> commands_;

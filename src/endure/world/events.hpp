@@ -18,6 +18,7 @@ struct Delivery {
 
 struct StepEvents {
   std::vector<RobotId> deaths;
+  std::vector<RobotId> failures;  ///< deaths injected by faults (also listed in deaths)
   std::vector<RobotId> pickups;
   std::vector<Delivery> deliveries;
   std::vector<RobotId> charge_starts;
@@ -26,6 +27,7 @@ struct StepEvents {
 
   void clear() {
     deaths.clear();
+    failures.clear();
     pickups.clear();
     deliveries.clear();
     charge_starts.clear();

@@ -194,6 +194,7 @@ void kill_robot(WorldState& world, std::size_t i, StepEvents& events) {
   RobotColumns& r = world.robots;
   if (!r.alive[i]) return;
   leave_station(world, i);
+  if (r.carrying[i].valid()) ++world.treasures_lost;
   r.alive[i] = 0;
   r.energy_pct[i] = 0.0;
   r.task[i] = Task{};
@@ -203,6 +204,11 @@ void kill_robot(WorldState& world, std::size_t i, StepEvents& events) {
   r.escape_until_iteration[i] = 0;
   r.state[i] = RobotState::kDead;
   events.deaths.push_back(RobotId{i});
+}
+
+void release_from_station(WorldState& world, std::size_t i) {
+  leave_station(world, i);
+  refresh_state(world, i);
 }
 
 void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& events) {
@@ -241,6 +247,7 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
       if (norm_sq(p - bin) <= radius_sq) {
         events.deliveries.push_back({RobotId{i}, r.carrying[i], r.bin[i], r.carried_value[i]});
         ++world.treasures_delivered;
+        ++world.treasures[r.carrying[i].index()].delivered;
         world.treasure_value_delivered += r.carried_value[i];
         r.carrying[i] = TreasureId{};
         r.carried_value[i] = 0.0;

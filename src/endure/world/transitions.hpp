@@ -37,6 +37,10 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
 /// place at a station (paper-spec.md, energy).
 void kill_robot(WorldState& world, std::size_t i, StepEvents& events);
 
+/// Sends robot i away from the station it charges at, queues at or heads to (an outage): its
+/// charge task ends and the next robot in the queue is called. No-op without a charge task.
+void release_from_station(WorldState& world, std::size_t i);
+
 /// Recomputes robot i's state from its task, detours and station position.
 void refresh_state(WorldState& world, std::size_t i);
 

@@ -72,6 +72,7 @@ struct TreasureSiteState {
   bool available = true;
   std::int64_t respawn_at_iteration = 0;  ///< when unavailable: offers again at this iteration
   std::int64_t picked_up = 0;             ///< pick-ups so far
+  std::int64_t delivered = 0;             ///< of those, delivered to a bin
 };
 
 /// A recharging station serves one robot at a time; the others queue near it (FIFO).
@@ -80,7 +81,7 @@ struct StationState {
   bool occupant_charging = false;  ///< occupant has reached the pad and is charging
   std::vector<RobotId>
       queue;  ///< arrived and waiting, in arrival order; served lowest energy first
-  bool in_service = true;
+  bool in_service = true;  ///< false during a scenario's faults.station_outages
 };
 
 struct WorldState {
@@ -92,6 +93,7 @@ struct WorldState {
   std::int64_t treasures_delivered = 0;
   double treasure_value_delivered = 0.0;
   std::int64_t treasures_dropped = 0;  ///< loads abandoned by robots sent to charge
+  std::int64_t treasures_lost = 0;     ///< loads lost with robots that died carrying them
 };
 
 /// A fresh world at iteration 0: poses from the scenario (or drawn from `seed`), full batteries.
