@@ -7,4 +7,5 @@ endure_add_test(policy
   energy_aware_test.cpp
   energy_planning_test.cpp
   no_death_test.cpp
+  faults_test.cpp
 )

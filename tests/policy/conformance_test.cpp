@@ -12,6 +12,7 @@
 #include "endure/policy/policy.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/sim/simulation.hpp"
+#include "endure/world/invariants.hpp"
 
 namespace endure {
 namespace {
@@ -58,6 +59,9 @@ class InvariantChecker {
     }
     check_stations(w);
     check_claims(sim);
+    // The world's own list (world/invariants.hpp), which debug builds also assert in step().
+    for (const BrokenInvariant& b : check_invariants(sim.scenario(), w))
+      ADD_FAILURE() << b.name << ": " << b.detail << " at " << t;
     for (const Delivery& d : sim.events().deliveries) {
       EXPECT_EQ(d.value, sim.scenario().def().sites.treasures[d.treasure.index()].value);
       delivered_value_ += d.value;
@@ -149,6 +153,19 @@ TEST_P(PolicyConformance, KeepsEveryInvariantAmongObstacles) {
   const Scenario scenario = make_scenario(
       load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/obstacles.toml"));
   checked_run(scenario, GetParam(), 11, 2000);
+}
+
+TEST_P(PolicyConformance, KeepsEveryInvariantUnderFaults) {
+  // Random robot failures, a station out of service for a while, lossy and delayed messages.
+  ScenarioDef def = paper_scenario_def();
+  def.faults.robot_failure_rate_per_s = 0.01;
+  def.faults.robot_failures = {{1, 5.0}};
+  def.faults.station_outages = {{0, 10.0, 50.0}};
+  def.comms.drop_probability = 0.2;
+  def.comms.delay_rounds = 2;
+  const RunSummary summary = checked_run(make_scenario(def), GetParam(), 4, 2500);
+  EXPECT_GE(summary.at("robots_failed"), 1.0);
+  EXPECT_NEAR(summary.at("station_outage_s"), 40.0, def.dt_s);
 }
 
 TEST_P(PolicyConformance, SameSeedSameResultDifferentSeedDifferentResult) {
