@@ -1,5 +1,6 @@
 #include "endure/motion/robotarium.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -19,21 +20,32 @@ double clip_wheel(double w, double limit) {
   return std::abs(w) > limit ? limit * sign_of(w) : w;
 }
 
-// Every pair i<j whose collision-circle centres are within `diameter`; the O(N^2) loop lives
-// only here so a neighbour grid can replace it without touching the accounting.
-std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter,
-                               double& min_distance) {
+// Below this many robots the plain pair loop is cheaper than building a grid.
+constexpr std::size_t kGridMinRobots = 32;
+
+// Every pair i<j whose collision-circle centres are within `diameter`, and the running minimum
+// distance. Only pairs closer than max(diameter, min_distance) can change either, so once the
+// minimum is finite the grid visits just those; the first step (minimum still infinite) and small
+// teams take the plain loop. Both compute d the same way, so the results are identical.
+std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter, double& min_distance,
+                               SpatialGrid& grid) {
   std::int64_t pairs = 0;
+  const auto visit = [&](std::size_t i, std::size_t j) {
+    const double dx = centres[i].x - centres[j].x;
+    const double dy = centres[i].y - centres[j].y;
+    const double d = std::sqrt(dx * dx + dy * dy);
+    if (d < min_distance) min_distance = d;
+    if (d <= diameter) ++pairs;
+  };
   const std::size_t n = centres.size();
-  for (std::size_t i = 0; i + 1 < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double dx = centres[i].x - centres[j].x;
-      const double dy = centres[i].y - centres[j].y;
-      const double d = std::sqrt(dx * dx + dy * dy);
-      if (d < min_distance) min_distance = d;
-      if (d <= diameter) ++pairs;
-    }
+  if (n < kGridMinRobots || !std::isfinite(min_distance)) {
+    for (std::size_t i = 0; i + 1 < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) visit(i, j);
+    return pairs;
   }
+  grid.build(centres);
+  // A hair wider than the reach, so rounding in the grid's squared test cannot drop a pair.
+  grid.for_each_pair_within(std::max(diameter, min_distance) * (1.0 + 1e-9) + 1e-12, visit);
   return pairs;
 }
 
@@ -184,7 +196,7 @@ bool at_position(Vec2 p, Vec2 goal, double tolerance_m) {
 
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
-                      std::span<const std::uint8_t> ignore) {
+                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore) {
   ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
   ENDURE_ASSERT(ignore.empty() || ignore.size() == poses.size(), "one ignore flag per robot");
 
@@ -193,14 +205,14 @@ void count_violations(std::span<const Pose> poses, std::span<const Twist> comman
   counts.boundary_robot_steps += outside;
   if (outside > 0) ++counts.boundary_steps;
 
-  std::vector<Vec2> centres;
-  centres.reserve(poses.size());
+  std::vector<Vec2>& centres = scratch.centres;
+  centres.clear();
   const double off = profile.collision_offset_m;
   for (const Pose& p : poses) {
     centres.push_back({p.x + off * std::cos(p.theta), p.y + off * std::sin(p.theta)});
   }
   const std::int64_t pairs =
-      count_close_pairs(centres, profile.collision_diameter_m, counts.min_distance_m);
+      count_close_pairs(centres, profile.collision_diameter_m, counts.min_distance_m, scratch.grid);
   counts.collision_pairs += pairs;
   if (pairs > 0) ++counts.collision_steps;
 
@@ -211,6 +223,13 @@ void count_violations(std::span<const Pose> poses, std::span<const Twist> comman
       break;
     }
   }
+}
+
+void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
+                      const RobotariumProfile& profile, ViolationCounts& counts,
+                      std::span<const std::uint8_t> ignore) {
+  ViolationScratch scratch;
+  count_violations(poses, commands, profile, counts, scratch, ignore);
 }
 
 }  // namespace endure

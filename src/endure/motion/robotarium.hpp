@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <vector>
 
+#include "endure/core/spatial_grid.hpp"
 #include "endure/core/vec2.hpp"
 #include "endure/motion/robotarium_profile.hpp"
 
@@ -81,9 +83,19 @@ struct ViolationCounts {
   double min_distance_m = std::numeric_limits<double>::infinity();
 };
 
+/// Buffers count_violations() reuses, so that a step allocates nothing and costs O(N).
+struct ViolationScratch {
+  std::vector<Vec2> centres;
+  SpatialGrid grid{0.5};
+};
+
 /// Adds one step's violations to `counts`, on PRE-step poses and UNTHRESHOLDED commands, as the
 /// simulator does before it thresholds and integrates (§3 step 2, §4). Robots with
 /// `ignore[i] != 0` (e.g. dead) skip the actuator check but still count as bodies.
+void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
+                      const RobotariumProfile& profile, ViolationCounts& counts,
+                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore = {});
+/// The same with fresh buffers, for one-off checks.
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
                       std::span<const std::uint8_t> ignore = {});

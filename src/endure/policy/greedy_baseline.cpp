@@ -21,8 +21,9 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   };
 
   std::vector<std::size_t> free_stations;
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s)
-    if (station_is_free(view.world, StationId{s})) free_stations.push_back(s);
+  const std::vector<std::uint8_t> station_free = endure::free_stations(view.world);
+  for (std::size_t s = 0; s < station_free.size(); ++s)
+    if (station_free[s]) free_stations.push_back(s);
 
   // Robots that need a charge: those already waiting in place, and available ones below the
   // threshold (the baseline checks the battery only when a robot becomes available).
@@ -47,9 +48,9 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
       commands[i] = Command::wait_for_station(charge_target_pct_);
 
   std::vector<std::size_t> free_treasures;
+  const std::vector<std::uint8_t> claimed = claimed_treasures(view.world);
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
-    if (view.world.treasures[j].available && claimants_of(view.world, TreasureId{j}).empty())
-      free_treasures.push_back(j);
+    if (view.world.treasures[j].available && !claimed[j]) free_treasures.push_back(j);
   for (const auto& [i, j] :
        greedy_match(available, free_treasures, [&](std::size_t i, std::size_t j) {
          return path_m(i, def.sites.treasures[j].position_m);

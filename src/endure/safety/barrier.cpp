@@ -20,10 +20,58 @@ double cube(double h) {
   return h * h * h;
 }
 
+// Rows dropped by the fast paths are slack only if the speed bound they were cut with holds;
+// the bound is re-checked after the solve and widened by this factor when it did not hold.
+constexpr double kSpeedBoundGrowth = 1.25;
+// A relaxation that keeps finding faster answers is not converging; it cannot happen for a
+// feasible QP (each widening keeps more rows), so this only bounds the work on failing ones.
+constexpr int kMaxRelaxations = 16;
+
+// Stable counting sort of `items` by key(item) in [0, key_count): O(items + keys), no compares.
+template <class T, class Key>
+void counting_sort(std::vector<T>& items, std::size_t key_count, Key key,
+                   std::vector<std::int32_t>& counts, std::vector<T>& out) {
+  counts.assign(key_count + 1, 0);
+  for (const T& item : items) ++counts[static_cast<std::size_t>(key(item)) + 1];
+  for (std::size_t k = 0; k < key_count; ++k) counts[k + 1] += counts[k];
+  out.resize(items.size());
+  for (const T& item : items) out[static_cast<std::size_t>(counts[key(item)]++)] = item;
+  items.swap(out);
+}
+
+// Union-find root with path halving; roots are the lowest robot of their set (see the caller).
+std::int32_t find_root(std::vector<std::int32_t>& parent, std::int32_t i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
 }  // namespace
 
-UnicycleBarrier::UnicycleBarrier(const RobotariumProfile& profile, const ObstaclesDef& obstacles)
-    : profile_(profile), obstacles_(obstacles) {}
+double pair_row_cutoff_m(double gain, double safety_radius_m, double speed_bound_mps) {
+  const double ds_sq = safety_radius_m * safety_radius_m;
+  const double need = 4.0 * speed_bound_mps;
+  const auto slack_ok = [&](double r) { return gain * cube(r * r - ds_sq) >= need * r; };
+  if (!(speed_bound_mps > 0.0)) return safety_radius_m;
+  double lo = safety_radius_m;
+  double hi = safety_radius_m + 0.1;
+  while (!slack_ok(hi)) {
+    lo = hi;
+    hi *= 2.0;
+  }
+  // Bisection to a micrometre; `hi` always satisfies the bound, so it is the cutoff.
+  while (hi - lo > 1e-6) {
+    const double mid = 0.5 * (lo + hi);
+    (slack_ok(mid) ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+UnicycleBarrier::UnicycleBarrier(const RobotariumProfile& profile, const ObstaclesDef& obstacles,
+                                 BarrierOptions options)
+    : profile_(profile), obstacles_(obstacles), options_(options), grid_(0.5) {}
 
 DenseQp UnicycleBarrier::last_qp() const {
   const auto n = static_cast<size_t>(vars_);
@@ -44,30 +92,28 @@ bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twist
     return true;
   }
   prepare(poses, twists, fixed);
-  if (vars_ == 0) {
+  if (free_.empty()) {
     map_back(twists);
     return true;
   }
-  reserve_rows(n_robots_);
-  add_pair_rows(all_pairs_);
-  add_boundary_rows();
-  add_octagon_rows();
-  add_obstacle_rows();
-
-  const QpResult res = solver_.solve_scaled_identity(1.0, last_qp(), x_);
+  bool ok = true;
+  if (options_.decentralized) {
+    ok = solve_decentralized(stats);
+  } else if (options_.fast_paths && n_robots_ >= kFastPathMinRobots) {
+    ok = solve_clustered(stats);
+  } else {
+    ok = solve_dense(stats);
+  }
   ++stats.solves;
-  stats.iterations += res.iterations;
-  if (!res.optimal()) {
+  if (!ok) {
     ++stats.failures;
-    if (profile_.zero_on_qp_failure) {
+    if (profile_.zero_on_qp_failure && !options_.decentralized) {
       std::fill(twists.begin(), twists.end(), Twist{});
       return false;
     }
-  } else {
-    stats.active_rows += static_cast<std::int64_t>(solver_.active_set().size());
   }
   map_back(twists);
-  return res.optimal();
+  return ok;
 }
 
 void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist> twists,
@@ -75,20 +121,22 @@ void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist
   const auto n = poses.size();
   if (n_robots_ != static_cast<int>(n)) {
     n_robots_ = static_cast<int>(n);
-    var_.resize(n);
+    var_.assign(n, -1);
+    fixed_.resize(n);
     cos_.resize(n);
     sin_.resize(n);
     point_.resize(n);
     prescaled_.resize(n);
-    g_.resize(2 * n);
-    x_.resize(2 * n);
+    u_hat_.resize(2 * n);
+    u_.resize(2 * n);
+    cluster_.resize(n);
     all_pairs_.clear();
-    for (std::int32_t i = 0; i < n_robots_; ++i)
-      for (std::int32_t j = i + 1; j < n_robots_; ++j) all_pairs_.push_back({i, j});
+    grid_.reserve(n);
   }
   const double d = profile_.barrier_projection_m;
   const bool prescale = !(profile_.octagon_bound_mps > 0.0);
   const double limit = profile_.magnitude_limit_mps;
+  free_.clear();
   for (size_t i = 0; i < n; ++i) {
     const double c = std::cos(poses[i].theta);
     const double s = std::sin(poses[i].theta);
@@ -96,11 +144,13 @@ void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist
     sin_[i] = s;
     point_[i] = Vec2{poses[i].x + d * c, poses[i].y + d * s};
     prescaled_[i] = 0;
-    if (!fixed.empty() && fixed[i]) {
-      var_[i] = -1;
+    fixed_[i] = !fixed.empty() && fixed[i] ? 1 : 0;
+    if (fixed_[i]) {
+      u_hat_[2 * i] = u_hat_[2 * i + 1] = 0.0;
+      u_[2 * i] = u_[2 * i + 1] = 0.0;
       continue;
     }
-    var_[i] = vars_;
+    free_.push_back(static_cast<std::int32_t>(i));
     // u = R(theta) diag(1, d) (v, omega): the look-ahead point's velocity (§5.2).
     double ux = twists[i].v * c - d * twists[i].omega * s;
     double uy = twists[i].v * s + d * twists[i].omega * c;
@@ -113,21 +163,193 @@ void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist
         prescaled_[i] = 1;
       }
     }
-    g_[vars_] = -ux;
-    g_[vars_ + 1] = -uy;
-    vars_ += 2;
+    u_hat_[2 * i] = u_[2 * i] = ux;
+    u_hat_[2 * i + 1] = u_[2 * i + 1] = uy;
   }
 }
 
-void UnicycleBarrier::reserve_rows(int n_robots) {
-  const auto n = static_cast<size_t>(n_robots);
+bool UnicycleBarrier::solve_dense(BarrierStats& stats) {
+  const auto n = static_cast<size_t>(n_robots_);
+  if (all_pairs_.size() != n * (n - 1) / 2) {
+    all_pairs_.clear();
+    for (std::int32_t i = 0; i < n_robots_; ++i)
+      for (std::int32_t j = i + 1; j < n_robots_; ++j) all_pairs_.push_back({i, j});
+  }
+  return solve_qp(free_, all_pairs_, stats);
+}
+
+void UnicycleBarrier::collect_pairs(double cutoff_m) {
+  pairs_.clear();
+  grid_.for_each_pair_within(cutoff_m, [&](std::size_t i, std::size_t j) {
+    if (fixed_[i] && fixed_[j]) return;  // nothing either can do
+    pairs_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
+  });
+  // Grid order is deterministic but cell-major; the reference's row order is by (i, j): two
+  // stable counting-sort passes (by j, then by i) give it in linear time.
+  const auto n = static_cast<std::size_t>(n_robots_);
+  counting_sort(
+      pairs_, n, [](const RobotPair& p) { return p.j; }, counts_, pair_buffer_);
+  counting_sort(
+      pairs_, n, [](const RobotPair& p) { return p.i; }, counts_, pair_buffer_);
+}
+
+double UnicycleBarrier::largest_speed() const {
+  double speed_sq = 0.0;
+  for (const std::int32_t i : free_) {
+    const double ux = u_[2 * i];
+    const double uy = u_[2 * i + 1];
+    speed_sq = std::max(speed_sq, ux * ux + uy * uy);
+  }
+  return std::sqrt(speed_sq);
+}
+
+bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
+  grid_.build(point_);
+  const double gain = profile_.barrier_gain;
+  const double ds = profile_.barrier_safety_radius_m;
+  double speed_bound = largest_speed();  // u_ holds u_hat before any solve
+  bool ok = true;
+  for (int relaxation = 0;; ++relaxation) {
+    collect_pairs(pair_row_cutoff_m(gain, ds, speed_bound));
+    // Clusters: robots linked by a pair row. A fixed robot links nobody (its velocity is 0).
+    for (const std::int32_t i : free_) cluster_[i] = i;
+    for (const RobotPair& p : pairs_)
+      if (!fixed_[p.i] && !fixed_[p.j]) {
+        const std::int32_t a = find_root(cluster_, p.i);
+        const std::int32_t b = find_root(cluster_, p.j);
+        cluster_[std::max(a, b)] = std::min(a, b);  // the root is the cluster's lowest robot
+      }
+    for (const std::int32_t i : free_) cluster_[i] = find_root(cluster_, i);
+    // Each pair belongs to the cluster of its free robot(s). A stable sort by cluster root
+    // keeps robots and pairs in ascending order inside a cluster.
+    const auto n = static_cast<std::size_t>(n_robots_);
+    order_ = free_;
+    counting_sort(
+        order_, n, [&](std::int32_t i) { return cluster_[i]; }, counts_, index_buffer_);
+    const auto pair_root = [&](const RobotPair& p) { return cluster_[fixed_[p.i] ? p.j : p.i]; };
+    counting_sort(pairs_, n, pair_root, counts_, pair_buffer_);
+    ok = true;
+    std::size_t next_pair = 0;
+    for (std::size_t begin = 0; begin < order_.size();) {
+      const std::int32_t root = cluster_[order_[begin]];
+      std::size_t end = begin + 1;
+      while (end < order_.size() && cluster_[order_[end]] == root) ++end;
+      const std::size_t first_pair = next_pair;
+      while (next_pair < pairs_.size() && pair_root(pairs_[next_pair]) == root) ++next_pair;
+      const std::span<const std::int32_t> members(order_.data() + begin, end - begin);
+      const std::span<const RobotPair> pairs(pairs_.data() + first_pair, next_pair - first_pair);
+      // Most robots interact with nobody and break none of their own rows: their QP's answer is
+      // u_hat (as the solver would return it), so it is not built.
+      if (members.size() == 1 && pairs.empty() && nominal_is_feasible(members[0])) {
+        ++stats.subproblems;
+      } else {
+        ok = solve_qp(members, pairs, stats) && ok;
+      }
+      begin = end;
+    }
+    const double speed = largest_speed();
+    if (!ok || speed <= speed_bound || relaxation + 1 == kMaxRelaxations) break;
+    speed_bound = kSpeedBoundGrowth * speed;
+    ++stats.rebuilds;
+  }
+  return ok;
+}
+
+bool UnicycleBarrier::nominal_is_feasible(std::int32_t i) const {
+  if (!obstacles_.discs.empty() || !obstacles_.polygons.empty()) return false;
+  const double ux = u_hat_[2 * i];
+  const double uy = u_hat_[2 * i + 1];
+  const Vec2 p = point_[i];
+  // The boundary rows of add_boundary_rows(), evaluated at u_hat.
+  const double k = profile_.boundary_gain;
+  const double m = profile_.boundary_margin_m;
+  if (uy > k * cube(profile_.boundary_y_max_m - m - p.y)) return false;
+  if (-uy > k * cube(p.y - profile_.boundary_y_min_m - m)) return false;
+  if (ux > k * cube(profile_.boundary_x_max_m - m - p.x)) return false;
+  if (-ux > k * cube(p.x - profile_.boundary_x_min_m - m)) return false;
+  const double bound = profile_.octagon_bound_mps;
+  if (bound > 0.0)
+    for (const Vec2 normal : kOctagonNormals)
+      if (normal.x * ux + normal.y * uy > bound) return false;
+  return true;
+}
+
+bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
+  grid_.build(point_);
+  const double gain = profile_.barrier_gain;
+  const double ds = profile_.barrier_safety_radius_m;
+  double speed_bound = largest_speed();
+  bool ok = true;
+  for (int relaxation = 0;; ++relaxation) {
+    collect_pairs(pair_row_cutoff_m(gain, ds, speed_bound));
+    // Each robot's own pairs, ascending in the other robot (pairs_ is sorted by (i, j)).
+    order_.assign(static_cast<size_t>(n_robots_) + 1, 0);
+    for (const RobotPair& p : pairs_) {
+      ++order_[p.i + 1];
+      ++order_[p.j + 1];
+    }
+    for (int i = 0; i < n_robots_; ++i) order_[i + 1] += order_[i];
+    member_pairs_.resize(2 * pairs_.size());
+    pair_order_.assign(order_.begin(), order_.end() - 1);
+    for (const RobotPair& p : pairs_) {
+      member_pairs_[pair_order_[p.i]++] = p;
+      member_pairs_[pair_order_[p.j]++] = p;
+    }
+    ok = true;
+    for (const std::int32_t i : free_) {
+      const std::int32_t self[1] = {i};
+      const std::span<const RobotPair> mine(member_pairs_.data() + order_[i],
+                                            order_[i + 1] - order_[i]);
+      if (!solve_qp(self, mine, stats)) {
+        ok = false;
+        if (profile_.zero_on_qp_failure) u_[2 * i] = u_[2 * i + 1] = 0.0;  // v2: this robot stops
+      }
+    }
+    const double speed = largest_speed();
+    if (speed <= speed_bound || relaxation + 1 == kMaxRelaxations) break;
+    speed_bound = kSpeedBoundGrowth * speed;
+    ++stats.rebuilds;
+  }
+  return ok;
+}
+
+bool UnicycleBarrier::solve_qp(std::span<const std::int32_t> robots,
+                               std::span<const RobotPair> pairs, BarrierStats& stats) {
+  vars_ = 2 * static_cast<int>(robots.size());
+  rows_ = 0;
   const size_t obstacle_count = obstacles_.discs.size() + obstacles_.polygons.size();
   const size_t per_robot = 4 + (profile_.octagon_bound_mps > 0.0 ? 8 : 0) + obstacle_count;
-  const size_t max_rows = n * (n - 1) / 2 + per_robot * n;
-  const size_t need = max_rows * static_cast<size_t>(vars_);
-  if (a_.size() < need) a_.resize(need);
+  const size_t max_rows = pairs.size() + per_robot * robots.size();
+  const auto vars = static_cast<size_t>(vars_);
+  if (a_.size() < max_rows * vars) a_.resize(max_rows * vars);
   if (b_.size() < max_rows) b_.resize(max_rows);
+  if (g_.size() < vars) {
+    g_.resize(vars);
+    x_.resize(vars);
+  }
   solver_.reserve(vars_, static_cast<int>(max_rows));
+  for (size_t k = 0; k < robots.size(); ++k) {
+    const std::int32_t i = robots[k];
+    var_[i] = 2 * static_cast<int>(k);
+    g_[2 * k] = -u_hat_[2 * i];
+    g_[2 * k + 1] = -u_hat_[2 * i + 1];
+  }
+  add_pair_rows(pairs);
+  add_boundary_rows(robots);
+  add_octagon_rows(robots);
+  add_obstacle_rows(robots);
+
+  const QpResult res = solver_.solve_scaled_identity(1.0, last_qp(), x_);
+  ++stats.subproblems;
+  stats.iterations += res.iterations;
+  if (res.optimal()) stats.active_rows += static_cast<std::int64_t>(solver_.active_set().size());
+  for (size_t k = 0; k < robots.size(); ++k) {
+    const std::int32_t i = robots[k];
+    u_[2 * i] = x_[2 * k];
+    u_[2 * i + 1] = x_[2 * k + 1];
+    var_[i] = -1;
+  }
+  return res.optimal();
 }
 
 double* UnicycleBarrier::append_row(double bound) {
@@ -147,7 +369,10 @@ void UnicycleBarrier::add_pair_rows(std::span<const RobotPair> pairs) {
     // Two pinned robots: nothing either can do, and a row 0 <= b could only make the QP fail.
     if (vi < 0 && vj < 0) continue;
     const Vec2 d = point_[pair.i] - point_[pair.j];
-    double* row = append_row(gamma * cube(norm_sq(d) - ds_sq));
+    double bound = gamma * cube(norm_sq(d) - ds_sq);
+    // A free robot outside this QP (decentralised barrier) solves its own half of the row.
+    if ((vi < 0 && !fixed_[pair.i]) || (vj < 0 && !fixed_[pair.j])) bound *= 0.5;
+    double* row = append_row(bound);
     if (vi >= 0) {
       row[vi] = -2.0 * d.x;
       row[vi + 1] = -2.0 * d.y;
@@ -159,12 +384,11 @@ void UnicycleBarrier::add_pair_rows(std::span<const RobotPair> pairs) {
   }
 }
 
-void UnicycleBarrier::add_boundary_rows() {
+void UnicycleBarrier::add_boundary_rows(std::span<const std::int32_t> robots) {
   const double k = profile_.boundary_gain;
   const double m = profile_.boundary_margin_m;
-  for (int i = 0; i < n_robots_; ++i) {
+  for (const std::int32_t i : robots) {
     const int v = var_[i];
-    if (v < 0) continue;
     const Vec2 p = point_[i];
     append_row(k * cube(profile_.boundary_y_max_m - m - p.y))[v + 1] = 1.0;
     append_row(k * cube(p.y - profile_.boundary_y_min_m - m))[v + 1] = -1.0;
@@ -173,12 +397,11 @@ void UnicycleBarrier::add_boundary_rows() {
   }
 }
 
-void UnicycleBarrier::add_octagon_rows() {
+void UnicycleBarrier::add_octagon_rows(std::span<const std::int32_t> robots) {
   const double bound = profile_.octagon_bound_mps;
   if (!(bound > 0.0)) return;
-  for (int i = 0; i < n_robots_; ++i) {
+  for (const std::int32_t i : robots) {
     const int v = var_[i];
-    if (v < 0) continue;
     for (const Vec2 normal : kOctagonNormals) {
       double* row = append_row(bound);
       row[v] = normal.x;
@@ -187,11 +410,10 @@ void UnicycleBarrier::add_octagon_rows() {
   }
 }
 
-void UnicycleBarrier::add_obstacle_rows() {
+void UnicycleBarrier::add_obstacle_rows(std::span<const std::int32_t> robots) {
   const double clearance = obstacles_.clearance_m;
-  for (int i = 0; i < n_robots_; ++i) {
+  for (const std::int32_t i : robots) {
     const int v = var_[i];
-    if (v < 0) continue;
     const Vec2 p = point_[i];
     for (const DiscObstacleDef& disc : obstacles_.discs) {
       const Vec2 d = p - disc.center_m;
@@ -226,16 +448,15 @@ void UnicycleBarrier::map_back(std::span<Twist> twists) const {
   const double inv_d = 1.0 / profile_.barrier_projection_m;
   const double omega_limit = profile_.barrier_omega_limit_radps;
   for (int i = 0; i < n_robots_; ++i) {
-    const int v = var_[i];
-    if (v < 0) {
+    if (fixed_[i]) {
       twists[i] = Twist{};
       continue;
     }
-    const double ux = x_[v];
-    const double uy = x_[v + 1];
+    const double ux = u_[2 * i];
+    const double uy = u_[2 * i + 1];
     Twist out = twists[i];
     // An untouched robot keeps its command bit for bit (the round trip would round it).
-    if (prescaled_[i] || ux != -g_[v] || uy != -g_[v + 1]) {
+    if (prescaled_[i] || ux != u_hat_[2 * i] || uy != u_hat_[2 * i + 1]) {
       out.v = cos_[i] * ux + sin_[i] * uy;
       out.omega = inv_d * (-sin_[i] * ux + cos_[i] * uy);
     }

@@ -157,6 +157,8 @@ void visit_fields(D& d, V& v) {
   v.field("motion.controller", d.motion.controller);
 
   v.field("safety.barrier", d.safety.barrier);
+  v.field("safety.barrier_mode", d.safety.barrier_mode);
+  v.field("safety.barrier_fast_paths", d.safety.barrier_fast_paths);
 
   v.field("policy.name", d.policy.name);
   v.field("policy.value_weight", d.policy.value_weight);

@@ -108,6 +108,12 @@ struct MotionDef {
 
 struct SafetyDef {
   bool barrier = true;  ///< unicycle barrier certificate with boundary on/off
+  /// "centralized": the reference's one QP over all robots (exact); "decentralized": each robot
+  /// filters its own command against its neighbours (docs/architecture.md, "Barrier at scale").
+  std::string barrier_mode = "centralized";
+  /// Exact fast paths for the centralized barrier: rows that provably cannot bind are dropped and
+  /// independent clusters solved apart. Same optimum; off solves the reference's single QP.
+  bool barrier_fast_paths = true;
 };
 
 /// Policy parameters. One table shared by all policies; each reads the keys it needs.
@@ -178,5 +184,9 @@ struct ScenarioDef {
 
 /// The paper scenario of paper-spec.md: 5 robots, 5 treasures, 5 bins, 2 stations.
 ScenarioDef paper_scenario_def();
+
+/// The paper scenario tiled to `robots` robots at the paper's density (scaled.cpp): ceil(robots/5)
+/// copies of the paper arena and its sites in a near-square grid.
+ScenarioDef scaled_paper_scenario_def(std::int64_t robots);
 
 }  // namespace endure

@@ -1,6 +1,7 @@
 # Sources of the scenario module, listed explicitly.
 list(APPEND ENDURE_SOURCES
   scenario/paper.cpp
+  scenario/scaled.cpp
   scenario/validate.cpp
   scenario/scenario.cpp
 )

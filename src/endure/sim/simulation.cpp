@@ -9,13 +9,32 @@
 
 namespace endure {
 
+namespace {
+
+// The Robotarium profile with the scenario's arena as the barrier's and the checker's boundary
+// (identical to the testbed's for the paper arena; larger for scaled-up scenes).
+RobotariumProfile profile_for(const ScenarioDef& def) {
+  RobotariumProfile profile = robotarium_profile(def.robotarium_profile);
+  profile.boundary_x_min_m = def.arena.x_min_m;
+  profile.boundary_x_max_m = def.arena.x_max_m;
+  profile.boundary_y_min_m = def.arena.y_min_m;
+  profile.boundary_y_max_m = def.arena.y_max_m;
+  return profile;
+}
+
+BarrierOptions barrier_options_for(const SafetyDef& safety) {
+  return BarrierOptions{safety.barrier_fast_paths, safety.barrier_mode == "decentralized"};
+}
+
+}  // namespace
+
 Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uint64_t seed)
     : scenario_(std::move(scenario)),
-      profile_(robotarium_profile(scenario_.def().robotarium_profile)),
+      profile_(profile_for(scenario_.def())),
       seed_(seed),
       world_(make_world(scenario_, seed)),
       planner_(scenario_.def().arena, scenario_.def().obstacles),
-      barrier_(profile_, scenario_.def().obstacles),
+      barrier_(profile_, scenario_.def().obstacles, barrier_options_for(scenario_.def().safety)),
       policy_(make_policy(policy_name, scenario_, seed)),
       faults_(make_fault_schedule(scenario_, seed)) {
   const std::size_t n = world_.robots.size();
@@ -41,7 +60,7 @@ void Simulation::step() {
     for (std::size_t i = 0; i < robots.size(); ++i) fixed_[i] = robots.alive[i] ? 0 : 1;
     if (!barrier_.filter(robots.pose, twists_, barrier_stats_, fixed_)) ++events_.barrier_failures;
   }
-  count_violations(robots.pose, twists_, profile_, violations_, fixed_);
+  count_violations(robots.pose, twists_, profile_, violations_, violation_scratch_, fixed_);
   std::copy(robots.pose.begin(), robots.pose.end(), previous_poses_.begin());
   step_unicycles(robots.pose, twists_, profile_);
   apply_energy(scenario_, world_, previous_poses_, distance_m_, events_);

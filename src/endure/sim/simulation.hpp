@@ -62,6 +62,7 @@ class Simulation {
   StepEvents events_;
   ViolationCounts violations_;
   BarrierStats barrier_stats_;
+  ViolationScratch violation_scratch_;
 };
 
 /// Stage: the nominal unicycle command of every robot toward its current target (through the

@@ -108,4 +108,27 @@ bool station_is_free(const WorldState& world, StationId s) {
   return true;
 }
 
+std::vector<std::uint8_t> free_stations(const WorldState& world) {
+  std::vector<std::uint8_t> free(world.stations.size(), 0);
+  for (std::size_t s = 0; s < world.stations.size(); ++s) {
+    const StationState& station = world.stations[s];
+    free[s] = station.in_service && !station.occupant.valid() && station.queue.empty() ? 1 : 0;
+  }
+  const RobotColumns& r = world.robots;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (r.task[i].kind == Task::Kind::kCharge && r.task[i].station.valid())
+      free[r.task[i].station.index()] = 0;
+  return free;
+}
+
+std::vector<std::uint8_t> claimed_treasures(const WorldState& world) {
+  std::vector<std::uint8_t> claimed(world.treasures.size(), 0);
+  const RobotColumns& r = world.robots;
+  for (std::size_t i = 0; i < r.size(); ++i)
+    if (r.task[i].kind == Task::Kind::kTreasure && r.task[i].treasure.valid() &&
+        !r.carrying[i].valid())
+      claimed[r.task[i].treasure.index()] = 1;
+  return claimed;
+}
+
 }  // namespace endure

@@ -80,7 +80,7 @@ struct StationState {
   RobotId occupant;  ///< charging now, or called from the queue and approaching the pad
   bool occupant_charging = false;  ///< occupant has reached the pad and is charging
   std::vector<RobotId>
-      queue;  ///< arrived and waiting, in arrival order; served lowest energy first
+      queue;               ///< arrived and waiting, in arrival order; served lowest energy first
   bool in_service = true;  ///< false during a scenario's faults.station_outages
 };
 
@@ -105,5 +105,10 @@ std::vector<RobotId> claimants_of(const WorldState& world, TreasureId j);
 
 /// True if no robot charges at, queues at or is heading to station s.
 bool station_is_free(const WorldState& world, StationId s);
+
+/// station_is_free() for every station at once, in one pass over the robots (1 = free).
+std::vector<std::uint8_t> free_stations(const WorldState& world);
+/// Per treasure, 1 if claimants_of() it is non-empty, in one pass over the robots.
+std::vector<std::uint8_t> claimed_treasures(const WorldState& world);
 
 }  // namespace endure
