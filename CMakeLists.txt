@@ -13,6 +13,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(ENDURE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENDURE_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(ENDURE_WERROR "Treat warnings as errors" OFF)
+option(ENDURE_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang only)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -46,6 +47,17 @@ if(NOT ENDURE_GIT_DESCRIBE)
   set(ENDURE_GIT_DESCRIBE "unknown")
 endif()
 
+# Fuzzing instruments everything (library included) for coverage, ASan and UBSan; only the fuzz
+# targets themselves link libFuzzer's main (fuzz/CMakeLists.txt).
+if(ENDURE_BUILD_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ENDURE_BUILD_FUZZ needs clang (libFuzzer); use the `fuzz` preset")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(src/endure)
 add_subdirectory(apps/endure)
 
@@ -53,6 +65,9 @@ if(ENDURE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(ENDURE_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(ENDURE_BUILD_BENCH)
   find_package(benchmark REQUIRED)

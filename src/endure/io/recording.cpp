@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -208,10 +210,27 @@ void encode_frame(const RecordingFrame& f, std::string& out) {
   outer.raw(body);
 }
 
+/// Fails unless -1 <= index < count (-1: none); `what` names the index in the message.
+void check_index(const Decoder& d, std::int32_t index, std::size_t count, const char* what) {
+  if (index < -1 || (index >= 0 && static_cast<std::size_t>(index) >= count))
+    d.fail(std::string(what) + " " + std::to_string(index) + " out of range (there are " +
+           std::to_string(count) + ")");
+}
+
+/// Bytes of the smallest frame of `meta` (no edges, events or queues): checked before any
+/// allocation, so a header naming 30,000 robots cannot make tiny frames expensive.
+std::size_t min_frame_bytes(const RecordingMeta& meta) {
+  return 8 + 19 * meta.robot_count() + meta.treasure_m.size() + 5 * meta.station_m.size() + 4 + 4 +
+         8 + 8 + 4;
+}
+
 RecordingFrame decode_frame(Decoder& d, const RecordingMeta& meta) {
   const std::size_t n = meta.robot_count();
   const std::uint32_t length = d.u32();
   d.need(length);
+  if (length < min_frame_bytes(meta))
+    d.fail("frame of " + std::to_string(length) + " bytes, shorter than the " +
+           std::to_string(min_frame_bytes(meta)) + " its header's sizes need");
   const std::size_t end = d.offset() + length;
   RecordingFrame f;
   f.iteration = d.i64();
@@ -234,7 +253,11 @@ RecordingFrame decode_frame(Decoder& d, const RecordingMeta& meta) {
     if (kind > static_cast<std::uint8_t>(Task::Kind::kCharge)) d.fail("task kind out of range");
     f.task_kind[i] = static_cast<Task::Kind>(kind);
     f.task_target[i] = d.i16();
+    const bool charging = f.task_kind[i] == Task::Kind::kCharge;
+    check_index(d, f.task_target[i], charging ? meta.station_m.size() : meta.treasure_m.size(),
+                charging ? "task target station" : "task target treasure");
     f.carrying[i] = d.i16();
+    check_index(d, f.carrying[i], meta.treasure_m.size(), "carried treasure");
     f.alive[i] = d.u8();
   }
   f.treasure_available.resize(meta.treasure_m.size());
@@ -242,9 +265,16 @@ RecordingFrame decode_frame(Decoder& d, const RecordingMeta& meta) {
   f.stations.resize(meta.station_m.size());
   for (RecordedStation& s : f.stations) {
     s.occupant = d.i16();
+    check_index(d, s.occupant, n, "station occupant robot");
     s.occupant_charging = d.u8() != 0;
-    s.queue.resize(d.u16());
-    for (auto& r : s.queue) r = d.i16();
+    const std::uint16_t queued = d.u16();
+    d.need(std::size_t{queued} * 2);
+    s.queue.resize(queued);
+    for (auto& r : s.queue) {
+      r = d.i16();
+      if (r < 0) d.fail("queued robot " + std::to_string(r) + " out of range");
+      check_index(d, r, n, "queued robot");
+    }
   }
   const std::uint32_t edges = d.u32();
   d.need(std::size_t{edges} * 4);
@@ -265,8 +295,11 @@ RecordingFrame decode_frame(Decoder& d, const RecordingMeta& meta) {
     ev.kind = static_cast<RecordedEvent::Kind>(kind);
     ev.iteration = d.i64();
     ev.robot = d.i16();
+    check_index(d, ev.robot, n, "event robot");
     ev.treasure = d.i16();
+    check_index(d, ev.treasure, meta.treasure_m.size(), "event treasure");
     ev.bin = d.i16();
+    check_index(d, ev.bin, meta.bin_m.size(), "event bin");
     ev.value = d.f32();
   }
   f.treasures_delivered = d.i64();
@@ -439,8 +472,29 @@ void RecordingWriter::write(const std::string& path) const {
   write_file_atomically(path, bytes());
 }
 
+namespace {
+
+/// Header values the readers divide by or index with; a problem, or empty.
+std::string meta_problem(const RecordingMeta& m) {
+  const auto counts = {m.robot_count(), m.treasure_m.size(), m.bin_m.size(), m.station_m.size()};
+  if (std::max(counts) > kMaxIndexCount)
+    return "over 32767 robots, sites or stations (indices are stored as int16)";
+  if (!(m.x_min_m < m.x_max_m) || !(m.y_min_m < m.y_max_m) ||
+      !std::isfinite(m.x_max_m - m.x_min_m) || !std::isfinite(m.y_max_m - m.y_min_m))
+    return "the arena is empty or not finite";
+  if (!(m.dt_s > 0.0) || !std::isfinite(m.dt_s)) return "dt_s must be a positive number";
+  if (m.record_every < 1) return "record_every must be at least 1";
+  return "";
+}
+
+}  // namespace
+
 Recording parse_recording(std::string_view bytes, const std::string& source) {
   Decoder d(bytes, source);
+  if (bytes.size() > kMaxRecordingBytes)
+    throw InputError(source, "",
+                     "recording is " + std::to_string(bytes.size()) + " bytes; the limit is " +
+                         std::to_string(kMaxRecordingBytes));
   if (bytes.substr(0, kMagicBytes.size()) != kMagicBytes) d.fail("wrong magic bytes");
   d.raw(kMagicBytes.size());
   const std::uint32_t version = d.u32();
@@ -460,11 +514,19 @@ Recording parse_recording(std::string_view bytes, const std::string& source) {
   if (robots != rec.meta.robot_count() || treasures != rec.meta.treasure_m.size() ||
       stations != rec.meta.station_m.size() || rec.meta.treasure_value.size() != treasures)
     d.fail("header counts disagree with the header JSON");
+  if (const std::string problem = meta_problem(rec.meta); !problem.empty())
+    d.fail("bad header: " + problem);
   while (!d.done()) rec.frames.push_back(decode_frame(d, rec.meta));
   return rec;
 }
 
 Recording read_recording(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxRecordingBytes)
+    throw InputError(path, "",
+                     "recording is " + std::to_string(size) + " bytes; the limit is " +
+                         std::to_string(kMaxRecordingBytes));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open recording");
   std::ostringstream buffer;

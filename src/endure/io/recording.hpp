@@ -20,6 +20,10 @@ class Simulation;
 /// File magic (8 bytes) and the format version this code writes and reads.
 inline constexpr std::string_view kRecordingMagic = "ENDUREC\n";
 inline constexpr std::uint32_t kRecordingVersion = 1;
+/// Recordings above this size are refused before reading (input limits): decoded frames take
+/// about three times their encoded size. 50 robots recorded every iteration for 1,000,000
+/// iterations (a 9-hour run) take about 1 GB.
+inline constexpr std::uint64_t kMaxRecordingBytes = 2ull * 1024u * 1024u * 1024u;
 
 /// The static part of a run, stored once in the header (as JSON): what never changes per frame.
 struct RecordingMeta {
@@ -123,7 +127,9 @@ class RecordingWriter {
 };
 
 /// Decodes a recording; throws InputError naming `source` if the bytes are not a valid
-/// recording of this version (bad magic, truncated, inconsistent sizes).
+/// recording of this version (bad magic, truncated, inconsistent sizes, over 32767 robots or
+/// sites, an empty arena, or an index naming a robot, site or station that does not exist), so
+/// that readers of a Recording may index with what it holds.
 Recording parse_recording(std::string_view bytes, const std::string& source = "recording");
 
 /// Reads and decodes the recording file at `path` (InputError if unreadable or invalid).

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "endure/core/errors.hpp"
+#include "endure/io/toml_limits.hpp"
 #include "endure/scenario/fields.hpp"
 
 #include <toml++/toml.h>
@@ -66,6 +67,14 @@ std::string_view type_name(const toml::node& n) {
 
 std::string expected(std::string_view what, const toml::node& n) {
   return "expected " + std::string(what) + ", got " + std::string(type_name(n));
+}
+
+/// Refuses an array longer than kMaxScenarioListLength (a typo guard: every list is per robot,
+/// site, obstacle or vertex); returns the problem, empty if the length is fine.
+std::string check_length(const toml::array& a) {
+  if (a.size() <= kMaxScenarioListLength) return "";
+  return "has " + std::to_string(a.size()) + " elements; the limit is " +
+         std::to_string(kMaxScenarioListLength);
 }
 
 // ---- node -> value conversions; each returns an error message, empty on success ----
@@ -150,6 +159,7 @@ template <class T>
 std::string read_value(const toml::node& n, std::vector<T>& out) {
   const auto* a = n.as_array();
   if (!a) return expected("an array", n);
+  if (std::string err = check_length(*a); !err.empty()) return err;
   std::vector<T> result(a->size());
   for (std::size_t i = 0; i < a->size(); ++i) {
     std::string err = read_value((*a)[i], result[i]);
@@ -294,6 +304,10 @@ void read_table_array(const toml::node& n, std::vector<E>& out, const std::strin
     ctx.add(path, expected("an array of tables", n) + ctx.where(n));
     return;
   }
+  if (std::string err = check_length(*a); !err.empty()) {
+    ctx.add(path, err + ctx.where(n));
+    return;
+  }
   std::vector<E> result(a->size());
   for (std::size_t i = 0; i < a->size(); ++i) {
     const std::string element = path + "[" + std::to_string(i) + "]";
@@ -311,53 +325,10 @@ void read_table_array(const toml::node& n, std::vector<E>& out, const std::strin
 
 // ---- input limits ----
 
-/// Deepest bracket/brace nesting outside strings and comments, and the line where it peaks.
-struct Nesting {
-  int depth = 0;
-  std::size_t line = 1;
-};
-
-Nesting max_nesting(std::string_view text) {
-  Nesting worst;
-  int depth = 0;
-  std::size_t line = 1;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') ++line;
-    if (c == '#') {
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-    } else if (c == '"' || c == '\'') {
-      // Skip the string; multi-line forms use tripled quotes, basic strings have escapes.
-      const std::string triple(3, c);
-      const std::string close = text.substr(i, 3) == triple ? triple : std::string(1, c);
-      i += close.size();
-      while (i < text.size() && text.substr(i, close.size()) != close) {
-        if (text[i] == '\n') ++line;
-        if (c == '"' && text[i] == '\\') ++i;
-        ++i;
-      }
-      i += close.size() - 1;
-    } else if (c == '[' || c == '{') {
-      if (++depth > worst.depth) worst = {depth, line};
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-  return worst;
-}
-
 /// Refuses over-large or over-nested input before toml++ sees it; true if it may be parsed.
 bool check_limits(std::string_view text, const std::string& key, Context& ctx) {
-  if (text.size() > kMaxScenarioFileBytes) {
-    ctx.add(key, "input is " + std::to_string(text.size()) + " bytes; the limit is " +
-                     std::to_string(kMaxScenarioFileBytes));
-    return false;
-  }
-  const Nesting n = max_nesting(text);
-  if (n.depth > kMaxScenarioNesting) {
-    ctx.add(key, "arrays/tables nested " + std::to_string(n.depth) + " deep (line " +
-                     std::to_string(n.line) + "); the limit is " +
-                     std::to_string(kMaxScenarioNesting));
+  if (auto problem = toml_limit_problem(text, kMaxScenarioFileBytes)) {
+    ctx.add(key, *problem);
     return false;
   }
   return true;

@@ -12,14 +12,19 @@
 #include <string_view>
 #include <vector>
 
+#include "endure/io/toml_limits.hpp"
 #include "endure/scenario/scenario_def.hpp"
 
 namespace endure {
 
 /// Files above this size are refused before parsing (input limits).
 inline constexpr std::size_t kMaxScenarioFileBytes = 8u * 1024u * 1024u;
-/// Brackets/braces nested deeper than this are refused before parsing (parser stack safety).
-inline constexpr int kMaxScenarioNesting = 16;
+/// Brackets/braces and dotted keys nested deeper than this are refused before parsing (toml++
+/// recurses per level: parser stack safety).
+inline constexpr int kMaxScenarioNesting = kMaxTomlNesting;
+/// Longest list accepted (sites, obstacles, vertices, poses, robot overrides): the robot limit
+/// of validate(), as a guard against typos and generated files that would exhaust memory.
+inline constexpr std::size_t kMaxScenarioListLength = 100'000;
 
 /// Reads and parses a scenario file. Throws InputError listing every problem (missing or
 /// unreadable file, too large, malformed TOML with line:column, unknown key with a suggestion,

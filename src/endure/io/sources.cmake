@@ -4,6 +4,7 @@ list(APPEND ENDURE_SOURCES
   io/trace_input.cpp
   io/atomic_file.cpp
   io/scenario_toml.cpp
+  io/toml_limits.cpp
   io/recording.cpp
   io/render.cpp
   io/replay_html.cpp

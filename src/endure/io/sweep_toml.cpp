@@ -7,12 +7,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "endure/core/errors.hpp"
+#include "endure/io/toml_limits.hpp"
 
 namespace endure {
 namespace {
@@ -120,6 +122,7 @@ void read_seeds(const toml::node* n, SweepDef& def, Problems& p) {
     p.add("seeds", "expected a positive integer or a non-empty array of seeds" + line_of(*n));
     return;
   }
+  std::set<std::uint64_t> seen;  // not a linear search: a 1 MB file lists ~150,000 seeds
   for (std::size_t k = 0; k < a->size(); ++k) {
     const auto* i = a->get(k)->as_integer();
     if (!i || i->get() < 0) {
@@ -127,7 +130,7 @@ void read_seeds(const toml::node* n, SweepDef& def, Problems& p) {
       continue;
     }
     const auto s = static_cast<std::uint64_t>(i->get());
-    if (std::find(def.seeds.begin(), def.seeds.end(), s) != def.seeds.end())
+    if (!seen.insert(s).second)
       p.add(fmt::format("seeds[{}]", k), fmt::format("seed {} is listed twice", s));
     def.seeds.push_back(s);
   }
@@ -215,10 +218,10 @@ void read_runs(const toml::node* n, SweepDef& def, Problems& p) {
     }
     def.runs.push_back(std::move(run));
   }
+  std::set<std::string> names;
   for (std::size_t r = 0; r < def.runs.size(); ++r)
-    for (std::size_t q = 0; q < r; ++q)
-      if (!def.runs[r].name.empty() && def.runs[r].name == def.runs[q].name)
-        p.add(fmt::format("runs[{}].name", r), "\"" + def.runs[r].name + "\" is used twice");
+    if (!def.runs[r].name.empty() && !names.insert(def.runs[r].name).second)
+      p.add(fmt::format("runs[{}].name", r), "\"" + def.runs[r].name + "\" is used twice");
 }
 
 void read_set(const toml::node* n, SweepDef& def, Problems& p) {
@@ -237,11 +240,36 @@ void read_set(const toml::node* n, SweepDef& def, Problems& p) {
   }
 }
 
+/// Refuses sweeps too big to plan (sweep_toml.hpp: kMaxSweepRuns and the override bounds).
+/// Counted in floating point so that a huge grid cannot overflow the check itself.
+void check_size(const SweepDef& def, Problems& p) {
+  double points = static_cast<double>(std::max<std::size_t>(def.runs.size(), 1));
+  for (const SweepAxis& a : def.grid) points *= static_cast<double>(a.values.size());
+  const double runs =
+      points * static_cast<double>(def.seeds.size()) * static_cast<double>(def.iterations.size());
+  std::size_t longest_entry = 0;
+  for (const SweepRunDef& r : def.runs) longest_entry = std::max(longest_entry, r.overrides.size());
+  const double keys = static_cast<double>(def.set.size() + longest_entry + def.grid.size());
+  if (runs > static_cast<double>(kMaxSweepRuns))
+    p.add("",
+          fmt::format("the sweep expands to {:.0f} runs; the limit is {}", runs, kMaxSweepRuns));
+  else if (points * keys > static_cast<double>(kMaxSweepPointOverrides))
+    p.add("", fmt::format("the sweep has {:.0f} points of up to {:.0f} keys each ({:.0f} overrides "
+                          "to check); the limit is {}",
+                          points, keys, points * keys, kMaxSweepPointOverrides));
+  else if (runs * keys > static_cast<double>(kMaxSweepRunOverrides))
+    p.add("", fmt::format("the sweep has {:.0f} runs of up to {:.0f} keys each; the limit is {} "
+                          "keys in all",
+                          runs, keys, kMaxSweepRunOverrides));
+}
+
 }  // namespace
 
 SweepDef parse_sweep_toml(std::string_view text, const std::string& source_name,
                           const std::string& base_dir) {
   Problems p{source_name, {}};
+  if (auto problem = toml_limit_problem(text, kMaxSweepFileBytes))
+    throw InputError(source_name, "", *problem);
   toml::table doc;
   try {
     doc = toml::parse(text, std::string_view(source_name));
@@ -277,16 +305,7 @@ SweepDef parse_sweep_toml(std::string_view text, const std::string& source_name,
   read_iterations(doc.get("iterations"), def, p);
   read_grid(doc.get("grid"), def, p);
   read_runs(doc.get("runs"), def, p);
-  if (p.list.empty()) {
-    // Count in floating point so a huge grid cannot overflow the check itself.
-    double total = static_cast<double>(def.seeds.size()) *
-                   static_cast<double>(def.iterations.size()) *
-                   static_cast<double>(std::max<std::size_t>(def.runs.size(), 1));
-    for (const SweepAxis& a : def.grid) total *= static_cast<double>(a.values.size());
-    if (total > static_cast<double>(kMaxSweepRuns))
-      p.add("",
-            fmt::format("the sweep expands to {:.0f} runs; the limit is {}", total, kMaxSweepRuns));
-  }
+  if (p.list.empty()) check_size(def, p);
   if (!p.list.empty()) throw InputError(std::move(p.list));
   return def;
 }

@@ -13,8 +13,14 @@ namespace endure {
 
 /// Sweep files above this size are refused before parsing.
 inline constexpr std::size_t kMaxSweepFileBytes = 1024u * 1024u;
-/// A sweep may not expand to more runs than this (a typo guard, not a performance limit).
-inline constexpr std::size_t kMaxSweepRuns = 10'000'000;
+/// A sweep may not expand to more runs than this (a typo guard: a million runs of the paper
+/// scenario are about a CPU-year).
+inline constexpr std::size_t kMaxSweepRuns = 1'000'000;
+/// Planning applies every point's overrides and validates it, and each run keeps a copy of its
+/// point's overrides: points x keys per point, and runs x keys per point, are bounded too, so
+/// that a valid-looking file cannot take minutes or gigabytes before the first run.
+inline constexpr std::size_t kMaxSweepPointOverrides = 1'000'000;
+inline constexpr std::size_t kMaxSweepRunOverrides = 10'000'000;
 
 /// One grid axis: a scenario key and its values, each as TOML text ready for apply_override.
 struct SweepAxis {

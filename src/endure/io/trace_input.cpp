@@ -161,6 +161,11 @@ void check_unknown_keys(const json& root, Problems& problems) {
 
 TraceInput parse_trace_input(std::string_view json_text, const std::string& file) {
   Problems problems(file);
+  if (json_text.size() > kMaxTraceFileBytes) {
+    problems.add("", "input is " + std::to_string(json_text.size()) + " bytes; the limit is " +
+                         std::to_string(kMaxTraceFileBytes));
+    problems.raise();
+  }
   json root;
   try {
     root = json::parse(json_text.begin(), json_text.end());
@@ -211,6 +216,11 @@ TraceInput load_trace_input(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path, "", "no such file");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "not a regular file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > kMaxTraceFileBytes)
+    throw InputError(path, "",
+                     "file is " + std::to_string(size) + " bytes; the limit is " +
+                         std::to_string(kMaxTraceFileBytes));
   std::ifstream in(path, std::ios::binary);
   std::ostringstream text;
   text << in.rdbuf();

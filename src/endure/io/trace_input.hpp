@@ -14,6 +14,8 @@ namespace endure {
 inline constexpr std::int64_t kMaxTraceIterations = 10'000'000;
 /// Largest accepted number of robots (the Robotarium itself allows 50).
 inline constexpr std::size_t kMaxTraceRobots = 10'000;
+/// Inputs above this size are refused before parsing (10,000 robots take about 1 MB).
+inline constexpr std::size_t kMaxTraceFileBytes = 16u * 1024u * 1024u;
 
 /// Parses a trace input from JSON text. `file` names the source in error messages.
 /// Throws InputError listing every problem with its key (e.g. `initial_poses[2]`).
