@@ -1,0 +1,174 @@
+// The barrier at scale (issue 6): the exact fast path gives the dense QP's answer, the cutoff
+// bound is sound, the decentralised barrier keeps every pair row, and whole runs are identical
+// with the fast paths on and off.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "endure/metrics/run.hpp"
+#include "endure/safety/barrier.hpp"
+#include "endure/sim/simulation.hpp"
+
+namespace endure {
+namespace {
+
+struct Crowd {
+  std::vector<Pose> poses;
+  std::vector<Twist> nominal;
+  std::vector<std::uint8_t> fixed;
+};
+
+// N robots on a jittered grid about `spacing_m` apart (close enough that pairs bind, apart enough
+// that several clusters form), random headings and commands, every seventh robot fixed (dead).
+Crowd crowd(int n, double spacing_m, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> jitter(-0.08, 0.08), heading(-kPi, kPi), speed(-0.05, 0.2),
+      turn(-2.0, 2.0);
+  const int cols = static_cast<int>(std::ceil(std::sqrt(1.6 * n)));
+  Crowd c;
+  for (int i = 0; i < n; ++i) {
+    const double x = -1.4 + spacing_m * (i % cols) + jitter(rng);
+    const double y = -0.85 + spacing_m * (i / cols) + jitter(rng);
+    c.poses.push_back({x, y, heading(rng)});
+    c.nominal.push_back({speed(rng), turn(rng)});
+    c.fixed.push_back(i % 7 == 3 ? 1 : 0);
+  }
+  return c;
+}
+
+RobotariumProfile profile_named(const std::string& name) {
+  return name == "v1" ? robotarium_v1() : robotarium_v2();
+}
+
+class FastPath : public testing::TestWithParam<const char*> {};
+
+TEST_P(FastPath, GivesTheDenseQpsAnswerOnCrowdedScenes) {
+  const RobotariumProfile profile = profile_named(GetParam());
+  int scenes_with_clusters = 0, feasible = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    const Crowd c = crowd(36, seed % 2 ? 0.36 : 0.42, seed);
+    UnicycleBarrier dense(profile), fast(profile, {}, BarrierOptions{true, false});
+    BarrierStats dense_stats, fast_stats;
+    std::vector<Twist> a = c.nominal, b = c.nominal;
+    const bool dense_ok = dense.filter(c.poses, a, dense_stats, c.fixed);
+    const bool fast_ok = fast.filter(c.poses, b, fast_stats, c.fixed);
+    ASSERT_EQ(dense_ok, fast_ok) << "seed " << seed;
+    if (!dense_ok) continue;
+    ++feasible;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(a[i].v, b[i].v, 1e-9) << "seed " << seed << " robot " << i;
+      EXPECT_NEAR(a[i].omega, b[i].omega, 1e-8) << "seed " << seed << " robot " << i;
+    }
+    EXPECT_EQ(dense_stats.subproblems, 1);
+    if (fast_stats.subproblems > 1 && fast_stats.active_rows > 0) ++scenes_with_clusters;
+  }
+  // The comparison exercised the split with rows binding, on most scenes.
+  EXPECT_GT(feasible, 20);
+  EXPECT_GT(scenes_with_clusters, feasible * 3 / 4) << feasible << " feasible scenes";
+}
+
+TEST_P(FastPath, DecentralisedBarrierKeepsEveryPairRowItCovers) {
+  // Each robot keeps half of each pair row (all of it against a fixed robot), so when every
+  // robot's QP is feasible the two halves add up to the full row of the centralised QP.
+  const RobotariumProfile profile = profile_named(GetParam());
+  const double d = profile.barrier_projection_m;
+  const double ds_sq = profile.barrier_safety_radius_m * profile.barrier_safety_radius_m;
+  int binding = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Crowd c = crowd(30, 0.26, seed);
+    UnicycleBarrier barrier(profile, {}, BarrierOptions{true, true});
+    BarrierStats stats;
+    std::vector<Twist> t = c.nominal;
+    if (!barrier.filter(c.poses, t, stats, c.fixed)) continue;
+    EXPECT_EQ(stats.subproblems,
+              static_cast<std::int64_t>(std::count(c.fixed.begin(), c.fixed.end(), 0)));
+    std::vector<Vec2> p(c.poses.size()), u(c.poses.size());
+    for (std::size_t i = 0; i < c.poses.size(); ++i) {
+      const double cs = std::cos(c.poses[i].theta), sn = std::sin(c.poses[i].theta);
+      p[i] = {c.poses[i].x + d * cs, c.poses[i].y + d * sn};
+      u[i] = {t[i].v * cs - d * t[i].omega * sn, t[i].v * sn + d * t[i].omega * cs};
+    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        if (c.fixed[i] && c.fixed[j]) continue;  // no row: neither can move
+        const Vec2 dij = p[i] - p[j];
+        const double h = norm_sq(dij) - ds_sq;
+        const double lhs = -2.0 * (dij.x * (u[i].x - u[j].x) + dij.y * (u[i].y - u[j].y));
+        const double rhs = profile.barrier_gain * h * h * h;
+        // v1 clamps omega after the QP, which can only be checked loosely.
+        EXPECT_LE(lhs, rhs + (GetParam() == std::string("v1") ? 2e-2 : 1e-9))
+            << "seed " << seed << " pair " << i << "," << j;
+        if (lhs > rhs - 1e-6 && std::abs(rhs) < 1.0) ++binding;
+      }
+  }
+  EXPECT_GT(binding, 0);  // some pair rows were tight: the check was not vacuous
+}
+
+INSTANTIATE_TEST_SUITE_P(BothProfiles, FastPath, testing::Values("v1", "v2"));
+
+TEST(PairRowCutoff, NoPairBeyondTheCutoffCanBind) {
+  for (double speed : {0.01, 0.1, 0.2, 1.0, 5.0}) {
+    const double cutoff = pair_row_cutoff_m(100.0, 0.17, speed);
+    EXPECT_GT(cutoff, 0.17);
+    for (double r = cutoff; r < cutoff + 3.0; r += 0.01) {
+      const double bound = 100.0 * std::pow(r * r - 0.17 * 0.17, 3);
+      EXPECT_GE(bound, 4.0 * r * speed) << "speed " << speed << " r " << r;
+    }
+    // And it is tight: a little closer the bound no longer holds.
+    const double closer = cutoff - 1e-3;
+    EXPECT_LT(100.0 * std::pow(closer * closer - 0.17 * 0.17, 3), 4.0 * closer * speed);
+  }
+  EXPECT_EQ(pair_row_cutoff_m(100.0, 0.17, 0.0), 0.17);
+}
+
+// Whole runs: the world after every iteration is bit-identical with the fast paths on and off.
+void expect_identical_runs(ScenarioDef def, const char* policy, int iterations) {
+  ScenarioDef slow = def;
+  def.safety.barrier_fast_paths = true;
+  slow.safety.barrier_fast_paths = false;
+  Simulation a(make_scenario(def), policy, 3), b(make_scenario(slow), policy, 3);
+  for (int k = 0; k < iterations; ++k) {
+    a.step();
+    b.step();
+    ASSERT_EQ(world_hash(a.world()), world_hash(b.world())) << policy << " iteration " << k;
+  }
+  EXPECT_GT(a.barrier_stats().subproblems, a.barrier_stats().solves);  // the split was used
+  EXPECT_EQ(b.barrier_stats().subproblems, b.barrier_stats().solves);
+  EXPECT_GT(a.barrier_stats().active_rows, 0);
+}
+
+TEST(FastPathRuns, AreIdenticalToTheDenseBarrierForGreedy) {
+  expect_identical_runs(scaled_paper_scenario_def(20), "greedy", 1500);
+}
+
+TEST(FastPathRuns, AreIdenticalToTheDenseBarrierForEnergyAwareUnderV2) {
+  ScenarioDef def = scaled_paper_scenario_def(20);
+  def.robotarium_profile = "v2";
+  expect_identical_runs(def, "energy-aware", 1500);
+}
+
+TEST(ScaledScenario, TilesThePaperArenaAndSitesAtThePaperDensity) {
+  for (std::int64_t n : {5, 20, 50, 1000}) {
+    const ScenarioDef def = scaled_paper_scenario_def(n);
+    const std::int64_t tiles = (n + 4) / 5;
+    const double cols = std::round((def.arena.x_max_m - def.arena.x_min_m) / 3.2);
+    const double rows = std::round((def.arena.y_max_m - def.arena.y_min_m) / 2.0);
+    // A near-square grid of tiles with at most one partly empty row.
+    EXPECT_GE(cols * rows, static_cast<double>(tiles));
+    EXPECT_LT(cols * rows - static_cast<double>(tiles), cols);
+    EXPECT_EQ(def.sites.treasures.size(), static_cast<std::size_t>(5 * tiles));
+    EXPECT_EQ(def.sites.bins.size(), static_cast<std::size_t>(5 * tiles));
+    EXPECT_EQ(def.sites.stations.size(), static_cast<std::size_t>(2 * tiles));
+    EXPECT_EQ(def.robots.count, n);
+    EXPECT_NO_THROW(make_scenario(def));
+  }
+  const ScenarioDef one = scaled_paper_scenario_def(5);
+  EXPECT_EQ(one.sites.treasures[3].position_m.x,
+            paper_scenario_def().sites.treasures[3].position_m.x);
+  EXPECT_EQ(one.arena.x_max_m, paper_scenario_def().arena.x_max_m);
+}
+
+}  // namespace
+}  // namespace endure
