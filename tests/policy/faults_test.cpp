@@ -3,6 +3,7 @@
 // not otherwise. Every run also checks every world invariant after every iteration.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -58,6 +59,26 @@ TEST(EnergyAwareUnderFaults, AFailedRobotsTreasureIsDeliveredByAnotherRobot) {
   EXPECT_TRUE(robot0_was_fetching) << "robot 0 should have held the treasure when it failed";
   EXPECT_EQ(sim.world().robots.state[0], RobotState::kDead);
   EXPECT_GE(delivered_by_1, 1);
+}
+
+TEST(EnergyAwareUnderFaults, NobodyKeepsLookingForAFailedRobot) {
+  // Connectivity maintenance sends an idle robot to where it last heard a robot that fell
+  // silent. A failed robot still stands there and the barrier keeps the searcher away from the
+  // spot, so the search must end on its own (it did not: 573 robot-seconds of reconnecting
+  // and 67 value units instead of 199 on this run).
+  ScenarioDef def = paper_slow();
+  def.faults.robot_failures = {{2, 30.0}};
+  Simulation sim(make_scenario(def), "energy-aware", 1);
+  std::vector<std::int64_t> run(5, 0), longest(5, 0);
+  run_checked(sim, 10000, [&](const Simulation& s) {
+    for (std::size_t i = 0; i < 5; ++i) {
+      run[i] = s.world().robots.state[i] == RobotState::kReconnecting ? run[i] + 1 : 0;
+      longest[i] = std::max(longest[i], run[i]);
+    }
+  });
+  for (std::size_t i = 0; i < 5; ++i)
+    EXPECT_LT(static_cast<double>(longest[i]) * def.dt_s, 30.0) << "robot " << i;
+  EXPECT_GT(sim.world().treasure_value_delivered, 150.0);
 }
 
 // Robots dead at the end of a paper-slow run, and charges started at each station.

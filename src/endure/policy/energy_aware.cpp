@@ -444,8 +444,11 @@ void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_
       a.reconnect_target = -1;
       return;
     }
-    if (distance(p, r.detour_goal_m[i]) > def.sites.arrival_radius_m) return;
-    // Reached the last known position and still unheard: give up on that robot.
+    // Reached the last known position and still unheard: give up on that robot. Also when
+    // the drive takes twice as long as it should: a robot that failed there still occupies
+    // the spot, and the barrier keeps the searcher a safety radius away from it for good.
+    if (distance(p, r.detour_goal_m[i]) > def.sites.arrival_radius_m && now < a.reconnect_deadline)
+      return;
     a.lost[static_cast<std::size_t>(a.reconnect_target)] = 1;
     commands[i] = Command::release();
     a.reconnect_target = -1;
@@ -453,7 +456,12 @@ void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_
   }
   if (closest < 0) return;
   a.reconnect_target = closest;
-  commands[i] = Command::reconnect(gossip_.known(i, static_cast<std::size_t>(closest)).position_m);
+  const Vec2 goal = gossip_.known(i, static_cast<std::size_t>(closest)).position_m;
+  const double drive_iterations = travel_iterations(view.planner.path_length_m(p, goal),
+                                                    cruise_speed_mps(view.scenario, i), def.dt_s);
+  a.reconnect_deadline = now + static_cast<std::int64_t>(std::ceil(
+                                   2.0 * drive_iterations + def.policy.deadlock_time_s / def.dt_s));
+  commands[i] = Command::reconnect(goal);
   ++reconnections_started_;
 }
 

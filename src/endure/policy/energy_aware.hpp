@@ -48,7 +48,8 @@ class EnergyAwarePolicy final : public Policy {
     std::vector<std::uint8_t> near;         ///< scratch: robots too close this iteration
     std::vector<std::int64_t> close_since;  ///< per robot: iteration it came too close, or -1
     std::int32_t reconnect_target = -1;
-    std::vector<std::uint8_t> lost;  ///< robots given up on after a failed reconnection
+    std::int64_t reconnect_deadline = 0;  ///< gives up reconnecting at this iteration
+    std::vector<std::uint8_t> lost;       ///< robots given up on after a failed reconnection
     Rng noise;
   };
 
