@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
+#include "cmd_bench.hpp"
 #include "cmd_render.hpp"
 #include "cmd_reproduce.hpp"
 #include "cmd_run.hpp"
@@ -25,6 +26,7 @@ int main(int argc, char** argv) {
   endure::cli::add_render_command(app, exit_code);
   endure::cli::add_reproduce_command(app, exit_code);
   endure::cli::add_sweep_commands(app, exit_code);
+  endure::cli::add_bench_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,4 +1,5 @@
 endure_add_test(experiments
+  bench_test.cpp
   stats_test.cpp
   runner_test.cpp
   sweep_test.cpp

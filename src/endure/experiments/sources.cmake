@@ -2,6 +2,7 @@
 # reader/writer live in io/ (the only code that parses or writes files) but are listed here,
 # with the module that owns them.
 list(APPEND ENDURE_SOURCES
+  experiments/bench.cpp
   experiments/stats.cpp
   experiments/runner.cpp
   experiments/sweep.cpp

@@ -1,0 +1,142 @@
+#include "cmd_bench.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "cli_common.hpp"
+#include "endure/experiments/bench.hpp"
+#include "endure/experiments/runner.hpp"
+
+namespace endure::cli {
+
+namespace {
+
+struct BenchOptions {
+  std::vector<std::int64_t> robots = default_bench_robot_counts();
+  std::string policy = "greedy";
+  std::vector<std::string> set;
+  double seconds = 1.0;
+  std::uint64_t seed = 1;
+  bool json = false;
+  bool in_process = false;
+};
+
+// Runs one measurement in a forked child, so the peak resident set is this scene's only, and
+// reads the result back through a pipe (a plain struct: same binary on both ends).
+BenchResult measure_in_child(const BenchRequest& request) {
+  int fds[2];
+  if (pipe(fds) != 0) throw std::runtime_error("bench: pipe() failed");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("bench: fork() failed");
+  if (pid == 0) {
+    close(fds[0]);
+    int code = 0;
+    try {
+      const BenchResult r = run_bench(request);
+      code = write(fds[1], &r, sizeof r) == static_cast<ssize_t>(sizeof r) ? 0 : 1;
+    } catch (const std::exception& e) {
+      std::cerr << "endure bench: " << e.what() << "\n";
+      code = 1;
+    }
+    close(fds[1]);
+    _exit(code);
+  }
+  close(fds[1]);
+  BenchResult r;
+  const ssize_t got = read(fds[0], &r, sizeof r);
+  close(fds[0]);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (got != static_cast<ssize_t>(sizeof r) || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error(
+        fmt::format("bench: the measurement at {} robots failed", request.robots));
+  return r;
+}
+
+void print_table(const BenchOptions& o, const std::vector<BenchResult>& rows, std::ostream& out) {
+  out << fmt::format("endure bench: policy {}, scaled paper scene (paper density), barrier on",
+                     o.policy);
+  for (const std::string& s : o.set) out << ", " << s;
+  out << "\n";
+  out << "(CPU time of one thread; each row a fresh process)\n";
+  out << fmt::format("{:>7} {:>10} {:>14} {:>15} {:>12} {:>9}\n", "robots", "iterations",
+                     "us/iteration", "robot-steps/s", "x real time", "peak MB");
+  for (const BenchResult& r : rows)
+    out << fmt::format("{:>7} {:>10} {:>14.1f} {:>15.0f} {:>12.1f} {:>9.1f}\n", r.robots,
+                       r.iterations, r.us_per_iteration, r.robot_steps_per_s, r.real_time_factor,
+                       r.peak_memory_mb);
+  if (rows.size() >= 2 && rows.back().robots >= 1000)
+    out << fmt::format("scaling exponent (us/iteration ~ N^k, N >= 100): k = {:.3f}\n",
+                       scaling_exponent(rows, 100, rows.back().robots));
+}
+
+int run(const BenchOptions& o) {
+  std::vector<BenchRequest> requests;
+  for (const std::int64_t n : o.robots) {
+    BenchRequest request;
+    request.robots = n;
+    request.policy = o.policy;
+    request.overrides = o.set;
+    request.seed = o.seed;
+    request.min_seconds = o.seconds;
+    // Bad --set keys or values are reported here, before anything runs (exit code 2).
+    RunSpec spec;
+    spec.overrides = request.overrides;
+    spec.overrides.push_back("policy.name=\"" + request.policy + "\"");
+    make_run_scenario(scaled_paper_scenario_def(n), spec, "--set");
+    requests.push_back(request);
+  }
+  std::vector<BenchResult> rows;
+  for (const BenchRequest& request : requests) {
+    rows.push_back(o.in_process ? run_bench(request) : measure_in_child(request));
+    if (isatty(STDERR_FILENO)) std::cerr << fmt::format("  {} robots done\n", request.robots);
+  }
+  if (o.json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const BenchResult& r : rows)
+      list.push_back({{"robots", r.robots},
+                      {"iterations", r.iterations},
+                      {"us_per_iteration", r.us_per_iteration},
+                      {"robot_steps_per_s", r.robot_steps_per_s},
+                      {"real_time_factor", r.real_time_factor},
+                      {"peak_memory_mb", r.peak_memory_mb}});
+    std::cout << list.dump(2) << "\n";
+  } else {
+    print_table(o, rows, std::cout);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code) {
+  auto options = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Time the simulator on the paper scene scaled to N robots (barrier on)");
+  cmd->add_option("--robots", options->robots, "Robot counts to measure")
+      ->delimiter(',')
+      ->check(CLI::Range(std::int64_t{2}, std::int64_t{100000}));
+  cmd->add_option("--policy", options->policy, "Policy to run")->capture_default_str();
+  cmd->add_option("--set", options->set, "Override a scenario key on the scene: key=value");
+  cmd->add_option("--seconds", options->seconds, "Minimum timed seconds per robot count")
+      ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  cmd->add_option("--seed", options->seed, "Seed of the scene's initial poses")
+      ->capture_default_str();
+  cmd->add_flag("--json", options->json, "Print a JSON list, one object per robot count");
+  cmd->add_flag("--in-process", options->in_process,
+                "Measure in this process (peak memory is then cumulative)");
+  cmd->callback([options, &exit_code] { exit_code = guarded([&] { return run(*options); }); });
+}
+
+}  // namespace endure::cli

@@ -1,0 +1,101 @@
+// `endure bench` (issue 6): the library measurement, the fitted exponent, and the command's
+// output and errors as a user sees them.
+#include "endure/experiments/bench.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "endure/core/errors.hpp"
+
+namespace endure {
+namespace {
+
+TEST(Bench, MeasuresAWorkingSceneAndReportsConsistentNumbers) {
+  BenchRequest request;
+  request.robots = 20;
+  request.min_seconds = 0.0;
+  request.min_iterations = 30;
+  request.segment_iterations = 20;
+  request.warmup_iterations = 5;
+  const BenchResult r = run_bench(request);
+  EXPECT_EQ(r.robots, 20);
+  EXPECT_EQ(r.iterations, 40);  // two segments of 20 reach the 30 asked for
+  EXPECT_GT(r.us_per_iteration, 0.0);
+  EXPECT_NEAR(r.us_per_iteration * r.robot_steps_per_s, 20e6, 20e6 * 1e-9);
+  EXPECT_NEAR(r.real_time_factor, 0.033 * 1e6 / r.us_per_iteration, 1e-6 * r.real_time_factor);
+  EXPECT_GT(r.peak_memory_mb, 0.0);
+}
+
+TEST(Bench, BadOverridesAreInputErrors) {
+  BenchRequest request;
+  request.robots = 5;
+  request.overrides = {"safety.barrier_mode=\"sideways\""};
+  EXPECT_THROW(run_bench(request), InputError);
+}
+
+TEST(Bench, ScalingExponentFitsAPowerLaw) {
+  std::vector<BenchResult> rows;
+  for (std::int64_t n : {5, 100, 1000, 10000}) {
+    BenchResult r;
+    r.robots = n;
+    r.us_per_iteration = 3.0 * std::pow(static_cast<double>(n), 1.2);
+    rows.push_back(r);
+  }
+  rows[0].us_per_iteration = 1e9;  // outside the fitted range: ignored
+  EXPECT_NEAR(scaling_exponent(rows, 100, 10000), 1.2, 1e-12);
+  EXPECT_EQ(scaling_exponent(rows, 100, 100), 0.0);  // one point fits nothing
+}
+
+struct Cli {
+  int exit_code = -1;
+  std::string out;
+};
+
+Cli run_cli(const std::string& args) {
+  const std::string command = std::string(ENDURE_CLI) + " " + args + " 2>/dev/null";
+  Cli r;
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(BenchCli, JsonIsOneObjectPerRobotCountWithTheDocumentedKeys) {
+  const Cli r = run_cli("bench --robots 5,20 --seconds 0 --json");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto list = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(list.is_array());
+  ASSERT_EQ(list.size(), 2u);
+  EXPECT_EQ(list[0]["robots"], 5);
+  EXPECT_EQ(list[1]["robots"], 20);
+  for (const auto& row : list)
+    for (const char* key : {"robots", "us_per_iteration", "robot_steps_per_s", "real_time_factor",
+                            "peak_memory_mb"}) {
+      ASSERT_TRUE(row.contains(key)) << key;
+      EXPECT_GT(row[key].get<double>(), 0.0) << key;
+    }
+}
+
+TEST(BenchCli, TableNamesTheColumns) {
+  const Cli r =
+      run_cli("bench --robots 5 --seconds 0 --set safety.barrier_mode=\\\"decentralized\\\"");
+  ASSERT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("robot-steps/s"), std::string::npos);
+  EXPECT_NE(r.out.find("decentralized"), std::string::npos);
+}
+
+TEST(BenchCli, BadInputExitsTwo) {
+  EXPECT_EQ(run_cli("bench --robots 1").exit_code, 2);
+  EXPECT_EQ(run_cli("bench --robots 5 --set safety.barrier_mode=\\\"sideways\\\"").exit_code, 2);
+  EXPECT_EQ(run_cli("bench --robots 5 --policy nobody").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace endure
