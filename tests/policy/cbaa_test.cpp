@@ -31,6 +31,41 @@ TEST(Cbaa, TwoRobotsBidForOneTreasureAndTheHigherBidWinsEverywhere) {
   EXPECT_GT(policy.counters().at("messages_sent"), 0.0);
 }
 
+// One exchange round per iteration; the same two bidders as above.
+ScenarioDef two_bidders_one_round(std::int64_t delay_rounds) {
+  ScenarioDef def = one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}});
+  def.comms.rounds_per_iteration = 1;
+  def.comms.delay_rounds = delay_rounds;
+  return def;
+}
+
+TEST(Cbaa, WithoutDelayTheConflictSettlesInTheFirstIteration) {
+  Situation s(two_bidders_one_round(0));
+  CbaaPolicy policy(s.scenario, 1);
+  s.decide_and_apply(policy);
+  EXPECT_EQ(claimants_of(s.world, TreasureId{0}), std::vector<RobotId>{RobotId{1}});
+}
+
+TEST(Cbaa, DelayedListsSettleTheConflictOnlyWhenTheyArrive) {
+  // The bids sent in round 1 (iteration 0) spend two extra rounds in transit: they arrive in
+  // round 3, i.e. iteration 2; until then each robot holds the treasure.
+  Situation s(two_bidders_one_round(2));
+  CbaaPolicy policy(s.scenario, 1);
+  for (int t = 0; t < 2; ++t) {
+    s.decide_and_apply(policy);
+    ++s.world.iteration;
+    EXPECT_EQ(claimants_of(s.world, TreasureId{0}).size(), 2u) << "iteration " << t;
+    EXPECT_EQ(policy.belief(0, 0).winner, 0) << "iteration " << t;
+  }
+  const auto commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[0].kind, Command::Kind::kRelease);
+  EXPECT_EQ(claimants_of(s.world, TreasureId{0}), std::vector<RobotId>{RobotId{1}});
+  EXPECT_EQ(policy.belief(0, 0).winner, 1);
+  EXPECT_EQ(policy.belief(1, 0).winner, 1);
+  // Honest counting: every list sent is counted once, when it is sent.
+  EXPECT_EQ(policy.counters().at("messages_sent"), 6.0);
+}
+
 TEST(Cbaa, ACutOffRobotAssignsItselfThenLosesItsClaimOnReconnection) {
   ScenarioDef def = one_treasure({{0.0, 0.4, 0.0}, {0.0, -0.45, 0.0}});
   def.comms.comm_range_m = 0.5;  // 0.85 m apart: cut off from each other

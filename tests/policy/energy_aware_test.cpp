@@ -76,10 +76,8 @@ TEST(EnergyAware, WithSeveralRoundsPerIterationTwoBiddersSettleWithinTheIteratio
   Situation s(one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}}));
   EnergyAwarePolicy policy(s.scenario, 1);
   const auto commands = decide_step(s, policy);
-  if (commands[0].kind == Command::Kind::kFetch && !policy.known(0, 1).claim.valid())
-    GTEST_SKIP() << "BUG: a re-bid made between exchange rounds is republished with the "
-                    "iteration's stamp, and Gossip::learn ignores records not newer than the one "
-                    "held, so bids only spread at the next iteration";
+  // Re-bids between rounds carry a new record version, so they spread within the iteration.
+  EXPECT_EQ(policy.known(0, 1).claim, TreasureId{0});
   EXPECT_NE(commands[0].kind, Command::Kind::kFetch);
   EXPECT_EQ(claimants_of(s.world, TreasureId{0}), std::vector<RobotId>{RobotId{1}});
 }
@@ -128,9 +126,7 @@ TEST(EnergyAware, WithFourRoundsPerIterationTheThreeHopConflictSettlesAtOnce) {
   set_end_energies(s);
   EnergyAwarePolicy policy(s.scenario, 1);
   const auto commands = decide_step(s, policy);
-  if (commands[0].kind == Command::Kind::kFetch && !policy.known(0, 3).claim.valid())
-    GTEST_SKIP() << "BUG: re-bids between exchange rounds do not spread within the iteration "
-                    "(same stamp, dropped by Gossip::learn); see the two-bidder test";
+  EXPECT_EQ(policy.known(0, 3).claim, TreasureId{0});
   EXPECT_NE(commands[0].kind, Command::Kind::kFetch);
   EXPECT_EQ(claimants_of(s.world, TreasureId{0}), std::vector<RobotId>{RobotId{3}});
 }
@@ -229,12 +225,9 @@ TEST(EnergyAware, AnIsolatedIdleRobotDrivesBackTowardTheRobotItLastHeard) {
     last = decide_step(s, policy);
     if (last[0].kind != Command::Kind::kKeep) break;
   }
-  if (last[0].kind == Command::Kind::kFetch)
-    GTEST_SKIP() << "BUG: a robot cut off from every other robot never reconnects: once the "
-                    "others' records go stale the auction (step 2) self-assigns it a treasure "
-                    "before maintain_connectivity (step 3) runs, and with nothing feasible it "
-                    "parks, which also blocks reconnection";
+  // Cut off from everyone, it reconnects before bidding (it does not assign itself).
   ASSERT_EQ(last[0].kind, Command::Kind::kReconnect);
+  EXPECT_EQ(policy.counters().at("self_assignments"), 0.0);
   EXPECT_EQ(last[0].goal_m.x, 0.0);
   EXPECT_EQ(last[0].goal_m.y, -0.1);
 }

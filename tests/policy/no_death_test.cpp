@@ -3,6 +3,7 @@
 // keep every robot alive (docs/paper-map.md), what does hold is checked instead.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <string>
 #include <thread>
@@ -15,7 +16,8 @@
 namespace endure {
 namespace {
 
-// Runs `policy` on seeds [0, seeds) on two threads; returns each run's summary.
+// Runs `policy` on seeds [0, seeds) on every hardware thread; returns each run's summary. Each
+// run is independent and lands in its own slot, so the result does not depend on scheduling.
 std::vector<RunSummary> run_seeds(const Scenario& scenario, const std::string& policy,
                                   std::uint64_t seeds, std::int64_t iterations) {
   std::vector<RunSummary> out(seeds);
@@ -24,17 +26,18 @@ std::vector<RunSummary> run_seeds(const Scenario& scenario, const std::string& p
     for (std::uint64_t s = next++; s < seeds; s = next++)
       out[s] = run_simulation(scenario, RunRequest{policy, s, iterations});
   };
-  std::thread other(worker);
+  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+  std::vector<std::thread> others;
+  for (unsigned t = 1; t < threads; ++t) others.emplace_back(worker);
   worker();
-  other.join();
+  for (std::thread& t : others) t.join();
   return out;
 }
 
-// KNOWN TO FAIL, so disabled until the policy is fixed (issue 3 stays open): on 1 of 100 seeds
-// (seed 26) one robot dies after about 264 s, stuck behind others at a station pad. Run it with
-// `build/bin/test_policy --gtest_also_run_disabled_tests --gtest_filter='*NoDeath*'`.
-// The assertion is the paper's claim and must not be loosened.
-TEST(NoDeath, DISABLED_EnergyAwareKeepsEveryRobotAliveOnPaperSlowOver100Seeds) {
+// The paper's claim; the assertion must not be loosened. Seed 26 used to lose a robot at a pad
+// (a robot leaving the pad and the one called to it, head-on in the corner, backing away and
+// meeting again until the caller ran dry); the yielding robot now steps aside (paper-map.md).
+TEST(NoDeath, EnergyAwareKeepsEveryRobotAliveOnPaperSlowOver100Seeds) {
   const Scenario scenario = make_scenario(
       load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/paper-slow.toml"));
   const auto runs = run_seeds(scenario, "energy-aware", 100, 10000);

@@ -14,7 +14,9 @@
 //     the loser re-bids.
 // Messages go only along the communication graph's edges, one hop per round,
 // comms.rounds_per_iteration rounds per iteration: every agent sends its list to each
-// neighbour in an iteration's first round, and in later rounds only if its list changed.
+// neighbour in an iteration's first round, and in later rounds only if its list changed. A list
+// sent in round r arrives after comms.delay_rounds more rounds (possibly in a later iteration),
+// as in comms/gossip.hpp; a receiver that died meanwhile gets nothing.
 #include "endure/policy/cbaa.hpp"
 
 #include "endure/comms/comm_graph.hpp"
@@ -57,7 +59,9 @@ bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now) {
 }  // namespace
 
 CbaaPolicy::CbaaPolicy(const Scenario& scenario, std::uint64_t seed)
-    : inbox_(scenario.robot_count()), drop_probability_(scenario.def().comms.drop_probability) {
+    : inbox_(scenario.robot_count()),
+      drop_probability_(scenario.def().comms.drop_probability),
+      delay_rounds_(scenario.def().comms.delay_rounds) {
   const std::size_t n = scenario.robot_count();
   agents_.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -136,7 +140,6 @@ bool CbaaPolicy::bundle_phase(std::size_t i, std::int64_t now) {
 
 void CbaaPolicy::consensus_round(const PolicyView& view) {
   const RobotColumns& r = view.world.robots;
-  const std::int64_t now = view.world.iteration;
   const std::size_t n = agents_.size();
   // Synchronous round: every sender's list as it stood at the start of the round.
   std::vector<std::uint8_t> sends(n, 0);
@@ -159,12 +162,31 @@ void CbaaPolicy::consensus_round(const PolicyView& view) {
         ++messages_dropped_;
         continue;
       }
-      Agent& receiver = agents_[to];
-      for (std::size_t j = 0; j < receiver.table.size(); ++j)
-        receiver.changed |= merge(receiver.table[j], inbox_[k][j], now);
+      if (delay_rounds_ > 0)
+        in_flight_.push_back({exchange_rounds_ + 1 + delay_rounds_, to32, inbox_[k]});
+      else
+        deliver(view, to, inbox_[k]);
     }
   }
   ++exchange_rounds_;
+  // Delayed lists due this round, in the order they were sent.
+  std::size_t keep = 0;
+  for (std::size_t m = 0; m < in_flight_.size(); ++m) {
+    InFlight& f = in_flight_[m];
+    if (f.deliver_round <= exchange_rounds_)
+      deliver(view, static_cast<std::size_t>(f.to), f.table);
+    else if (keep++ != m)
+      in_flight_[keep - 1] = std::move(f);
+  }
+  in_flight_.resize(keep);
+}
+
+void CbaaPolicy::deliver(const PolicyView& view, std::size_t to,
+                         const std::vector<CbaaEntry>& table) {
+  if (!view.world.robots.alive[to]) return;
+  Agent& receiver = agents_[to];
+  for (std::size_t j = 0; j < receiver.table.size(); ++j)
+    receiver.changed |= merge(receiver.table[j], table[j], view.world.iteration);
 }
 
 void CbaaPolicy::decide(const PolicyView& view, std::vector<Command>& commands) {

@@ -65,9 +65,19 @@ class CbaaPolicy final : public Policy {
   void consensus_round(const PolicyView& view);
   void give_up_claim(std::size_t i, std::int64_t now);
 
+  /// A list on its way to a neighbour: comms.delay_rounds extra rounds in transit.
+  struct InFlight {
+    std::int64_t deliver_round;
+    std::int32_t to;
+    std::vector<CbaaEntry> table;
+  };
+  void deliver(const PolicyView& view, std::size_t to, const std::vector<CbaaEntry>& table);
+
   std::vector<Agent> agents_;
   std::vector<std::vector<CbaaEntry>> inbox_;  ///< scratch: tables sent this round
+  std::vector<InFlight> in_flight_;            ///< delayed lists, in sending order
   double drop_probability_ = 0.0;
+  std::int64_t delay_rounds_ = 0;
   std::int64_t messages_sent_ = 0;
   std::int64_t messages_dropped_ = 0;
   std::int64_t message_bytes_ = 0;

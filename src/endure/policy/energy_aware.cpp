@@ -35,6 +35,18 @@ bool is_moving(RobotState s) {
          s == RobotState::kWaitForCharger;
 }
 
+// Who goes first when two robots block each other: a robot driving to a station (it can least
+// afford a delay) before one on any other errand, which goes before one waiting at a slot (it
+// has nowhere to be); then the one with less energy; then the lower id. True if a goes first.
+bool right_of_way(RobotState state_a, double energy_a, std::size_t id_a, RobotState state_b,
+                  double energy_b, std::size_t id_b) {
+  const auto rank = [](RobotState s) {
+    return s == RobotState::kGoToCharger ? 0 : s == RobotState::kWaitForCharger ? 2 : 1;
+  };
+  if (rank(state_a) != rank(state_b)) return rank(state_a) < rank(state_b);
+  return energy_a < energy_b || (energy_a == energy_b && id_a < id_b);
+}
+
 // (utility, lower id) order of bids: true if bid a beats bid b.
 bool beats(double utility_a, std::size_t id_a, double utility_b, std::size_t id_b) {
   return utility_a > utility_b || (utility_a == utility_b && id_a < id_b);
@@ -43,6 +55,24 @@ bool beats(double utility_a, std::size_t id_a, double utility_b, std::size_t id_
 Vec2 clamp_to_arena(Vec2 p, const ArenaDef& arena, double margin_m) {
   return {std::clamp(p.x, arena.x_min_m + margin_m, arena.x_max_m - margin_m),
           std::clamp(p.y, arena.y_min_m + margin_m, arena.y_max_m - margin_m)};
+}
+
+// Escape goals keep this far (m) from the arena walls.
+constexpr double kEscapeWallMarginM = 0.15;
+
+// The point `reach_m` from p at heading `heading_rad`, kept inside the arena.
+Vec2 escape_goal(Vec2 p, double heading_rad, double reach_m, const ArenaDef& arena) {
+  return clamp_to_arena(p + reach_m * Vec2{std::cos(heading_rad), std::sin(heading_rad)}, arena,
+                        kEscapeWallMarginM);
+}
+
+// A step aside: perpendicular to the line from the other robot (at heading `away_rad` from it),
+// plus `noise_rad`, on whichever side the walls cut short less (ties: the left).
+Vec2 sidestep_goal(Vec2 p, double away_rad, double noise_rad, double reach_m,
+                   const ArenaDef& arena) {
+  const Vec2 left = escape_goal(p, away_rad + 0.5 * kPi + noise_rad, reach_m, arena);
+  const Vec2 right = escape_goal(p, away_rad - 0.5 * kPi + noise_rad, reach_m, arena);
+  return norm_sq(right - p) > norm_sq(left - p) ? right : left;
 }
 
 }  // namespace
@@ -219,7 +249,8 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   const RobotColumns& r = view.world.robots;
   const ScenarioDef& def = view.scenario.def();
   Agent& a = agents_[i];
-  if (r.task[i].kind == Task::Kind::kCharge || r.state[i] == RobotState::kEscapingDeadlock) return;
+  if (r.state[i] == RobotState::kEscapingDeadlock) return;
+  if (r.task[i].kind == Task::Kind::kCharge) return give_way_en_route(view, i, commands);
   if (r.carrying[i].valid()) return abandon_if_stranded(view, i, commands);
   const RobotParamsDef& params = view.scenario.robot(i);
   RechargeInputs in = a.recharge;  // gathered this iteration by start_iteration()
@@ -258,7 +289,38 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   commands[i] = Command::charge(best, std::max(d.charge_to_pct, in.energy_pct));
   a.claim = TreasureId{};
   a.claim_utility = 0.0;
+  a.planned_charge = !d.forced;
   (d.forced ? forced_recharges_ : planned_recharges_) += 1;
+}
+
+void EnergyAwarePolicy::give_way_en_route(const PolicyView& view, std::size_t i,
+                                          std::vector<Command>& commands) {
+  // Never more robots heading to a station than it can serve (Algorithm 1): a robot on its way
+  // to a planned charge turns back to park when it learns that a robot with less energy (ties:
+  // lower id) is bound for the same station, unless it can no longer afford to wait. Robots
+  // that set out in the same iteration, before hearing one another, sort themselves out so.
+  const RobotColumns& r = view.world.robots;
+  Agent& a = agents_[i];
+  const StationId s = r.task[i].station;
+  if (!a.planned_charge || !view.scenario.def().policy.recharge_planner || !s.valid() ||
+      r.state[i] != RobotState::kGoToCharger ||
+      view.world.stations[s.index()].occupant == RobotId{i})
+    return;
+  const std::int64_t now = view.world.iteration;
+  bool lower_bound_there = false;
+  for (std::size_t k = 0; k < gossip_.robot_count() && !lower_bound_there; ++k) {
+    const RobotRecord& rec = gossip_.known(i, k);
+    lower_bound_there =
+        k != i && fresh(i, k, now) && rec.station == s && rec.state != RobotState::kDead &&
+        (rec.energy_pct < r.energy_pct[i] || (rec.energy_pct == r.energy_pct[i] && k < i));
+  }
+  if (!lower_bound_there) return;
+  RechargeInputs in = a.recharge;
+  in.any_feasible_task = best_option(a.options) >= 0;
+  if (plan_recharge(in).forced) return;
+  commands[i] = Command::release();  // parks from the next iteration
+  a.planned_charge = false;
+  ++turned_back_;
 }
 
 void EnergyAwarePolicy::abandon_if_stranded(const PolicyView& view, std::size_t i,
@@ -284,6 +346,7 @@ void EnergyAwarePolicy::abandon_if_stranded(const PolicyView& view, std::size_t 
                                 station.wait_iterations * params.static_drain_pct + kParkMarginPct;
   if (r.energy_pct[i] >= finish_pct || r.energy_pct[i] > must_leave_pct) return;
   commands[i] = Command::charge(station.station, params.battery_capacity_pct);
+  agents_[i].planned_charge = false;
   ++forced_recharges_;
 }
 
@@ -400,23 +463,24 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
     near[k] = 1;
     if (a.close_since[k] < 0) a.close_since[k] = now;
     if (now - a.close_since[k] < hold_iterations) continue;
-    // Deadlocked: move away from the other robot, plus a random angle (paper Sec. 2.3).
-    const Vec2 away = p - rec.position_m;
-    const double base = std::atan2(away.y, away.x);
-    const double angle =
-        base + a.noise.uniform(-def.policy.deadlock_noise_rad, def.policy.deadlock_noise_rad);
-    const double reach_m = cruise_speed_mps(view.scenario, i) * def.policy.escape_time_s;
-    const Vec2 goal =
-        clamp_to_arena(p + reach_m * Vec2{std::cos(angle), std::sin(angle)}, def.arena, 0.15);
-    // Symmetric escapes often meet again at the same goal; the robot with more energy (ties:
-    // higher id) yields by escaping three times longer, so the other gets through first.
-    const bool yields =
-        rec.energy_pct < r.energy_pct[i] || (rec.energy_pct == r.energy_pct[i] && k < i);
-    const double escape_s = def.policy.escape_time_s * (yields ? 2.0 : 1.0);
-    commands[i] = Command::escape(goal, static_cast<std::int64_t>(std::ceil(escape_s / def.dt_s)));
+    // Deadlocked (paper Sec. 2.3). Two robots that both back away meet again on the same line
+    // (a robot called to a pad and one leaving it, in a corner, did so until the caller ran
+    // dry), so only one escapes: the one without right of way (see right_of_way()) yields,
+    // moving away from the other plus a random angle around a step aside (perpendicular to the
+    // line between them, on the side the walls cut short less), for escape_time_s. The
+    // other keeps its way.
+    const bool yields = right_of_way(rec.state, rec.energy_pct, k, r.state[i], r.energy_pct[i], i);
     detections_.emplace_back(static_cast<std::int32_t>(std::min(i, k)),
                              static_cast<std::int32_t>(std::max(i, k)));
     std::fill(a.close_since.begin(), a.close_since.end(), -1);
+    if (!yields) return;
+    const double escape_s = def.policy.escape_time_s;
+    const double reach_m = cruise_speed_mps(view.scenario, i) * escape_s;
+    const double noise =
+        a.noise.uniform(-def.policy.deadlock_noise_rad, def.policy.deadlock_noise_rad);
+    const Vec2 away = p - rec.position_m;
+    const Vec2 goal = sidestep_goal(p, std::atan2(away.y, away.x), noise, reach_m, def.arena);
+    commands[i] = Command::escape(goal, static_cast<std::int64_t>(std::ceil(escape_s / def.dt_s)));
     return;
   }
   for (std::size_t k = 0; k < near.size(); ++k)
@@ -562,7 +626,8 @@ PolicyCounters EnergyAwarePolicy::counters() const {
           {"reconnections", static_cast<double>(reconnections_started_)},
           {"planned_recharges", static_cast<double>(planned_recharges_)},
           {"forced_recharges", static_cast<double>(forced_recharges_)},
-          {"station_yields", static_cast<double>(yields_)}};
+          {"station_yields", static_cast<double>(yields_)},
+          {"turned_back", static_cast<double>(turned_back_)}};
 }
 
 }  // namespace endure

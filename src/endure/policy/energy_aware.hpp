@@ -49,6 +49,7 @@ class EnergyAwarePolicy final : public Policy {
     std::vector<std::int64_t> close_since;  ///< per robot: iteration it came too close, or -1
     std::int32_t reconnect_target = -1;
     std::int64_t reconnect_deadline = 0;  ///< gives up reconnecting at this iteration
+    bool planned_charge = false;          ///< its charge task is a planned one (not forced)
     std::vector<std::uint8_t> lost;       ///< robots given up on after a failed reconnection
     Rng noise;
   };
@@ -59,6 +60,7 @@ class EnergyAwarePolicy final : public Policy {
   bool is_bidding(const PolicyView& view, std::size_t i) const;
   /// The closest robot that robot i believes alive but has not heard from lately, or -1.
   std::int32_t closest_unheard(const PolicyView& view, std::size_t i) const;
+  void give_way_en_route(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void abandon_if_stranded(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void yield_station(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
@@ -93,6 +95,7 @@ class EnergyAwarePolicy final : public Policy {
   std::int64_t planned_recharges_ = 0;
   std::int64_t forced_recharges_ = 0;
   std::int64_t yields_ = 0;
+  std::int64_t turned_back_ = 0;
 };
 
 }  // namespace endure
