@@ -6,6 +6,7 @@
 // ENDURE_SOAK_ITERATIONS overrides its length; ENDURE_SOAK_SET adds `--set` overrides
 // (semicolon-separated, e.g. "safety.barrier_mode=decentralized;comms.drop_probability=0.2").
 #include <gtest/gtest.h>
+#include <malloc.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -28,6 +29,12 @@ long resident_kb() {
   while (std::getline(status, line))
     if (line.rfind("VmRSS:", 0) == 0) return std::strtol(line.c_str() + 6, nullptr, 10);
   return -1;
+}
+
+// Bytes the allocator has handed out and not had back (glibc mallinfo2): tells a leak (this
+// grows) from fragmentation or caching (only VmRSS grows).
+long heap_in_use_kb() {
+  return static_cast<long>(mallinfo2().uordblks / 1024);
 }
 
 std::vector<std::string> env_overrides() {
@@ -83,7 +90,13 @@ SoakResult soak(std::int64_t iterations, std::int64_t warm_up) {
     if (k > warm_up && k % checkpoint == 0) {
       const long rss = resident_kb();
       out.rss_max_kb = std::max(out.rss_max_kb, rss);
-      std::printf("soak: %lld iterations, VmRSS %ld kB\n", static_cast<long long>(k), rss);
+      std::int64_t alive = 0;
+      for (std::uint8_t a : sim.world().robots.alive) alive += a;
+      std::printf(
+          "soak: %lld iterations, %lld alive, %lld delivered, VmRSS %ld kB, heap in use "
+          "%ld kB\n",
+          static_cast<long long>(k), static_cast<long long>(alive),
+          static_cast<long long>(sim.world().treasures_delivered), rss, heap_in_use_kb());
       std::fflush(stdout);
     }
     out.iterations = k;
