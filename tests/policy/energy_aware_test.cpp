@@ -263,10 +263,18 @@ TEST(EnergyAware, AQueueAtOneStationIsServedOneAtATimeLowestEnergyFirstAndNobody
     for (std::size_t i = 0; i < 3; ++i) dead += sim.world().robots.alive[i] ? 0 : 1;
     if (dead > 0) break;
   }
+  // Still open (issue 3). Robot 0, nearest, takes the free pad first, so {1, 0, 2} would need
+  // the pad left idle while robot 1 drives in; and a pad swap takes 100-150 iterations, 10-15%
+  // of a battery at the paper's per-iteration rates. Robot 0 charges to 98% (robot 1 is not
+  // "critical" by yield_station()'s 60-iteration swap allowance), then drives off to park
+  // straight across robot 1's way in from its slot; a robot driving to park is idle, so no
+  // deadlock is detected, and the barrier holds robot 1 back until it runs dry. Waiting slots
+  // also go by queue index, so a robot that yields and queues again is sent to the slot the
+  // called robot just left, head-on along its radius.
   if (dead > 0 && order.size() == 1)
-    GTEST_SKIP() << "BUG: robot 1 (the lowest) is called to the pad but a robot waiting in a "
-                    "queue slot sits on its way in; the barrier holds it 0.55 m from the pad, "
-                    "the pad stays empty from about iteration 200 and robot 1 dies at 400";
+    GTEST_SKIP() << "BUG: robot 1 is called to the pad from its slot while robot 0, leaving the "
+                    "pad to park, drives across its way in; the swap takes over 100 iterations "
+                    "and robot 1 dies about 0.2 m from the pad at iteration 402";
   EXPECT_EQ(dead, 0);
   EXPECT_EQ(order, (std::vector<std::size_t>{1, 0, 2}));
 }
