@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -135,6 +137,39 @@ TEST(SpatialGrid, BuildsFromPoses) {
   grid.build(poses);
   EXPECT_EQ(grid.point(1), (Vec2{0.3, 0.0}));
   EXPECT_EQ(grid_pairs(grid, 0.5), (Pairs{{0, 1}}));
+}
+
+}  // namespace
+}  // namespace endure
+
+namespace endure {
+namespace {
+
+// nearest() must be the linear scan's answer exactly (first strict minimum), including ties and
+// query points far outside the grid.
+std::size_t nearest_by_scan(const std::vector<Vec2>& points, Vec2 p) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < points.size(); ++i)
+    if (norm_sq(points[i] - p) < norm_sq(points[best] - p)) best = i;
+  return best;
+}
+
+TEST(SpatialGridNearest, EqualsTheLinearScanIncludingTiesAndFarQueries) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> coord(-5.0, 5.0), far(-80.0, 80.0);
+  for (int trial = 0; trial < 30; ++trial) {
+    std::vector<Vec2> points;
+    const int n = 1 + trial * 7;
+    for (int i = 0; i < n; ++i) points.push_back({std::round(coord(rng)), std::round(coord(rng))});
+    SpatialGrid grid(trial % 2 ? 0.5 : 2.0);
+    grid.build(points);
+    for (int q = 0; q < 200; ++q) {
+      // Integer points on an integer lattice make exact ties common.
+      const Vec2 p = q % 4 == 0 ? Vec2{far(rng), far(rng)}
+                                : Vec2{std::round(coord(rng)), std::round(coord(rng) * 2) / 2};
+      ASSERT_EQ(grid.nearest(p), nearest_by_scan(points, p)) << trial << " " << p.x << "," << p.y;
+    }
+  }
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "endure/core/spatial_grid.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "endure/core/assert.hpp"
@@ -126,6 +128,30 @@ void SpatialGrid::fill_cells() {
   cell_points_.resize(n);
   for (std::size_t k = 0; k < n; ++k)
     cell_points_[k] = points_[static_cast<std::size_t>(sorted_[k])];
+}
+
+std::size_t SpatialGrid::nearest(Vec2 p) const {
+  ENDURE_ASSERT(!points_.empty(), "nearest() needs at least one point");
+  std::size_t best = points_.size();
+  double best_sq = 0.0;
+  const auto consider = [&](std::size_t i) {
+    const double d_sq = norm_sq(points_[i] - p);
+    if (best == points_.size() || d_sq < best_sq || (d_sq == best_sq && i < best)) {
+      best = i;
+      best_sq = d_sq;
+    }
+  };
+  // Every point within the radius is visited, so once one is found the nearest of them is the
+  // nearest of all. The radius doubles from one cell; at the distance to the grid's farthest
+  // corner it covers every point.
+  const double far_x =
+      std::max(std::abs(p.x - x0_), std::abs(p.x - (x0_ + cell_m_ * static_cast<double>(nx_))));
+  const double far_y =
+      std::max(std::abs(p.y - y0_), std::abs(p.y - (y0_ + cell_m_ * static_cast<double>(ny_))));
+  const double cover_m = std::sqrt(far_x * far_x + far_y * far_y) + cell_m_;
+  for (double radius_m = cell_m_; best == points_.size(); radius_m *= 2.0)
+    for_each_neighbor(p, std::min(radius_m, cover_m), consider);
+  return best;
 }
 
 }  // namespace endure

@@ -53,6 +53,11 @@ class SpatialGrid {
   template <class F>
   void for_each_neighbor(Vec2 p, double radius_m, F&& f) const;
 
+  /// The point nearest to p, ties to the lowest index: exactly what a linear scan keeping the
+  /// first strict minimum of norm_sq(point(i) - p) returns, in about O(1) at uniform density.
+  /// size() must be > 0.
+  std::size_t nearest(Vec2 p) const;
+
  private:
   void fill_cells();
   std::int64_t cell_x(double x) const;

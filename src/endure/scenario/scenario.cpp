@@ -126,15 +126,16 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
     auto& params = scenario.robot_params_[static_cast<std::size_t>(o.robot)];
     params = merge_robot_params(def.robots.params, o);
   }
-  // Derived geometry that policies ask for every iteration: the bin nearest each treasure site.
-  for (const TreasureDef& t : def.sites.treasures) {
-    std::size_t best = 0;
-    for (std::size_t b = 1; b < def.sites.bins.size(); ++b)
-      if (norm_sq(def.sites.bins[b].position_m - t.position_m) <
-          norm_sq(def.sites.bins[best].position_m - t.position_m))
-        best = b;
-    scenario.treasure_bin_.push_back(BinId{best});
-  }
+  // Derived geometry that policies ask for every iteration: nearest-site grids and the bin
+  // nearest each treasure site. validate() guarantees at least one bin and one station.
+  std::vector<Vec2> points;
+  for (const BinDef& b : def.sites.bins) points.push_back(b.position_m);
+  scenario.bin_grid_.build(points);
+  points.clear();
+  for (const StationDef& s : def.sites.stations) points.push_back(s.position_m);
+  scenario.station_grid_.build(points);
+  for (const TreasureDef& t : def.sites.treasures)
+    scenario.treasure_bin_.push_back(scenario.nearest_bin(t.position_m));
   scenario.hash_ = scenario_def_hash(def);
   scenario.def_ = std::move(def);
   return scenario;

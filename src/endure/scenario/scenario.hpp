@@ -8,6 +8,7 @@
 
 #include "endure/core/errors.hpp"
 #include "endure/core/ids.hpp"
+#include "endure/core/spatial_grid.hpp"
 #include "endure/scenario/scenario_def.hpp"
 
 namespace endure {
@@ -24,6 +25,9 @@ class Scenario {
   std::size_t robot_count() const { return robot_params_.size(); }
   /// The bin nearest to treasure site j (where a robot picking up there delivers).
   BinId treasure_bin(std::size_t j) const { return treasure_bin_[j]; }
+  /// The bin / station nearest to p (ties: lower index), from a grid built once.
+  BinId nearest_bin(Vec2 p) const { return BinId{bin_grid_.nearest(p)}; }
+  StationId nearest_station(Vec2 p) const { return StationId{station_grid_.nearest(p)}; }
   /// Stable 64-bit hash of every field of the def (the scenario's identity in results).
   std::uint64_t hash() const { return hash_; }
   /// hash() as 16 lower-case hex digits.
@@ -35,6 +39,8 @@ class Scenario {
   ScenarioDef def_;
   std::vector<RobotParamsDef> robot_params_;
   std::vector<BinId> treasure_bin_;
+  SpatialGrid bin_grid_{1.0};
+  SpatialGrid station_grid_{1.0};
   std::uint64_t hash_ = 0;
 };
 

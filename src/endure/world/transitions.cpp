@@ -79,19 +79,11 @@ Vec2 park_position(const Scenario& scenario, StationId s, std::size_t k) {
 }
 
 StationId nearest_station(const Scenario& scenario, Vec2 p) {
-  const auto& stations = scenario.def().sites.stations;
-  std::size_t best = 0;
-  for (std::size_t s = 1; s < stations.size(); ++s)
-    if (norm_sq(stations[s].position_m - p) < norm_sq(stations[best].position_m - p)) best = s;
-  return StationId{best};
+  return scenario.nearest_station(p);
 }
 
 BinId nearest_bin(const Scenario& scenario, Vec2 p) {
-  const auto& bins = scenario.def().sites.bins;
-  std::size_t best = 0;
-  for (std::size_t b = 1; b < bins.size(); ++b)
-    if (norm_sq(bins[b].position_m - p) < norm_sq(bins[best].position_m - p)) best = b;
-  return BinId{best};
+  return scenario.nearest_bin(p);
 }
 
 void refresh_state(WorldState& world, std::size_t i) {
