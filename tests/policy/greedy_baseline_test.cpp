@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "support/scenes.hpp"
 
 namespace endure {
@@ -89,6 +91,40 @@ TEST(GreedyMatch, StopsWhenSitesRunOut) {
       {0, 1, 2}, {0}, [](std::size_t r, std::size_t) { return static_cast<double>(3 - r); });
   ASSERT_EQ(matches.size(), 1u);
   EXPECT_EQ(matches[0], (std::pair<std::size_t, std::size_t>{2, 0}));
+}
+
+}  // namespace
+}  // namespace endure
+
+namespace endure {
+namespace {
+
+// The grid-backed matching must return exactly the scanning one's pairs, in the same order,
+// including ties (integer lattice points make equal distances common).
+TEST(GreedyMatchNearest, EqualsTheScanningMatchIncludingTies) {
+  std::mt19937_64 rng(5);
+  std::uniform_int_distribution<int> coord(-6, 6);
+  for (int trial = 0; trial < 200; ++trial) {
+    std::vector<Vec2> robot_at, site_at;
+    std::vector<std::size_t> robots, sites;
+    const int robot_count = 1 + trial % 13, site_count = 1 + (trial * 7) % 17;
+    for (int i = 0; i < robot_count; ++i) {
+      robot_at.push_back({static_cast<double>(coord(rng)), static_cast<double>(coord(rng))});
+      robots.push_back(static_cast<std::size_t>(i));
+    }
+    for (int s = 0; s < site_count; ++s) {
+      site_at.push_back({static_cast<double>(coord(rng)) * 0.5, static_cast<double>(coord(rng))});
+      if (s % 3 != 1) sites.push_back(static_cast<std::size_t>(s));  // some sites taken
+    }
+    const auto cost = [&](std::size_t i, std::size_t s) {
+      return distance(robot_at[i], site_at[s]);
+    };
+    const auto scanned = greedy_match(robots, sites, cost);
+    const auto gridded = greedy_match_nearest(
+        robots, sites, cost, [&](std::size_t i) { return robot_at[i]; },
+        [&](std::size_t s) { return site_at[s]; });
+    ASSERT_EQ(scanned, gridded) << "trial " << trial;
+  }
 }
 
 }  // namespace

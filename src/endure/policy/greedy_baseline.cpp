@@ -37,10 +37,18 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
       available.push_back(i);
   }
 
-  for (const auto& [i, s] :
-       greedy_match(needs_charge, free_stations, [&](std::size_t i, std::size_t s) {
-         return path_m(i, def.sites.stations[s].position_m);
-       })) {
+  // Straight-line costs (no obstacles) let a grid find each robot's nearest site.
+  const auto match = [&](const std::vector<std::size_t>& robots,
+                         const std::vector<std::size_t>& sites, auto site_position) {
+    const auto cost = [&](std::size_t i, std::size_t s) { return path_m(i, site_position(s)); };
+    if (view.planner.has_obstacles()) return greedy_match(robots, sites, cost);
+    return greedy_match_nearest(
+        robots, sites, cost, [&](std::size_t i) { return r.pose[i].position(); }, site_position);
+  };
+  const auto station_position = [&](std::size_t s) { return def.sites.stations[s].position_m; };
+  const auto treasure_position = [&](std::size_t j) { return def.sites.treasures[j].position_m; };
+
+  for (const auto& [i, s] : match(needs_charge, free_stations, station_position)) {
     commands[i] = Command::charge(StationId{s}, charge_target_pct_);
   }
   for (std::size_t i : needs_charge)
@@ -51,10 +59,7 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   const std::vector<std::uint8_t> claimed = claimed_treasures(view.world);
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
     if (view.world.treasures[j].available && !claimed[j]) free_treasures.push_back(j);
-  for (const auto& [i, j] :
-       greedy_match(available, free_treasures, [&](std::size_t i, std::size_t j) {
-         return path_m(i, def.sites.treasures[j].position_m);
-       })) {
+  for (const auto& [i, j] : match(available, free_treasures, treasure_position)) {
     commands[i] = Command::fetch(TreasureId{j});
   }
 }

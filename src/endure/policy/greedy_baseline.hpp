@@ -28,6 +28,14 @@ std::vector<std::pair<std::size_t, std::size_t>> greedy_match(std::vector<std::s
                                                               std::vector<std::size_t> sites,
                                                               Cost cost);
 
+/// greedy_match() when the cost is the straight-line distance between `robot_position(robot)`
+/// and `site_position(site)` (no obstacles): each robot's nearest site comes from a grid over the
+/// sites instead of a scan, so a round costs O(robots + sites). Same result, ties included.
+template <class Cost, class RobotPosition, class SitePosition>
+std::vector<std::pair<std::size_t, std::size_t>> greedy_match_nearest(
+    std::vector<std::size_t> robots, std::vector<std::size_t> sites, Cost cost,
+    RobotPosition robot_position, SitePosition site_position);
+
 }  // namespace endure
 
 #include "endure/policy/greedy_match.inl"
