@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <vector>
 
@@ -223,4 +225,46 @@ TEST(CountViolations, ActuatorUsesUnthresholdedCommandsAndSkipsIgnoredRobots) {
   EXPECT_EQ(c.collision_pairs, 2);  // but it is still a body
 }
 
+}  // namespace endure
+
+namespace endure {
+namespace {
+
+// Large teams go through the neighbour grid; the counts and the running minimum must be the
+// plain pair loop's exactly, on dense and on sparse teams (where the first step finds no pair
+// within the grid's first reach and falls back).
+TEST(CountViolations, LargeTeamsCountExactlyAsThePlainPairLoop) {
+  std::mt19937_64 rng(9);
+  for (const double half_width_m : {1.5, 40.0}) {
+    std::uniform_real_distribution<double> coord(-half_width_m, half_width_m), turn(-kPi, kPi);
+    std::vector<Pose> poses(150);
+    for (Pose& p : poses) p = {coord(rng), coord(rng) * 0.6, turn(rng)};
+    const std::vector<Twist> still(poses.size());
+    ViolationCounts grid_counts, plain;
+    ViolationScratch scratch;
+    for (int step = 0; step < 5; ++step) {
+      count_violations(poses, still, kV2, grid_counts, scratch);
+      // The plain loop, as the Robotarium's _validate does it.
+      std::int64_t close = 0;
+      for (std::size_t i = 0; i < poses.size(); ++i)
+        for (std::size_t j = i + 1; j < poses.size(); ++j) {
+          const double off = kV2.collision_offset_m;
+          const double dx = (poses[i].x + off * std::cos(poses[i].theta)) -
+                            (poses[j].x + off * std::cos(poses[j].theta));
+          const double dy = (poses[i].y + off * std::sin(poses[i].theta)) -
+                            (poses[j].y + off * std::sin(poses[j].theta));
+          const double d = std::sqrt(dx * dx + dy * dy);
+          plain.min_distance_m = std::min(plain.min_distance_m, d);
+          if (d <= kV2.collision_diameter_m) ++close;
+        }
+      plain.collision_pairs += close;
+      ASSERT_EQ(grid_counts.collision_pairs, plain.collision_pairs) << half_width_m;
+      ASSERT_EQ(grid_counts.min_distance_m, plain.min_distance_m) << half_width_m;
+      for (Pose& p : poses) p.x += 0.01 * coord(rng) / half_width_m;  // move a little
+    }
+    EXPECT_GT(grid_counts.collision_pairs + (half_width_m > 10 ? 1 : 0), 0);
+  }
+}
+
+}  // namespace
 }  // namespace endure

@@ -22,11 +22,15 @@ double clip_wheel(double w, double limit) {
 
 // Below this many robots the plain pair loop is cheaper than building a grid.
 constexpr std::size_t kGridMinRobots = 32;
+// First-step reach of the grid search for the closest pair (m).
+constexpr double kFirstReachM = 1.0;
 
 // Every pair i<j whose collision-circle centres are within `diameter`, and the running minimum
-// distance. Only pairs closer than max(diameter, min_distance) can change either, so once the
-// minimum is finite the grid visits just those; the first step (minimum still infinite) and small
-// teams take the plain loop. Both compute d the same way, so the results are identical.
+// distance. Only pairs closer than max(diameter, min_distance) can change either, so the grid
+// visits just those. On the first step (minimum still infinite) it tries a reach of
+// kFirstReachM: if any pair is that close, the closest pair is among those visited. Small teams,
+// and teams with no pair that close, take the plain loop. Both compute d the same way, so the
+// results are identical.
 std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter, double& min_distance,
                                SpatialGrid& grid) {
   std::int64_t pairs = 0;
@@ -38,14 +42,20 @@ std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter, d
     if (d <= diameter) ++pairs;
   };
   const std::size_t n = centres.size();
-  if (n < kGridMinRobots || !std::isfinite(min_distance)) {
+  const auto plain_loop = [&] {
     for (std::size_t i = 0; i + 1 < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) visit(i, j);
+  };
+  if (n < kGridMinRobots) {
+    plain_loop();
     return pairs;
   }
   grid.build(centres);
+  const double reach_m =
+      std::max(diameter, std::isfinite(min_distance) ? min_distance : kFirstReachM);
   // A hair wider than the reach, so rounding in the grid's squared test cannot drop a pair.
-  grid.for_each_pair_within(std::max(diameter, min_distance) * (1.0 + 1e-9) + 1e-12, visit);
+  grid.for_each_pair_within(reach_m * (1.0 + 1e-9) + 1e-12, visit);
+  if (!std::isfinite(min_distance)) plain_loop();  // no pair within the first reach
   return pairs;
 }
 
