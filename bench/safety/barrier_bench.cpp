@@ -166,3 +166,52 @@ BENCHMARK(BM_QpDenseHessian)->Arg(10)->Arg(40)->Arg(100);
 
 }  // namespace
 }  // namespace endure
+
+namespace endure {
+namespace {
+
+// N robots at the paper's density (5 per 6.4 m^2) with 0.15 m/s commands in random directions:
+// the barrier as `endure bench` sees it, dense QP (one QP with all N(N-1)/2 pair rows) against
+// the exact fast path (cut rows, one QP per cluster). Same answer (tests/safety).
+void barrier_at_paper_density(benchmark::State& state, bool fast_paths) {
+  const auto n = static_cast<std::size_t>(state.range(0));
+  std::mt19937_64 rng(7);
+  const double scale = std::sqrt(static_cast<double>(n) / 5.0);
+  std::uniform_real_distribution<double> x(-1.6 * scale, 1.6 * scale), y(-scale, scale),
+      heading(-kPi, kPi);
+  std::vector<Pose> poses(n);
+  std::vector<Twist> nominal(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    poses[i] = {x(rng), y(rng), heading(rng)};
+    nominal[i] = {0.15, heading(rng)};
+  }
+  RobotariumProfile profile = robotarium_v1();
+  profile.boundary_x_min_m = -1.6 * scale;
+  profile.boundary_x_max_m = 1.6 * scale;
+  profile.boundary_y_min_m = -scale;
+  profile.boundary_y_max_m = scale;
+  UnicycleBarrier barrier(profile, {}, BarrierOptions{fast_paths, false});
+  BarrierStats stats;
+  std::vector<Twist> twists(n);
+  for (auto _ : state) {
+    twists = nominal;
+    barrier.filter(poses, twists, stats);
+    benchmark::DoNotOptimize(twists.data());
+  }
+  state.counters["qps_per_filter"] =
+      static_cast<double>(stats.subproblems) / static_cast<double>(stats.solves);
+  state.counters["robot_filters_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * n), benchmark::Counter::kIsRate);
+}
+
+void BM_BarrierDensePaperDensity(benchmark::State& state) {
+  barrier_at_paper_density(state, false);
+}
+void BM_BarrierFastPaperDensity(benchmark::State& state) {
+  barrier_at_paper_density(state, true);
+}
+BENCHMARK(BM_BarrierDensePaperDensity)->Arg(20)->Arg(50)->Arg(100);
+BENCHMARK(BM_BarrierFastPaperDensity)->Arg(20)->Arg(50)->Arg(100)->Arg(1000)->Arg(10000);
+
+}  // namespace
+}  // namespace endure
