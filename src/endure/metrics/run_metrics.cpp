@@ -115,8 +115,8 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
   m.emplace_back("deaths", static_cast<double>(r.size() - alive_end));
   // Fault injection (issue 7): deaths split by cause, and station-seconds out of service.
   m.emplace_back("robots_failed", static_cast<double>(robots_failed_));
-  m.emplace_back("energy_deaths", static_cast<double>(r.size() - alive_end) -
-                                      static_cast<double>(robots_failed_));
+  m.emplace_back("energy_deaths",
+                 static_cast<double>(r.size() - alive_end) - static_cast<double>(robots_failed_));
   m.emplace_back("station_outage_s", static_cast<double>(outage_iterations_) * dt_s);
   m.emplace_back("treasures_dropped", static_cast<double>(world.treasures_dropped));
   m.emplace_back("first_death_s", s.death_times_s.empty() ? -1.0 : s.death_times_s.front());
