@@ -82,6 +82,21 @@ void CbaaPolicy::give_up_claim(std::size_t i, std::int64_t now) {
   ++claim_changes_;
 }
 
+namespace {
+
+StationId nearest_in_service(const PolicyView& view, Vec2 p) {
+  const auto& stations = view.scenario.def().sites.stations;
+  StationId best;
+  for (std::size_t k = 0; k < stations.size(); ++k)
+    if (view.world.stations[k].in_service &&
+        (!best.valid() ||
+         norm_sq(stations[k].position_m - p) < norm_sq(stations[best.index()].position_m - p)))
+      best = StationId{k};
+  return best;
+}
+
+}  // namespace
+
 void CbaaPolicy::start_iteration(const PolicyView& view, std::size_t i,
                                  std::vector<Command>& commands) {
   const ScenarioDef& def = view.scenario.def();
@@ -97,9 +112,12 @@ void CbaaPolicy::start_iteration(const PolicyView& view, std::size_t i,
   const bool low = r.energy_pct[i] < def.policy.cbaa_low_battery_pct;
   const bool stuck = best_option(a.options) < 0 &&
                      r.energy_pct[i] < def.policy.cbaa_charge_target_pct - kCbaaTopUpMarginPct;
-  if (available && (low || stuck)) {
+  // The nearest station in service (station status is known to all, docs/paper-map.md); with
+  // every station out the robot carries on.
+  const StationId s =
+      available && (low || stuck) ? nearest_in_service(view, r.pose[i].position()) : StationId{};
+  if (s.valid()) {
     give_up_claim(i, now);
-    const StationId s = nearest_station(view.scenario, r.pose[i].position());
     commands[i] = Command::charge(s, def.policy.cbaa_charge_target_pct);
     a.bidding = false;
     ++recharges_;
