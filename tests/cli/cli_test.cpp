@@ -128,4 +128,51 @@ TEST(Cli, TraceWritesCsvForARobotariumScript) {
   EXPECT_EQ(rows, 1 + 3 * 2);
 }
 
+/// A sparse file of `bytes` bytes in the test's temp dir (no disk space used).
+std::string sparse_file(const std::string& name, std::uintmax_t bytes) {
+  const std::string path = testing::TempDir() + name;
+  std::ofstream(path).close();
+  std::filesystem::resize_file(path, bytes);
+  return path;
+}
+
+TEST(Cli, HugeInputsAreRefusedWithExitTwoAndTheLimit) {
+  // Input limits (docs/reliability.md): each must be refused quickly, not run out of memory.
+  const std::string deep_path = testing::TempDir() + "deep.toml";
+  {
+    std::ofstream out(deep_path);
+    out << "a";
+    for (int i = 0; i < 100000; ++i) out << ".a";
+    out << " = 1\n";
+  }
+  const std::string sweep_path = testing::TempDir() + "huge_sweep.toml";
+  std::ofstream(sweep_path) << "seeds = 1000000\niterations = [1, 2]\n";
+  const std::string huge_toml = sparse_file("huge.toml", 1ull << 40);
+  const std::string huge_rec = sparse_file("huge.rec", 1ull << 40);
+  const std::string huge_json = sparse_file("huge.json", 1ull << 40);
+  const std::string out_dir = temp_dir("cli_huge");
+  struct Case {
+    std::string args, needle;
+  };
+  const Case cases[] = {
+      {"run --iterations 1000000000000000", "iterations: must be in [0, 1000000000]"},
+      {"run --set robots.count=1000000000", "robots.count: must be in [1, 100000]"},
+      {"run " + deep_path, deep_path + ": keys/arrays/tables nested"},
+      {"run " + huge_toml, huge_toml + ": file is 1099511627776 bytes; the limit is 8388608"},
+      {"sweep " + sweep_path + " --out " + out_dir,
+       "the sweep expands to 2000000 runs; the limit is 1000000"},
+      {"render " + huge_rec + " -o " + out_dir + "/f.png",
+       huge_rec + ": recording is 1099511627776 bytes; the limit is 2147483648"},
+      {"view " + huge_rec + " -o " + out_dir + "/v.html", huge_rec + ": recording is"},
+      {"trace " + huge_json, huge_json + ": file is 1099511627776 bytes; the limit is 16777216"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.needle), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args;
+    EXPECT_FALSE(std::filesystem::exists(out_dir)) << c.args;
+  }
+}
+
 }  // namespace

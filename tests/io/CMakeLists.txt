@@ -3,4 +3,6 @@ endure_add_test(io
   atomic_file_test.cpp
   recording_test.cpp
   render_test.cpp
+  input_limits_test.cpp
+  fuzz_regression_test.cpp
 )
