@@ -178,8 +178,8 @@ void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& com
   const RobotColumns& r = view.world.robots;
   const std::size_t n = r.size();
   if (!initialized_) {
-    for (std::size_t i = 0; i < n; ++i)
-      tracks_[i].estimates = seed_estimates(view.scenario, view.planner, i);
+    const std::vector<EnergyEstimates> seeds = seed_estimates_for_team(view.scenario, view.planner);
+    for (std::size_t i = 0; i < n; ++i) tracks_[i].estimates = seeds[i];
     initialized_ = true;
   }
   std::vector<std::size_t> pool;

@@ -117,37 +117,42 @@ RobotRecord EnergyAwarePolicy::own_record(const PolicyView& view, std::size_t i)
   return rec;
 }
 
-double EnergyAwarePolicy::expected_wait_iterations(const PolicyView& view, std::size_t i,
-                                                   StationId s) const {
-  // Time until every robot known to be bound for s has charged: what a newcomer would wait.
+const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& view,
+                                                             std::size_t i) const {
+  // Per station, the time until every robot known to be bound for it has charged: what a
+  // newcomer would wait. One pass over robot i's records, each adding to its station's sum
+  // (in record order, so the sums are the same as station by station).
   const std::int64_t now = view.world.iteration;
-  double wait = 0.0;
+  station_wait_.assign(view.scenario.def().sites.stations.size(), 0.0);
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
     if (k == i || !fresh(i, k, now)) continue;
     const RobotRecord& rec = gossip_.known(i, k);
-    if (rec.station != s || rec.state == RobotState::kDead) continue;
+    if (!rec.station.valid() || rec.state == RobotState::kDead) continue;
     const RobotParamsDef& p = view.scenario.robot(k);
     const double net = p.charge_pct - p.static_drain_pct;
     // A robot still driving there arrives with less than it has now.
     double arrival_pct = rec.energy_pct;
     if (rec.state == RobotState::kGoToCharger) {
       const double path_m = view.planner.path_length_m(
-          rec.position_m, view.scenario.def().sites.stations[s.index()].position_m);
+          rec.position_m, view.scenario.def().sites.stations[rec.station.index()].position_m);
       arrival_pct -= travel_energy_pct(p, path_m, cruise_speed_mps(view.scenario, k),
                                        view.scenario.def().dt_s, false);
     }
-    if (net > 0.0) wait += std::max(0.0, rec.charge_to_pct - std::max(0.0, arrival_pct)) / net;
+    if (net > 0.0)
+      station_wait_[rec.station.index()] +=
+          std::max(0.0, rec.charge_to_pct - std::max(0.0, arrival_pct)) / net;
   }
-  return wait;
+  return station_wait_;
 }
 
 StationChoice EnergyAwarePolicy::best_station(const PolicyView& view, std::size_t i) const {
   // By what robot i knows of the queues. Stations out of service are known to all (they
   // report it, docs/paper-map.md): none is chosen while out.
   const bool planner = view.scenario.def().policy.recharge_planner;
+  const std::vector<double>* waits = planner ? &expected_waits(view, i) : nullptr;
   return cheapest_station(
       view.scenario, view.planner, i, view.world.robots.pose[i].position(),
-      [&](StationId s) { return planner ? expected_wait_iterations(view, i, s) : 0.0; },
+      [&](StationId s) { return waits ? (*waits)[s.index()] : 0.0; },
       [&](StationId s) { return view.world.stations[s.index()].in_service; });
 }
 
@@ -202,14 +207,18 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
         (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < i)))
       ++in.rank;
   }
+  // A station is busy if another robot, by a fresh record, is bound for it.
+  station_busy_.assign(def.sites.stations.size(), 0);
+  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+    if (k == i || !fresh(i, k, now)) continue;
+    const StationId s = gossip_.known(i, k).station;
+    if (s.valid()) station_busy_[s.index()] = 1;
+  }
   in.free_stations = 0;
   for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
     if (!view.world.stations[s].in_service) continue;
     ++in.stations;
-    bool busy = false;
-    for (std::size_t k = 0; k < gossip_.robot_count() && !busy; ++k)
-      busy = k != i && fresh(i, k, now) && gossip_.known(i, k).station == StationId{s};
-    in.free_stations += busy ? 0 : 1;
+    in.free_stations += station_busy_[s] ? 0 : 1;
   }
   const StationChoice station = best_station(view, i);
   in.to_station_pct = station.travel_pct;
@@ -562,8 +571,8 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
   const RobotColumns& r = view.world.robots;
   const std::size_t n = r.size();
   if (!initialized_) {
-    for (std::size_t i = 0; i < n; ++i)
-      agents_[i].estimates = seed_estimates(view.scenario, view.planner, i);
+    const std::vector<EnergyEstimates> seeds = seed_estimates_for_team(view.scenario, view.planner);
+    for (std::size_t i = 0; i < n; ++i) agents_[i].estimates = seeds[i];
     initialized_ = true;
   }
   // (1) Own bookkeeping and the recharging planner, on last iteration's knowledge.

@@ -73,7 +73,8 @@ class EnergyAwarePolicy final : public Policy {
   RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
   bool believed_alive(std::size_t i, std::size_t k, std::int64_t now) const;
   bool fresh(std::size_t i, std::size_t k, std::int64_t now) const;
-  double expected_wait_iterations(const PolicyView& view, std::size_t i, StationId s) const;
+  /// Expected wait (iterations) at each station by robot i's records; valid until the next call.
+  const std::vector<double>& expected_waits(const PolicyView& view, std::size_t i) const;
   void track_deadlock_resolution(const PolicyView& view);
 
   struct PendingDeadlock {
@@ -96,6 +97,9 @@ class EnergyAwarePolicy final : public Policy {
   std::int64_t forced_recharges_ = 0;
   std::int64_t yields_ = 0;
   std::int64_t turned_back_ = 0;
+  // Per-station scratch of expected_waits() and recharge_inputs() (no allocation per call).
+  mutable std::vector<double> station_wait_;
+  mutable std::vector<std::uint8_t> station_busy_;
 };
 
 }  // namespace endure

@@ -34,16 +34,23 @@ void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, st
   const RobotParamsDef& params = scenario.robot(robot);
   const double speed = cruise_speed_mps(scenario, robot);
   out.resize(def.sites.treasures.size());
+  // Without obstacles the legs that do not depend on the robot's position are the straight
+  // lines Scenario measured once (path_length_m is then the same distance()).
+  const bool straight = !planner.has_obstacles();
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
     const TreasureDef& t = def.sites.treasures[j];
-    const Vec2 bin = def.sites.bins[scenario.treasure_bin(j).index()].position_m;
+    const std::size_t bin_index = scenario.treasure_bin(j).index();
+    const Vec2 bin = def.sites.bins[bin_index].position_m;
     const double reach_m = planner.path_length_m(position, t.position_m);
-    const double carry_m = planner.path_length_m(t.position_m, bin);
+    const double carry_m =
+        straight ? scenario.treasure_carry_m(j) : planner.path_length_m(t.position_m, bin);
     TreasureOption& o = out[j];
     o.treasure = TreasureId{j};
     o.tau_pct = travel_energy_pct(params, reach_m, speed, def.dt_s, false);
     o.carry_pct = travel_energy_pct(params, carry_m, speed, def.dt_s, true);
-    o.reserve_pct = to_nearest_station_pct(scenario, planner, robot, bin, false);
+    o.reserve_pct = straight ? travel_energy_pct(params, scenario.bin_to_station_m(bin_index),
+                                                 speed, def.dt_s, false)
+                             : to_nearest_station_pct(scenario, planner, robot, bin, false);
     o.utility = def.policy.value_weight * t.value - (o.tau_pct + o.carry_pct);
     o.task_iterations = travel_iterations(reach_m + carry_m, speed, def.dt_s);
     // At or below E_min a robot takes no task (paper Sec. 3); above it, a task must leave the
@@ -178,6 +185,31 @@ RechargeDecision plan_recharge(const RechargeInputs& in) {
                               in.energy_pct < in.capacity_pct - kParkMarginPct);
   d.park = !d.charge_now && !in.any_feasible_task;
   return d;
+}
+
+std::vector<EnergyEstimates> seed_estimates_for_team(const Scenario& scenario,
+                                                     const PathPlanner& planner) {
+  const auto same = [](const RobotParamsDef& a, const RobotParamsDef& b) {
+    return a.battery_capacity_pct == b.battery_capacity_pct &&
+           a.initial_energy_pct == b.initial_energy_pct && a.max_speed_mps == b.max_speed_mps &&
+           a.static_drain_pct == b.static_drain_pct &&
+           a.move_drain_pct_per_m == b.move_drain_pct_per_m &&
+           a.carry_drain_pct == b.carry_drain_pct && a.charge_pct == b.charge_pct;
+  };
+  std::vector<EnergyEstimates> out;
+  std::vector<std::size_t> computed;  // robots whose parameter set was computed
+  for (std::size_t i = 0; i < scenario.robot_count(); ++i) {
+    const auto it = std::find_if(computed.begin(), computed.end(), [&](std::size_t k) {
+      return same(scenario.robot(k), scenario.robot(i));
+    });
+    if (it != computed.end()) {
+      out.push_back(out[*it]);
+    } else {
+      computed.push_back(i);
+      out.push_back(seed_estimates(scenario, planner, i));
+    }
+  }
+  return out;
 }
 
 }  // namespace endure

@@ -85,6 +85,10 @@ struct EstimateTracker {
 /// from E_min to E_max at the net rate (delta - alpha).
 EnergyEstimates seed_estimates(const Scenario& scenario, const PathPlanner& planner,
                                std::size_t robot);
+/// seed_estimates() of every robot. They depend only on a robot's parameters, so each distinct
+/// parameter set is computed once (the mean trip is O(bins x treasures)).
+std::vector<EnergyEstimates> seed_estimates_for_team(const Scenario& scenario,
+                                                     const PathPlanner& planner);
 
 /// Energy (pct) kept above the reserve when a parked robot leaves for a station: about 50
 /// iterations of static drain, so it sets off before the reserve is touched.

@@ -134,8 +134,17 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   points.clear();
   for (const StationDef& s : def.sites.stations) points.push_back(s.position_m);
   scenario.station_grid_.build(points);
-  for (const TreasureDef& t : def.sites.treasures)
-    scenario.treasure_bin_.push_back(scenario.nearest_bin(t.position_m));
+  for (const TreasureDef& t : def.sites.treasures) {
+    const BinId bin = scenario.nearest_bin(t.position_m);
+    scenario.treasure_bin_.push_back(bin);
+    scenario.treasure_carry_m_.push_back(
+        distance(t.position_m, def.sites.bins[bin.index()].position_m));
+  }
+  for (const BinDef& b : def.sites.bins) {
+    const StationId s = scenario.nearest_station(b.position_m);
+    scenario.bin_to_station_m_.push_back(
+        distance(b.position_m, def.sites.stations[s.index()].position_m));
+  }
   scenario.hash_ = scenario_def_hash(def);
   scenario.def_ = std::move(def);
   return scenario;

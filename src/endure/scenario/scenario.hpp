@@ -25,6 +25,10 @@ class Scenario {
   std::size_t robot_count() const { return robot_params_.size(); }
   /// The bin nearest to treasure site j (where a robot picking up there delivers).
   BinId treasure_bin(std::size_t j) const { return treasure_bin_[j]; }
+  /// Straight-line length (m) of treasure site j's carry leg, to treasure_bin(j).
+  double treasure_carry_m(std::size_t j) const { return treasure_carry_m_[j]; }
+  /// Straight-line distance (m) from bin b to its nearest station.
+  double bin_to_station_m(std::size_t b) const { return bin_to_station_m_[b]; }
   /// The bin / station nearest to p (ties: lower index), from a grid built once.
   BinId nearest_bin(Vec2 p) const { return BinId{bin_grid_.nearest(p)}; }
   StationId nearest_station(Vec2 p) const { return StationId{station_grid_.nearest(p)}; }
@@ -39,6 +43,8 @@ class Scenario {
   ScenarioDef def_;
   std::vector<RobotParamsDef> robot_params_;
   std::vector<BinId> treasure_bin_;
+  std::vector<double> treasure_carry_m_;
+  std::vector<double> bin_to_station_m_;
   SpatialGrid bin_grid_{1.0};
   SpatialGrid station_grid_{1.0};
   std::uint64_t hash_ = 0;
