@@ -283,24 +283,28 @@ bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
   for (int relaxation = 0;; ++relaxation) {
     collect_pairs(pair_row_cutoff_m(gain, ds, speed_bound));
     // Each robot's own pairs, ascending in the other robot (pairs_ is sorted by (i, j)).
-    order_.assign(static_cast<size_t>(n_robots_) + 1, 0);
+    pair_offsets_.assign(static_cast<size_t>(n_robots_) + 1, 0);
     for (const RobotPair& p : pairs_) {
-      ++order_[p.i + 1];
-      ++order_[p.j + 1];
+      ++pair_offsets_[p.i + 1];
+      ++pair_offsets_[p.j + 1];
     }
-    for (int i = 0; i < n_robots_; ++i) order_[i + 1] += order_[i];
+    for (int i = 0; i < n_robots_; ++i) pair_offsets_[i + 1] += pair_offsets_[i];
     member_pairs_.resize(2 * pairs_.size());
-    pair_order_.assign(order_.begin(), order_.end() - 1);
+    cursor_.assign(pair_offsets_.begin(), pair_offsets_.end() - 1);
     for (const RobotPair& p : pairs_) {
-      member_pairs_[pair_order_[p.i]++] = p;
-      member_pairs_[pair_order_[p.j]++] = p;
+      member_pairs_[cursor_[p.i]++] = p;
+      member_pairs_[cursor_[p.j]++] = p;
     }
     ok = true;
     for (const std::int32_t i : free_) {
       const std::int32_t self[1] = {i};
-      const std::span<const RobotPair> mine(member_pairs_.data() + order_[i],
-                                            order_[i + 1] - order_[i]);
-      if (!solve_qp(self, mine, stats)) {
+      const std::span<const RobotPair> mine(member_pairs_.data() + pair_offsets_[i],
+                                            pair_offsets_[i + 1] - pair_offsets_[i]);
+      if (mine.empty() && nominal_is_feasible(i)) {  // alone and inside its own rows
+        u_[2 * i] = u_hat_[2 * i];
+        u_[2 * i + 1] = u_hat_[2 * i + 1];
+        ++stats.subproblems;
+      } else if (!solve_qp(self, mine, stats)) {
         ok = false;
         if (profile_.zero_on_qp_failure) u_[2 * i] = u_[2 * i + 1] = 0.0;  // v2: this robot stops
       }

@@ -119,14 +119,15 @@ class UnicycleBarrier {
   int n_robots_ = 0;
   int vars_ = 0;  // variables of the QP being built: 2 per robot in it
   int rows_ = 0;
-  std::vector<RobotPair> all_pairs_;   // dense: every pair i < j
-  std::vector<RobotPair> pairs_;       // fast paths: candidate pairs within the cutoff
-  std::vector<std::int32_t> free_;     // robots that can move, ascending
-  std::vector<std::int32_t> members_;  // robots of one QP, ascending
-  std::vector<RobotPair> member_pairs_;
-  std::vector<std::int32_t> cluster_;  // union-find parent, then cluster root of each robot
-  std::vector<std::int32_t> order_;    // free robots sorted by (cluster, index)
-  std::vector<std::int32_t> pair_order_;
+  std::vector<RobotPair> all_pairs_;        // dense: every pair i < j
+  std::vector<RobotPair> pairs_;            // fast paths: candidate pairs within the cutoff
+  std::vector<std::int32_t> free_;          // robots that can move, ascending
+  std::vector<std::int32_t> members_;       // robots of one QP, ascending
+  std::vector<RobotPair> member_pairs_;     // decentralised: each robot's pairs, by pair_offsets_
+  std::vector<std::int32_t> cluster_;       // union-find parent, then cluster root of each robot
+  std::vector<std::int32_t> order_;         // free robots sorted by (cluster, index)
+  std::vector<std::int32_t> pair_offsets_;  // decentralised: CSR of each robot's pairs
+  std::vector<std::int32_t> cursor_;
   std::vector<std::int32_t> counts_;  // counting-sort scratch
   std::vector<std::int32_t> index_buffer_;
   std::vector<RobotPair> pair_buffer_;
