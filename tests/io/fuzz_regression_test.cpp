@@ -30,7 +30,15 @@ const fs::path kData = fs::path(ENDURE_SOURCE_DIR) / "tests" / "data" / "fuzz";
 
 /// What each kept input must now say; "" means it must load without an error.
 const std::map<std::string, std::string>& expected_messages() {
-  static const std::map<std::string, std::string> kExpected = {};
+  static const std::map<std::string, std::string> kExpected = {
+      // Before the reader checked indices, `endure render` read robot 5 of 5 out of bounds
+      // (found by reading render.cpp while writing fuzz_recording: the bad index only hurt a
+      // later consumer, so the reader's fuzz target alone could not see it).
+      {"station_occupant_out_of_range.rec",
+       "not a valid endure recording: station occupant robot 5 out of range (there are 5)"},
+      {"carried_treasure_out_of_range.rec",
+       "not a valid endure recording: carried treasure 8 out of range (there are 5)"},
+  };
   return kExpected;
 }
 

@@ -65,7 +65,9 @@ TEST(ScenarioLimits, DeepDottedKeysAreRefusedBeforeParsing) {
   for (int i = 0; i < 200000; ++i) deep += ".a";
   const std::string problems =
       problems_of([&] { parse_scenario_toml(deep + " = 1\n", "deep.toml"); });
-  EXPECT_NE(problems.find("deep.toml: keys/arrays/tables nested 16"), std::string::npos)
+  EXPECT_NE(
+      problems.find("deep.toml: keys/arrays/tables nested 200000 deep (line 1); the limit is 16"),
+      std::string::npos)
       << problems.substr(0, 200);
   EXPECT_NE(problems.find("(line 1); the limit is 16"), std::string::npos)
       << problems.substr(0, 200);
@@ -139,7 +141,7 @@ TEST(SweepLimits, HugeExpansionsAreRefusedBeforePlanning) {
 TEST(SweepLimits, PointsTimesKeysAreBounded) {
   // 20,000 points (runs entries) of 100 keys each would take minutes to check.
   std::string text = "seeds = 1\niterations = 10\nset = [";
-  for (int i = 0; i < 99; ++i) text += "\"seed=" + std::to_string(i) + "\",";
+  for (int i = 0; i < 100; ++i) text += "\"seed=" + std::to_string(i) + "\",";
   text += "]\n";
   for (int i = 0; i < 20000; ++i) text += "[[runs]]\n";
   EXPECT_NE(problems_of([&] { parse_sweep_toml(text, "s.toml", "."); })
@@ -295,7 +297,7 @@ TEST(RecordingLimits, ShortFramesForAHugeHeaderAreRefusedBeforeAllocating) {
   // A frame claiming 12 bytes: far fewer than 30,000 robots need.
   bytes += std::string("\x0c\0\0\0", 4) + std::string(12, '\0');
   const std::string problems = problems_of([&] { parse_recording(bytes, "short.rec"); });
-  EXPECT_NE(problems.find("frame of 12 bytes, shorter than the 570032 its header's sizes need"),
+  EXPECT_NE(problems.find("frame of 12 bytes, shorter than the 690036 its header's sizes need"),
             std::string::npos)
       << problems;
 }

@@ -220,7 +220,7 @@ void check_index(const Decoder& d, std::int32_t index, std::size_t count, const 
 /// Bytes of the smallest frame of `meta` (no edges, events or queues): checked before any
 /// allocation, so a header naming 30,000 robots cannot make tiny frames expensive.
 std::size_t min_frame_bytes(const RecordingMeta& meta) {
-  return 8 + 19 * meta.robot_count() + meta.treasure_m.size() + 5 * meta.station_m.size() + 4 + 4 +
+  return 8 + 23 * meta.robot_count() + meta.treasure_m.size() + 5 * meta.station_m.size() + 4 + 4 +
          8 + 8 + 4;
 }
 
