@@ -1,6 +1,8 @@
 #include "cli_common.hpp"
 
+#include <charconv>
 #include <iostream>
+#include <string>
 
 #include "endure/core/errors.hpp"
 #include "endure/io/scenario_toml.hpp"
@@ -32,6 +34,21 @@ int guarded(const std::function<int()>& body) {
     std::cerr << "endure: error: " << e.what() << "\n";
     return 1;
   }
+}
+
+CLI::Validator whole_number_at_most(std::uint64_t max) {
+  return CLI::Validator(
+      [max](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+        if (text.empty() || ec == std::errc::invalid_argument || ptr != end)
+          return "'" + text + "' is not a whole number";
+        if (ec == std::errc::result_out_of_range || value > max)
+          return "'" + text + "' is larger than " + std::to_string(max);
+        return {};
+      },
+      "0.." + std::to_string(max));
 }
 
 }  // namespace endure::cli

@@ -2,6 +2,7 @@
 // scenario), applying --set overrides, and the one place bad input becomes exit code 2.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -19,6 +20,10 @@ struct ScenarioOptions {
   std::string file;              ///< empty: the embedded paper scenario
   std::vector<std::string> set;  ///< "key=value" overrides, applied in order
 };
+
+/// A CLI11 check on the text of an integer option: decimal digits that fit in [0, max]. It runs
+/// before CLI11 converts the text, which would otherwise clamp an overflowing number silently.
+CLI::Validator whole_number_at_most(std::uint64_t max);
 
 /// Adds the positional SCENARIO argument and --set to `cmd`.
 void add_scenario_options(CLI::App& cmd, ScenarioOptions& options);

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <iostream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -132,6 +133,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->check(CLI::Range(0.0, 3600.0))
       ->capture_default_str();
   cmd->add_option("--seed", options->seed, "Seed of the scene's initial poses")
+      ->check(whole_number_at_most(std::numeric_limits<std::uint64_t>::max()))
       ->capture_default_str();
   cmd->add_flag("--json", options->json, "Print a JSON list, one object per robot count");
   cmd->add_flag("--in-process", options->in_process,

@@ -1,6 +1,7 @@
 #include "cmd_run.hpp"
 
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include <fmt/format.h>
@@ -75,7 +76,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--policy", options->policy,
                   "Policy: energy-aware (default), greedy, cbaa, centralized");
   cmd->add_option("--seed", options->seed, "Random seed (default: the scenario's seed)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_at_most(std::numeric_limits<std::int64_t>::max()));
   cmd->add_option("--iterations", options->iterations,
                   "Iterations of 0.033 s (default: the scenario's iterations)")
       ->check(CLI::NonNegativeNumber);

@@ -176,3 +176,18 @@ TEST(Cli, HugeInputsAreRefusedWithExitTwoAndTheLimit) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, OverflowingOrMalformedSeedsAreRefusedNotClamped) {
+  for (const char* seed : {"99999999999999999999999", "-3", "12x"}) {
+    const Result r = run(std::string("run --iterations 10 --json --seed ") + seed);
+    EXPECT_EQ(r.exit_code, 2) << seed;
+    EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << seed;
+  }
+  EXPECT_EQ(run("run --iterations 10 --json --seed 9223372036854775807").exit_code, 0);
+  EXPECT_EQ(run("bench --robots 5 --seconds 0 --seed 99999999999999999999999").exit_code, 2);
+}
+
+}  // namespace
