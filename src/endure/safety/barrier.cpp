@@ -241,6 +241,8 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
       // Most robots interact with nobody and break none of their own rows: their QP's answer is
       // u_hat (as the solver would return it), so it is not built.
       if (members.size() == 1 && pairs.empty() && nominal_is_feasible(members[0])) {
+        u_[2 * members[0]] = u_hat_[2 * members[0]];
+        u_[2 * members[0] + 1] = u_hat_[2 * members[0] + 1];
         ++stats.subproblems;
       } else {
         ok = solve_qp(members, pairs, stats) && ok;
