@@ -1,5 +1,6 @@
 // The endure binary as a user runs it: exit codes, output, and no partial output on bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -17,7 +18,11 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const std::string err_path = testing::TempDir() + "cli_stderr.txt";
+  // One file per process and call: ctest runs these tests in parallel processes that share
+  // TempDir(), and a shared name let one test read another's stderr.
+  static int calls = 0;
+  const std::string err_path = testing::TempDir() + "cli_stderr_" + std::to_string(getpid()) + "_" +
+                               std::to_string(calls++) + ".txt";
   const std::string command = std::string(ENDURE_CLI) + " " + args + " 2>" + err_path;
   Result r{0, "", ""};
   FILE* pipe = popen(command.c_str(), "r");
