@@ -15,7 +15,6 @@
 
 #include "cli_common.hpp"
 #include "endure/experiments/bench.hpp"
-#include "endure/experiments/runner.hpp"
 
 namespace endure::cli {
 
@@ -91,10 +90,7 @@ int run(const BenchOptions& o) {
     request.seed = o.seed;
     request.min_seconds = o.seconds;
     // Bad --set keys or values are reported here, before anything runs (exit code 2).
-    RunSpec spec;
-    spec.overrides = request.overrides;
-    spec.overrides.push_back("policy.name=\"" + request.policy + "\"");
-    make_run_scenario(scaled_paper_scenario_def(n), spec, "--set");
+    bench_scenario(request, "--set");
     requests.push_back(request);
   }
   std::vector<BenchResult> rows;

@@ -25,13 +25,17 @@ double thread_cpu_seconds() {
 
 }  // namespace
 
-BenchResult run_bench(const BenchRequest& request) {
+Scenario bench_scenario(const BenchRequest& request, const std::string& file) {
   RunSpec spec;
   spec.overrides = request.overrides;
   spec.overrides.push_back("policy.name=\"" + request.policy + "\"");
   spec.seed = request.seed;
   spec.iterations = request.warmup_iterations + request.segment_iterations;
-  const Scenario scenario = make_run_scenario(scaled_paper_scenario_def(request.robots), spec);
+  return make_run_scenario(scaled_paper_scenario_def(request.robots), spec, file);
+}
+
+BenchResult run_bench(const BenchRequest& request) {
+  const Scenario scenario = bench_scenario(request);
 
   std::int64_t iterations = 0;
   double seconds = 0.0;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "endure/scenario/scenario.hpp"
+
 namespace endure {
 
 /// What to measure. Time is the measuring thread's CPU time (the same as wall time on an idle
@@ -36,6 +38,10 @@ struct BenchResult {
 
 /// The robot counts `endure bench` runs by default (issue 6).
 std::vector<std::int64_t> default_bench_robot_counts();
+
+/// The validated scene `request` runs: the scaled paper scenario with its overrides and policy.
+/// Throws InputError (naming `file`) on a bad override.
+Scenario bench_scenario(const BenchRequest& request, const std::string& file = "");
 
 /// Builds the scene (throws InputError on bad overrides), warms up, times, and reports. The
 /// peak memory is the whole process's: run one request per process to get one scene's.
