@@ -189,18 +189,11 @@ RechargeDecision plan_recharge(const RechargeInputs& in) {
 
 std::vector<EnergyEstimates> seed_estimates_for_team(const Scenario& scenario,
                                                      const PathPlanner& planner) {
-  const auto same = [](const RobotParamsDef& a, const RobotParamsDef& b) {
-    return a.battery_capacity_pct == b.battery_capacity_pct &&
-           a.initial_energy_pct == b.initial_energy_pct && a.max_speed_mps == b.max_speed_mps &&
-           a.static_drain_pct == b.static_drain_pct &&
-           a.move_drain_pct_per_m == b.move_drain_pct_per_m &&
-           a.carry_drain_pct == b.carry_drain_pct && a.charge_pct == b.charge_pct;
-  };
   std::vector<EnergyEstimates> out;
   std::vector<std::size_t> computed;  // robots whose parameter set was computed
   for (std::size_t i = 0; i < scenario.robot_count(); ++i) {
     const auto it = std::find_if(computed.begin(), computed.end(), [&](std::size_t k) {
-      return same(scenario.robot(k), scenario.robot(i));
+      return scenario.robot(k) == scenario.robot(i);
     });
     if (it != computed.end()) {
       out.push_back(out[*it]);

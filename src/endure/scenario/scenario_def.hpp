@@ -31,6 +31,7 @@ struct RobotParamsDef {
   double move_drain_pct_per_m = 2.0;    ///< beta: drain per metre travelled
   double carry_drain_pct = 0.1;         ///< gamma: drain every iteration while carrying
   double charge_pct = 0.5;              ///< delta: gain every iteration while charging
+  bool operator==(const RobotParamsDef&) const = default;
 };
 
 /// One robot whose parameters differ from the defaults (heterogeneous teams). Unset fields
