@@ -251,10 +251,43 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
     }
     const double speed = largest_speed();
     if (!ok || speed <= speed_bound || relaxation + 1 == kMaxRelaxations) break;
+    if (dropped_rows_hold(pair_row_cutoff_m(gain, ds, speed_bound), speed_bound, speed)) break;
     speed_bound = kSpeedBoundGrowth * speed;
     ++stats.rebuilds;
   }
   return ok;
+}
+
+bool UnicycleBarrier::dropped_rows_hold(double cutoff_m, double speed_bound_mps,
+                                        double speed_mps) const {
+  const double gain = profile_.barrier_gain;
+  const double ds_sq = profile_.barrier_safety_radius_m * profile_.barrier_safety_radius_m;
+  // Beyond this reach no row can bind even at the fastest answer (pair_row_cutoff_m()).
+  const double reach_m = pair_row_cutoff_m(gain, profile_.barrier_safety_radius_m, speed_mps);
+  const double cutoff_sq = cutoff_m * cutoff_m;
+  const auto speed_of = [&](std::size_t i) {
+    return std::sqrt(u_[2 * i] * u_[2 * i] + u_[2 * i + 1] * u_[2 * i + 1]);
+  };
+  for (const std::int32_t k : free_) {
+    // A dropped row of two robots within the bound is slack by the cutoff's construction.
+    if (speed_of(static_cast<std::size_t>(k)) <= speed_bound_mps) continue;
+    bool holds = true;
+    grid_.for_each_neighbor(point_[k], reach_m, [&](std::size_t j, double d2) {
+      // Rows within the cutoff were in the solved QPs (same squared test as collect_pairs()).
+      if (static_cast<std::int32_t>(j) == k || d2 <= cutoff_sq || !holds) return;
+      const Vec2 d = point_[k] - point_[j];
+      double lhs = -2.0 * (d.x * u_[2 * k] + d.y * u_[2 * k + 1]);
+      double bound = gain * cube(norm_sq(d) - ds_sq);
+      if (!options_.decentralized) {
+        lhs += 2.0 * (d.x * u_[2 * j] + d.y * u_[2 * j + 1]);
+      } else if (!fixed_[j]) {
+        bound *= 0.5;  // robot k's own half of the row (add_pair_rows())
+      }
+      holds = lhs <= bound;
+    });
+    if (!holds) return false;
+  }
+  return true;
 }
 
 bool UnicycleBarrier::nominal_is_feasible(std::int32_t i) const {
@@ -313,6 +346,7 @@ bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
     }
     const double speed = largest_speed();
     if (speed <= speed_bound || relaxation + 1 == kMaxRelaxations) break;
+    if (dropped_rows_hold(pair_row_cutoff_m(gain, ds, speed_bound), speed_bound, speed)) break;
     speed_bound = kSpeedBoundGrowth * speed;
     ++stats.rebuilds;
   }
