@@ -21,8 +21,9 @@ struct Crowd {
 };
 
 // N robots on a jittered grid about `spacing_m` apart (close enough that pairs bind, apart enough
-// that several clusters form), random headings and commands, every seventh robot fixed (dead).
-Crowd crowd(int n, double spacing_m, std::uint64_t seed) {
+// that several clusters form), random headings and commands (scaled by `command_scale`), every
+// seventh robot fixed (dead).
+Crowd crowd(int n, double spacing_m, std::uint64_t seed, double command_scale = 1.0) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> jitter(-0.08, 0.08), heading(-kPi, kPi), speed(-0.05, 0.2),
       turn(-2.0, 2.0);
@@ -32,7 +33,7 @@ Crowd crowd(int n, double spacing_m, std::uint64_t seed) {
     const double x = -1.4 + spacing_m * (i % cols) + jitter(rng);
     const double y = -0.85 + spacing_m * (i / cols) + jitter(rng);
     c.poses.push_back({x, y, heading(rng)});
-    c.nominal.push_back({speed(rng), turn(rng)});
+    c.nominal.push_back({command_scale * speed(rng), command_scale * turn(rng)});
     c.fixed.push_back(i % 7 == 3 ? 1 : 0);
   }
   return c;
@@ -107,6 +108,32 @@ TEST_P(FastPath, DecentralisedBarrierKeepsEveryPairRowItCovers) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothProfiles, FastPath, testing::Values("v1", "v2"));
+
+// Slow commands in a tight crowd: robots pushed apart answer faster than any nominal command,
+// so the speed bound the rows were dropped with breaks. Then the dropped rows of the robots that
+// broke it are checked, and the cutoff is widened only when one of them fails; either way the
+// answer is the dense QP's.
+TEST_P(FastPath, RebuildsOnlyWhenADroppedRowFailsAtTheAnswer) {
+  const RobotariumProfile profile = profile_named(GetParam());
+  int rechecked = 0, rebuilt = 0;
+  for (std::uint64_t seed = 1; seed <= 100; ++seed) {
+    const Crowd c = crowd(36, 0.18, seed, 0.1);
+    UnicycleBarrier dense(profile), fast(profile, {}, BarrierOptions{true, false});
+    BarrierStats dense_stats, fast_stats;
+    std::vector<Twist> a = c.nominal, b = c.nominal;
+    const bool dense_ok = dense.filter(c.poses, a, dense_stats, c.fixed);
+    ASSERT_EQ(dense_ok, fast.filter(c.poses, b, fast_stats, c.fixed)) << "seed " << seed;
+    if (!dense_ok) continue;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_NEAR(a[i].v, b[i].v, 1e-9) << "seed " << seed << " robot " << i;
+      EXPECT_NEAR(a[i].omega, b[i].omega, 1e-8) << "seed " << seed << " robot " << i;
+    }
+    rechecked += fast_stats.rows_rechecked > 0 ? 1 : 0;
+    rebuilt += fast_stats.rebuilds > 0 ? 1 : 0;
+  }
+  EXPECT_GT(rechecked, 10);  // both branches were taken
+  EXPECT_GT(rebuilt, 0);
+}
 
 TEST(PairRowCutoff, NoPairBeyondTheCutoffCanBind) {
   for (double speed : {0.01, 0.1, 0.2, 1.0, 5.0}) {

@@ -251,7 +251,10 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
     }
     const double speed = largest_speed();
     if (!ok || speed <= speed_bound || relaxation + 1 == kMaxRelaxations) break;
-    if (dropped_rows_hold(pair_row_cutoff_m(gain, ds, speed_bound), speed_bound, speed)) break;
+    if (dropped_rows_hold(pair_row_cutoff_m(gain, ds, speed_bound), speed_bound, speed)) {
+      ++stats.rows_rechecked;
+      break;
+    }
     speed_bound = kSpeedBoundGrowth * speed;
     ++stats.rebuilds;
   }
@@ -346,7 +349,10 @@ bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
     }
     const double speed = largest_speed();
     if (speed <= speed_bound || relaxation + 1 == kMaxRelaxations) break;
-    if (dropped_rows_hold(pair_row_cutoff_m(gain, ds, speed_bound), speed_bound, speed)) break;
+    if (dropped_rows_hold(pair_row_cutoff_m(gain, ds, speed_bound), speed_bound, speed)) {
+      ++stats.rows_rechecked;
+      break;
+    }
     speed_bound = kSpeedBoundGrowth * speed;
     ++stats.rebuilds;
   }

@@ -22,6 +22,8 @@ struct BarrierStats {
   std::int64_t active_rows = 0;  ///< active constraints at the optimum, summed
   std::int64_t iterations = 0;   ///< solver iterations, summed
   std::int64_t rebuilds = 0;     ///< fast path: a pair-row cutoff proved too short and was widened
+  std::int64_t rows_rechecked =
+      0;  ///< fast path: the speed bound broke, but every dropped row held
 };
 
 /// Two robots (indices into the pose array, i < j) that get a pair row.
