@@ -393,17 +393,30 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
 
 std::int32_t EnergyAwarePolicy::closest_unheard(const PolicyView& view, std::size_t i) const {
   // Cut off: a robot it believes alive (and has not given up on) has not been heard lately.
+  // While it still hears others, only a lost neighbour counts: one last heard within comm range
+  // of where it is now. Paper Sec. 2.4 drives to "the previously-closest robot", assumed still
+  // within one comm radius of its last position. Chasing a robot across the arena while
+  // connected to the rest (with the paper's 1 m range, one charging at the far station) cost
+  // about 10% of the team's time on paper-slow and a fifth of its treasures (docs/results.md).
+  // Heard by no one, it goes after the closest robot wherever that was last heard.
   const std::int64_t now = view.world.iteration;
   const Vec2 p = view.world.robots.pose[i].position();
   const Agent& a = agents_[i];
+  const double range_m = view.scenario.def().comms.comm_range_m;
+  bool hears_anyone = false;
   std::int32_t closest = -1;
   double closest_m = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (k == i || a.lost[k] || !believed_alive(i, k, now) || fresh(i, k, now)) continue;
+    if (k == i) continue;
+    if (fresh(i, k, now)) {
+      hears_anyone = true;
+      continue;
+    }
+    if (a.lost[k] || !believed_alive(i, k, now)) continue;
     const double d = distance(p, gossip_.known(i, k).position_m);
     if (d < closest_m) closest = static_cast<std::int32_t>(k), closest_m = d;
   }
-  return closest;
+  return hears_anyone && closest_m > range_m ? -1 : closest;
 }
 
 bool EnergyAwarePolicy::is_bidding(const PolicyView& view, std::size_t i) const {
