@@ -95,16 +95,27 @@ bool exceeds_wheel_limits(Twist u, const RobotariumProfile& profile) {
          std::abs(w.right_radps) > profile.max_wheel_radps;
 }
 
+Heading heading_of(double theta_rad) {
+  return {std::cos(theta_rad), std::sin(theta_rad)};
+}
+
+void compute_headings(std::span<const Pose> poses, std::vector<Heading>& headings) {
+  headings.resize(poses.size());
+  for (std::size_t i = 0; i < poses.size(); ++i) headings[i] = heading_of(poses[i].theta);
+}
+
 void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
-                    const RobotariumProfile& profile) {
+                    const RobotariumProfile& profile, std::span<const Heading> headings) {
   ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
+  ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per robot");
   const double dt = profile.dt_s;
   const bool v1 = profile.version == RobotariumVersion::kV1;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const Twist u = threshold_twist(commands[i], profile);
     Pose& p = poses[i];
-    const double c = std::cos(p.theta);
-    const double s = std::sin(p.theta);
+    const Heading h = headings.empty() ? heading_of(p.theta) : headings[i];
+    const double c = h.cos;
+    const double s = h.sin;
     if (v1) {
       // v1: x + (dt*cos th)*v
       p.x = p.x + (dt * c) * u.v;
@@ -138,8 +149,12 @@ Vec2 si_position_controller(Vec2 position, Vec2 goal, const RobotariumProfile& p
 }
 
 Twist si_to_uni_dynamics(Vec2 si_velocity, double theta, const RobotariumProfile& profile) {
-  const double c = std::cos(theta);
-  const double s = std::sin(theta);
+  return si_to_uni_dynamics(si_velocity, heading_of(theta), profile);
+}
+
+Twist si_to_uni_dynamics(Vec2 si_velocity, Heading heading, const RobotariumProfile& profile) {
+  const double c = heading.cos;
+  const double s = heading.sin;
   const double kv = profile.si_to_uni_linear_gain;
   const double w_lim = profile.si_to_uni_angular_limit_radps;
   const double f = c * si_velocity.x + s * si_velocity.y;
@@ -206,9 +221,11 @@ bool at_position(Vec2 p, Vec2 goal, double tolerance_m) {
 
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
-                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore) {
+                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore,
+                      std::span<const Heading> headings) {
   ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
   ENDURE_ASSERT(ignore.empty() || ignore.size() == poses.size(), "one ignore flag per robot");
+  ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per robot");
 
   std::int64_t outside = 0;
   for (const Pose& p : poses) outside += outside_arena(p, profile) ? 1 : 0;
@@ -218,8 +235,10 @@ void count_violations(std::span<const Pose> poses, std::span<const Twist> comman
   std::vector<Vec2>& centres = scratch.centres;
   centres.clear();
   const double off = profile.collision_offset_m;
-  for (const Pose& p : poses) {
-    centres.push_back({p.x + off * std::cos(p.theta), p.y + off * std::sin(p.theta)});
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const Pose& p = poses[i];
+    const Heading h = headings.empty() ? heading_of(p.theta) : headings[i];
+    centres.push_back({p.x + off * h.cos, p.y + off * h.sin});
   }
   const std::int64_t pairs =
       count_close_pairs(centres, profile.collision_diameter_m, counts.min_distance_m, scratch.grid);

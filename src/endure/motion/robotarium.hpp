@@ -34,11 +34,23 @@ Twist threshold_twist(Twist u, const RobotariumProfile& profile);
 /// True if either wheel of the unthresholded command exceeds the wheel limit (§4 actuator check).
 bool exceeds_wheel_limits(Twist u, const RobotariumProfile& profile);
 
+/// cos and sin of a robot's heading. One iteration needs them in the controller, the barrier,
+/// the violation check and the integrator, all on the same pre-step poses; libm's sincos was
+/// the largest single cost of an iteration, so the simulation computes them once.
+struct Heading {
+  double cos = 1.0;
+  double sin = 0.0;
+};
+Heading heading_of(double theta_rad);
+/// heading_of() of every pose, into `headings` (resized).
+void compute_headings(std::span<const Pose> poses, std::vector<Heading>& headings);
+
 /// One simulator `step()` for every robot (§3): threshold, forward Euler with the old heading
 /// (v1 `x += (dt cos th) v`, v2 `t = dt v; x += t cos th`), then `th = atan2(sin th, cos th)`.
-/// `commands` are the unthresholded velocities; sizes must match.
+/// `commands` are the unthresholded velocities; sizes must match. `headings`, if given, are
+/// heading_of() the poses (else they are computed here).
 void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
-                    const RobotariumProfile& profile);
+                    const RobotariumProfile& profile, std::span<const Heading> headings = {});
 
 /// SI position controller (§7): `diag(kx, ky)(goal - p)`, norm capped at 0.15 m/s.
 /// v1 gains 1 and scales by `limit/norm`; v2 gains 0.8 and computes `limit*dx/norm`.
@@ -47,6 +59,8 @@ Vec2 si_position_controller(Vec2 position, Vec2 goal, const RobotariumProfile& p
 /// `create_si_to_uni_dynamics` with the library defaults (§6): `v = k_v f`,
 /// `w = w_lim atan2(q, .)/(pi/2)` with v1 `atan2(q, k_v f)` and v2 `atan2(q, f)`.
 Twist si_to_uni_dynamics(Vec2 si_velocity, double theta, const RobotariumProfile& profile);
+/// The same with the heading's cos and sin already known.
+Twist si_to_uni_dynamics(Vec2 si_velocity, Heading heading, const RobotariumProfile& profile);
 
 /// v1 `create_clf_unicycle_position_controller` (§7): `v = 0.8 rho cos(phi - th)`,
 /// `w = 3 rho sin(phi - th)`, unsaturated.
@@ -91,10 +105,12 @@ struct ViolationScratch {
 
 /// Adds one step's violations to `counts`, on PRE-step poses and UNTHRESHOLDED commands, as the
 /// simulator does before it thresholds and integrates (§3 step 2, §4). Robots with
-/// `ignore[i] != 0` (e.g. dead) skip the actuator check but still count as bodies.
+/// `ignore[i] != 0` (e.g. dead) skip the actuator check but still count as bodies. `headings`,
+/// if given, are heading_of() the poses.
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
-                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore = {});
+                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore = {},
+                      std::span<const Heading> headings = {});
 /// The same with fresh buffers, for one-off checks.
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,

@@ -80,9 +80,11 @@ DenseQp UnicycleBarrier::last_qp() const {
 }
 
 bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twists,
-                             BarrierStats& stats, std::span<const std::uint8_t> fixed) {
+                             BarrierStats& stats, std::span<const std::uint8_t> fixed,
+                             std::span<const Heading> headings) {
   ENDURE_ASSERT(twists.size() == poses.size(), "one twist per pose");
   ENDURE_ASSERT(fixed.empty() || fixed.size() == poses.size(), "one fixed flag per pose");
+  ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per pose");
   vars_ = 0;
   rows_ = 0;
   if (poses.size() < 2) {
@@ -91,7 +93,7 @@ bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twist
       if (fixed[i]) twists[i] = Twist{};
     return true;
   }
-  prepare(poses, twists, fixed);
+  prepare(poses, twists, fixed, headings);
   if (free_.empty()) {
     map_back(twists);
     return true;
@@ -117,7 +119,8 @@ bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twist
 }
 
 void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist> twists,
-                              std::span<const std::uint8_t> fixed) {
+                              std::span<const std::uint8_t> fixed,
+                              std::span<const Heading> headings) {
   const auto n = poses.size();
   if (n_robots_ != static_cast<int>(n)) {
     n_robots_ = static_cast<int>(n);
@@ -138,8 +141,9 @@ void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist
   const double limit = profile_.magnitude_limit_mps;
   free_.clear();
   for (size_t i = 0; i < n; ++i) {
-    const double c = std::cos(poses[i].theta);
-    const double s = std::sin(poses[i].theta);
+    const Heading h = headings.empty() ? heading_of(poses[i].theta) : headings[i];
+    const double c = h.cos;
+    const double s = h.sin;
     cos_[i] = c;
     sin_[i] = s;
     point_[i] = Vec2{poses[i].x + d * c, poses[i].y + d * s};

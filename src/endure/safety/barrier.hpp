@@ -8,6 +8,7 @@
 
 #include "endure/core/spatial_grid.hpp"
 #include "endure/core/vec2.hpp"
+#include "endure/motion/robotarium.hpp"
 #include "endure/motion/robotarium_profile.hpp"
 #include "endure/safety/qp_solver.hpp"
 #include "endure/scenario/scenario_def.hpp"
@@ -78,9 +79,9 @@ class UnicycleBarrier {
   /// so its pair rows constrain only the other robot. Returns false if a QP failed (v1: the last
   /// iterate is used; v2: every robot is commanded zero, or with the decentralised barrier the
   /// robot whose QP failed). With fewer than 2 robots the commands are returned unchanged (fixed
-  /// robots are still zeroed).
+  /// robots are still zeroed). `headings`, if given, are heading_of() the poses.
   bool filter(std::span<const Pose> poses, std::span<Twist> twists, BarrierStats& stats,
-              std::span<const std::uint8_t> fixed = {});
+              std::span<const std::uint8_t> fixed = {}, std::span<const Heading> headings = {});
 
   /// The last QP solved (the whole one, or the last cluster's / robot's): H = I, g = -u_hat.
   /// Variables are the SI velocities (x, y) of its robots, in robot order. Empty if none.
@@ -94,7 +95,7 @@ class UnicycleBarrier {
 
  private:
   void prepare(std::span<const Pose> poses, std::span<const Twist> twists,
-               std::span<const std::uint8_t> fixed);
+               std::span<const std::uint8_t> fixed, std::span<const Heading> headings);
   bool solve_dense(BarrierStats& stats);
   bool solve_clustered(BarrierStats& stats);
   bool solve_decentralized(BarrierStats& stats);

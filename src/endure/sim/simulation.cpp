@@ -55,14 +55,17 @@ void Simulation::step() {
   std::fill(commands_.begin(), commands_.end(), Command{});
   policy_->decide(PolicyView{scenario_, world_, graph_, planner_}, commands_);
   apply_commands(scenario_, world_, commands_);
-  track_goals(scenario_, world_, planner_, profile_, twists_);
+  compute_headings(robots.pose, headings_);
+  track_goals(scenario_, world_, planner_, profile_, headings_, twists_);
   if (scenario_.def().safety.barrier) {
     for (std::size_t i = 0; i < robots.size(); ++i) fixed_[i] = robots.alive[i] ? 0 : 1;
-    if (!barrier_.filter(robots.pose, twists_, barrier_stats_, fixed_)) ++events_.barrier_failures;
+    if (!barrier_.filter(robots.pose, twists_, barrier_stats_, fixed_, headings_))
+      ++events_.barrier_failures;
   }
-  count_violations(robots.pose, twists_, profile_, violations_, violation_scratch_, fixed_);
+  count_violations(robots.pose, twists_, profile_, violations_, violation_scratch_, fixed_,
+                   headings_);
   std::copy(robots.pose.begin(), robots.pose.end(), previous_poses_.begin());
-  step_unicycles(robots.pose, twists_, profile_);
+  step_unicycles(robots.pose, twists_, profile_, headings_);
   apply_energy(scenario_, world_, previous_poses_, distance_m_, events_);
   resolve_arrivals(scenario_, world_, events_);
   ++world_.iteration;
@@ -72,7 +75,8 @@ void Simulation::step() {
 }
 
 void track_goals(const Scenario& scenario, const WorldState& world, const PathPlanner& planner,
-                 const RobotariumProfile& profile, std::vector<Twist>& twists) {
+                 const RobotariumProfile& profile, std::span<const Heading> headings,
+                 std::vector<Twist>& twists) {
   const RobotColumns& r = world.robots;
   const bool unicycle = scenario.def().motion.controller == "unicycle_position";
   for (std::size_t i = 0; i < r.size(); ++i) {
@@ -90,7 +94,7 @@ void track_goals(const Scenario& scenario, const WorldState& world, const PathPl
               ? clf_unicycle_position_controller(pose, goal, profile)
               : uni_position_controller(pose, goal, profile);
     } else {
-      u = si_to_uni_dynamics(si_position_controller(pose.position(), goal, profile), pose.theta,
+      u = si_to_uni_dynamics(si_position_controller(pose.position(), goal, profile), headings[i],
                              profile);
     }
     // Heterogeneous teams: a slower robot scales its whole command, keeping the curvature.

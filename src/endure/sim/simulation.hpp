@@ -56,6 +56,7 @@ class Simulation {
   CommGraph graph_;
   std::vector<Command> commands_;
   std::vector<Twist> twists_;
+  std::vector<Heading> headings_;  // of the pre-step poses, shared by every stage of a step
   std::vector<Pose> previous_poses_;
   std::vector<std::uint8_t> fixed_;
   std::vector<double> distance_m_;
@@ -69,6 +70,7 @@ class Simulation {
 /// path planner's next waypoint when there are obstacles), with the scenario's controller, capped
 /// at each robot's own speed limit. Robots with no target (idle, charging, dead) get zero.
 void track_goals(const Scenario& scenario, const WorldState& world, const PathPlanner& planner,
-                 const RobotariumProfile& profile, std::vector<Twist>& twists);
+                 const RobotariumProfile& profile, std::span<const Heading> headings,
+                 std::vector<Twist>& twists);
 
 }  // namespace endure
