@@ -11,9 +11,8 @@ namespace {
 // Per-thread scratch buffers, so that rebuilding a graph every iteration allocates nothing.
 struct Scratch {
   std::vector<std::int32_t> edges;    // pairs (i, j) as they are found
-  std::vector<std::int32_t> offsets;  // unsorted CSR
-  std::vector<std::int32_t> rows;
-  std::vector<std::int32_t> stack;  // component flood fill
+  std::vector<std::int32_t> offsets;  // write cursor per row
+  std::vector<std::int32_t> stack;    // component flood fill
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -26,26 +25,25 @@ bool in_range(Vec2 a, Vec2 b, double range_sq) {
   return d.x * d.x + d.y * d.y <= range_sq;
 }
 
-// Places each (i, j) pair of `edges` into the rows of both ends; rows come out in pair order.
-void scatter_rows(std::size_t n, const std::vector<std::int32_t>& edges,
-                  std::vector<std::int32_t>& offsets, std::vector<std::int32_t>& rows,
-                  std::vector<std::int32_t>& cursor) {
-  offsets.assign(n + 1, 0);
-  for (const std::int32_t e : edges) ++offsets[static_cast<std::size_t>(e) + 1];
-  for (std::size_t i = 0; i < n; ++i) offsets[i + 1] += offsets[i];
-  rows.resize(edges.size());
-  cursor.assign(offsets.begin(), offsets.end() - 1);
-  for (std::size_t k = 0; k < edges.size(); k += 2) {
-    const auto i = static_cast<std::size_t>(edges[k]);
-    const auto j = static_cast<std::size_t>(edges[k + 1]);
-    rows[static_cast<std::size_t>(cursor[i]++)] = edges[k + 1];
-    rows[static_cast<std::size_t>(cursor[j]++)] = edges[k];
+// Rows longer than this are sorted with std::sort; shorter ones (nearly all at swarm densities)
+// by insertion, which is faster on a handful of entries.
+constexpr std::ptrdiff_t kInsertionSortMaxRow = 16;
+
+void sort_row(std::int32_t* begin, std::int32_t* end) {
+  if (end - begin > kInsertionSortMaxRow) {
+    std::sort(begin, end);
+    return;
+  }
+  for (std::int32_t* k = begin + 1; k < end; ++k) {
+    const std::int32_t v = *k;
+    std::int32_t* m = k;
+    for (; m > begin && *(m - 1) > v; --m) *m = *(m - 1);
+    *m = v;
   }
 }
 
-// Builds sorted CSR rows from one sweep over the pairs. The rows of the unsorted adjacency are
-// then transposed: visiting robots in ascending order appends each to its neighbours' rows in
-// ascending order, so no per-row sort is needed (the graph is symmetric, so A^T = A).
+// Builds the CSR rows from one sweep over the pairs: count each robot's degree, scatter every
+// pair into the rows of both ends, then sort each (short) row ascending.
 template <class ForEachPair>
 void fill_adjacency(std::size_t n, ForEachPair&& for_each_pair, Scratch& tmp, CommGraph& out) {
   tmp.edges.clear();
@@ -53,17 +51,20 @@ void fill_adjacency(std::size_t n, ForEachPair&& for_each_pair, Scratch& tmp, Co
     tmp.edges.push_back(static_cast<std::int32_t>(i));
     tmp.edges.push_back(static_cast<std::int32_t>(j));
   });
-  scatter_rows(n, tmp.edges, tmp.offsets, tmp.rows, out.component);
-  out.offsets.assign(tmp.offsets.begin(), tmp.offsets.end());
-  out.neighbors.resize(tmp.rows.size());
-  // `component` is the per-row write cursor until components are labelled.
-  out.component.assign(out.offsets.begin(), out.offsets.end() - 1);
-  for (std::size_t u = 0; u < n; ++u) {
-    for (std::int32_t k = tmp.offsets[u]; k < tmp.offsets[u + 1]; ++k) {
-      const auto v = static_cast<std::size_t>(tmp.rows[static_cast<std::size_t>(k)]);
-      out.neighbors[static_cast<std::size_t>(out.component[v]++)] = static_cast<std::int32_t>(u);
-    }
+  out.offsets.assign(n + 1, 0);
+  for (const std::int32_t e : tmp.edges) ++out.offsets[static_cast<std::size_t>(e) + 1];
+  for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
+  out.neighbors.resize(tmp.edges.size());
+  std::vector<std::int32_t>& cursor = tmp.offsets;
+  cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
+  for (std::size_t k = 0; k < tmp.edges.size(); k += 2) {
+    const auto i = static_cast<std::size_t>(tmp.edges[k]);
+    const auto j = static_cast<std::size_t>(tmp.edges[k + 1]);
+    out.neighbors[static_cast<std::size_t>(cursor[i]++)] = tmp.edges[k + 1];
+    out.neighbors[static_cast<std::size_t>(cursor[j]++)] = tmp.edges[k];
   }
+  for (std::size_t i = 0; i < n; ++i)
+    sort_row(out.neighbors.data() + out.offsets[i], out.neighbors.data() + out.offsets[i + 1]);
 }
 
 // Labels components by flood fill from each unlabelled robot in index order, so ids are dense
