@@ -188,6 +188,9 @@ void UnicycleBarrier::collect_pairs(double cutoff_m) {
     if (fixed_[i] && fixed_[j]) return;  // nothing either can do
     pairs_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
   });
+}
+
+void UnicycleBarrier::sort_pairs_by_robots() {
   // Grid order is deterministic but cell-major; the reference's row order is by (i, j): two
   // stable counting-sort passes (by j, then by i) give it in linear time.
   const auto n = static_cast<std::size_t>(n_robots_);
@@ -225,13 +228,24 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
       }
     for (const std::int32_t i : free_) cluster_[i] = find_root(cluster_, i);
     // Each pair belongs to the cluster of its free robot(s). A stable sort by cluster root
-    // keeps robots and pairs in ascending order inside a cluster.
+    // keeps robots in ascending order inside a cluster; each cluster's pairs (a few) are then
+    // put in the reference's (i, j) row order.
     const auto n = static_cast<std::size_t>(n_robots_);
     order_ = free_;
     counting_sort(
         order_, n, [&](std::int32_t i) { return cluster_[i]; }, counts_, index_buffer_);
     const auto pair_root = [&](const RobotPair& p) { return cluster_[fixed_[p.i] ? p.j : p.i]; };
     counting_sort(pairs_, n, pair_root, counts_, pair_buffer_);
+    for (std::size_t begin = 0; begin < pairs_.size();) {
+      std::size_t end = begin + 1;
+      while (end < pairs_.size() && pair_root(pairs_[end]) == pair_root(pairs_[begin])) ++end;
+      std::sort(pairs_.begin() + static_cast<std::ptrdiff_t>(begin),
+                pairs_.begin() + static_cast<std::ptrdiff_t>(end),
+                [](const RobotPair& a, const RobotPair& b) {
+                  return a.i != b.i ? a.i < b.i : a.j < b.j;
+                });
+      begin = end;
+    }
     ok = true;
     std::size_t next_pair = 0;
     for (std::size_t begin = 0; begin < order_.size();) {
@@ -324,6 +338,7 @@ bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
   bool ok = true;
   for (int relaxation = 0;; ++relaxation) {
     collect_pairs(pair_row_cutoff_m(gain, ds, speed_bound));
+    sort_pairs_by_robots();
     // Each robot's own pairs, ascending in the other robot (pairs_ is sorted by (i, j)).
     pair_offsets_.assign(static_cast<size_t>(n_robots_) + 1, 0);
     for (const RobotPair& p : pairs_) {

@@ -99,7 +99,10 @@ class UnicycleBarrier {
   bool solve_dense(BarrierStats& stats);
   bool solve_clustered(BarrierStats& stats);
   bool solve_decentralized(BarrierStats& stats);
+  // Candidate pairs within `cutoff_m` into pairs_, in the grid's (deterministic) order.
   void collect_pairs(double cutoff_m);
+  // Sorts pairs_ by (i, j), the reference's row order.
+  void sort_pairs_by_robots();
   double largest_speed() const;
   // After a solve whose fastest robot broke `speed_bound_mps`: true if every row dropped beyond
   // `cutoff_m` still holds at the answer, which then is the full QP's optimum (the full QP's
