@@ -1,38 +1,20 @@
 // The endure binary as a user runs it: exit codes, output, and no partial output on bad input.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
+#include "support/run_cli.hpp"
+
 namespace {
 
-struct Result {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
+using Result = endure::test::CliResult;
 
 Result run(const std::string& args) {
-  // One file per process and call: ctest runs these tests in parallel processes that share
-  // TempDir(), and a shared name let one test read another's stderr.
-  static int calls = 0;
-  const std::string err_path = testing::TempDir() + "cli_stderr_" + std::to_string(getpid()) + "_" +
-                               std::to_string(calls++) + ".txt";
-  const std::string command = std::string(ENDURE_CLI) + " " + args + " 2>" + err_path;
-  Result r{0, "", ""};
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(err), {});
-  return r;
+  return endure::test::run_cli(args);
 }
 
 std::string temp_dir(const std::string& name) {

@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "endure/core/errors.hpp"
+#include "support/run_cli.hpp"
 
 namespace endure {
 namespace {
@@ -51,21 +51,8 @@ TEST(Bench, ScalingExponentFitsAPowerLaw) {
   EXPECT_EQ(scaling_exponent(rows, 100, 100), 0.0);  // one point fits nothing
 }
 
-struct Cli {
-  int exit_code = -1;
-  std::string out;
-};
-
-Cli run_cli(const std::string& args) {
-  const std::string command = std::string(ENDURE_CLI) + " " + args + " 2>/dev/null";
-  Cli r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::run_cli;
+using Cli = test::CliResult;
 
 TEST(BenchCli, JsonIsOneObjectPerRobotCountWithTheDocumentedKeys) {
   const Cli r = run_cli("bench --robots 5,20 --seconds 0 --json");
