@@ -68,6 +68,7 @@ TEST(EnergyAwareUnderFaults, NobodyKeepsLookingForAFailedRobot) {
   // and 67 value units instead of 199 on this run).
   ScenarioDef def = paper_slow();
   def.faults.robot_failures = {{2, 30.0}};
+  def.policy.value_weight = 10.0;  // the value bound below was measured with this weight
   Simulation sim(make_scenario(def), "energy-aware", 1);
   std::vector<std::int64_t> run(5, 0), longest(5, 0);
   run_checked(sim, 10000, [&](const Simulation& s) {

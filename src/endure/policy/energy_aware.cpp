@@ -185,6 +185,40 @@ StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i)
   return best;
 }
 
+Vec2 EnergyAwarePolicy::park_spot(const PolicyView& view, std::size_t i, StationId s) const {
+  // A robot that has just charged leaves the pad to park while the next robot is called to it
+  // from its waiting slot. Slots and spots lie on arcs only 15 degrees apart, so the spot picked
+  // by id alone could lie on the called robot's way in: the two met head-on, the barrier held
+  // both nearly still, and the called robot ran dry 0.2 m from the pad (the queue test). So it
+  // takes the spot whose bearing from the pad is farthest from every robot it knows to be bound
+  // for that station (ties, and with none bound: the spot of its id). Parking away rather than
+  // holding still for the caller to pass: the pad is the caller's goal, so a robot waiting on it
+  // would block it for good. Parked and leaving robots are idle, outside deadlock detection.
+  const ScenarioDef& def = view.scenario.def();
+  const Vec2 pad = def.sites.stations[s.index()].position_m;
+  const std::int64_t now = view.world.iteration;
+  const auto bearing = [&](Vec2 q) { return std::atan2(q.y - pad.y, q.x - pad.x); };
+  const auto apart_rad = [](double a, double b) {
+    return std::abs(std::remainder(a - b, 2.0 * kPi));
+  };
+  std::size_t best = i % kParkSpotsPerStation;
+  double best_clearance = -1.0;
+  for (std::size_t n = 0; n < kParkSpotsPerStation; ++n) {
+    const std::size_t k_spot = (i + n) % kParkSpotsPerStation;
+    const double spot = bearing(park_position(view.scenario, s, k_spot));
+    double clearance = kPi;
+    for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
+      const RobotRecord& rec = gossip_.known(i, k);
+      if (k == i || !fresh(i, k, now) || rec.station != s || rec.state == RobotState::kDead ||
+          rec.state == RobotState::kCharging)
+        continue;
+      clearance = std::min(clearance, apart_rad(spot, bearing(rec.position_m)));
+    }
+    if (clearance > best_clearance) best_clearance = clearance, best = k_spot;
+  }
+  return park_position(view.scenario, s, best);
+}
+
 RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::size_t i) const {
   const RobotColumns& r = view.world.robots;
   const ScenarioDef& def = view.scenario.def();
@@ -280,11 +314,10 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
     d.charge_to_pct = params.battery_capacity_pct;
   }
   // Parking: beside the station with the fewest robots around it among those it can afford to
-  // reach (so stations share the team's charging), on a spot picked by id.
+  // reach (so stations share the team's charging), on a spot clear of robots bound for it.
   const auto park = [&] {
     if (r.task[i].kind != Task::Kind::kNone || r.detour[i] == Detour::kPark) return;
-    commands[i] = Command::park(
-        park_position(view.scenario, home_station(view, i), i % kParkSpotsPerStation));
+    commands[i] = Command::park(park_spot(view, i, home_station(view, i)));
   };
   if (d.park) return park();
   if (!d.charge_now) return;
@@ -372,17 +405,24 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
   if (net <= 0.0) return;
   const double remaining_iterations = std::max(0.0, task.charge_to_pct - r.energy_pct[i]) / net;
   const std::int64_t now = view.world.iteration;
+  const Vec2 pad = def.sites.stations[task.station.index()].position_m;
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
     const RobotRecord& rec = gossip_.known(i, k);
     if (k == i || !fresh(i, k, now) || rec.station != task.station ||
         rec.state != RobotState::kWaitForCharger)
       continue;
-    const RobotParamsDef& theirs = view.scenario.robot(k);
-    const double left_iterations =
-        (rec.energy_pct - def.policy.arrival_reserve_pct) / theirs.static_drain_pct;
-    // Critical: it would run dry before this charge ends.
+    // Critical: it could not wait out this charge and the swap, then drive from its slot to the
+    // pad, and still arrive with the reserve. The drive is measured from where it waits: a
+    // fixed allowance (60 iterations) missed that a slot 0.45 m out is 90 iterations away at
+    // cruise, and at the paper's per-iteration rates the called robot arrived dry.
     // It yields only if it is clearly better off than the waiting robot.
-    const bool critical = left_iterations < remaining_iterations + kPadSwapIterations;
+    const RobotParamsDef& theirs = view.scenario.robot(k);
+    const double drive_m = view.planner.path_length_m(rec.position_m, pad);
+    const double drive_pct =
+        travel_energy_pct(theirs, drive_m, cruise_speed_mps(view.scenario, k), def.dt_s, false);
+    const double left_iterations =
+        (rec.energy_pct - def.policy.arrival_reserve_pct - drive_pct) / theirs.static_drain_pct;
+    const bool critical = left_iterations < remaining_iterations + kPadClearIterations;
     if (critical && r.energy_pct[i] > rec.energy_pct + 10.0) {
       commands[i] = Command::charge(task.station, r.energy_pct[i]);
       ++yields_;

@@ -19,8 +19,9 @@ namespace endure {
 /// robot that wrote them may have moved on, died or been cut off.
 inline constexpr std::int64_t kStaleRecordIterations = 30;
 
-/// Iterations allowed for the next robot to reach the pad once a charging robot leaves it.
-inline constexpr double kPadSwapIterations = 60.0;
+/// Iterations a robot leaving the pad takes to clear it for the next one (about 0.15 m at
+/// cruise); the next robot's drive from its slot is counted on top.
+inline constexpr double kPadClearIterations = 30.0;
 /// Robots within this distance (m) of a station count as living off it.
 inline constexpr double kResidentRadiusM = 0.8;
 
@@ -69,6 +70,8 @@ class EnergyAwarePolicy final : public Policy {
   StationChoice best_station(const PolicyView& view, std::size_t i) const;
   /// The station robot i parks beside: fewest robots around it, among those it can reach.
   StationId home_station(const PolicyView& view, std::size_t i) const;
+  /// Where robot i parks beside station s: off the way of the robots bound for it.
+  Vec2 park_spot(const PolicyView& view, std::size_t i, StationId s) const;
   /// Algorithm 1's inputs for robot i from what it knows (any_feasible_task left true).
   RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
   bool believed_alive(std::size_t i, std::size_t k, std::int64_t now) const;
