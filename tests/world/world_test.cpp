@@ -72,7 +72,7 @@ TEST(World, StationServesOneRobotAtATimeAndQueuesTheRest) {
   EXPECT_EQ(s.world.robots.state[1], RobotState::kWaitForCharger);
   EXPECT_EQ(s.world.robots.state[2], RobotState::kWaitForCharger);
   EXPECT_EQ(s.world.stations[0].queue, (std::vector<RobotId>{RobotId{1}, RobotId{2}}));
-  EXPECT_FALSE(station_is_free(s.world, StationId{0}));
+  EXPECT_EQ(free_stations(s.world), (std::vector<std::uint8_t>{0, 1}));
   // Robot 0 reaches its target: robot 1 (first in the queue) is called to the pad.
   s.world.robots.energy_pct[0] = 31.0;
   events.clear();

@@ -70,10 +70,11 @@ RechargeInputs CentralizedPolicy::recharge_inputs(const PolicyView& view, std::s
   }
   in.stations = 0;
   in.free_stations = 0;
+  const std::vector<std::uint8_t> free = free_stations(view.world);
   for (std::size_t s = 0; s < view.world.stations.size(); ++s) {
     if (!view.world.stations[s].in_service) continue;
     ++in.stations;
-    if (station_is_free(view.world, StationId{s})) ++in.free_stations;
+    in.free_stations += free[s];
   }
   const StationChoice station = best_station(view, i);
   in.to_station_pct = station.travel_pct;

@@ -99,15 +99,6 @@ std::vector<RobotId> claimants_of(const WorldState& world, TreasureId j) {
   return out;
 }
 
-bool station_is_free(const WorldState& world, StationId s) {
-  const StationState& station = world.stations[s.index()];
-  if (!station.in_service || station.occupant.valid() || !station.queue.empty()) return false;
-  const RobotColumns& r = world.robots;
-  for (std::size_t i = 0; i < r.size(); ++i)
-    if (r.task[i].kind == Task::Kind::kCharge && r.task[i].station == s) return false;
-  return true;
-}
-
 std::vector<std::uint8_t> free_stations(const WorldState& world) {
   std::vector<std::uint8_t> free(world.stations.size(), 0);
   for (std::size_t s = 0; s < world.stations.size(); ++s) {

@@ -103,10 +103,8 @@ WorldState make_world(const Scenario& scenario, std::uint64_t seed);
 /// Robots that go to site `j` now (task kTreasure on j, not yet carrying): the site's claimants.
 std::vector<RobotId> claimants_of(const WorldState& world, TreasureId j);
 
-/// True if no robot charges at, queues at or is heading to station s.
-bool station_is_free(const WorldState& world, StationId s);
-
-/// station_is_free() for every station at once, in one pass over the robots (1 = free).
+/// For every station, 1 if it is in service and no robot charges at, queues at or is heading to
+/// it; one pass over the robots.
 std::vector<std::uint8_t> free_stations(const WorldState& world);
 /// Per treasure, 1 if claimants_of() it is non-empty, in one pass over the robots.
 std::vector<std::uint8_t> claimed_treasures(const WorldState& world);
