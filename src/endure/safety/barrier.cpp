@@ -1,6 +1,7 @@
 #include "endure/safety/barrier.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "endure/core/assert.hpp"
@@ -18,6 +19,23 @@ constexpr Vec2 kOctagonNormals[8] = {
 
 double cube(double h) {
   return h * h * h;
+}
+
+// A row a . u <= b on one robot's SI velocity u.
+struct OwnRow {
+  Vec2 a;
+  double b;
+};
+
+// The four boundary rows of the look-ahead point p (y max, y min, x max, x min), shared by the
+// QP and by the check that a robot's nominal velocity needs no QP.
+std::array<OwnRow, 4> boundary_rows(const RobotariumProfile& profile, Vec2 p) {
+  const double k = profile.boundary_gain;
+  const double m = profile.boundary_margin_m;
+  return {{{{0.0, 1.0}, k * cube(profile.boundary_y_max_m - m - p.y)},
+           {{0.0, -1.0}, k * cube(p.y - profile.boundary_y_min_m - m)},
+           {{1.0, 0.0}, k * cube(profile.boundary_x_max_m - m - p.x)},
+           {{-1.0, 0.0}, k * cube(p.x - profile.boundary_x_min_m - m)}}};
 }
 
 // Rows dropped by the fast paths are slack only if the speed bound they were cut with holds;
@@ -315,14 +333,8 @@ bool UnicycleBarrier::nominal_is_feasible(std::int32_t i) const {
   if (!obstacles_.discs.empty() || !obstacles_.polygons.empty()) return false;
   const double ux = u_hat_[2 * i];
   const double uy = u_hat_[2 * i + 1];
-  const Vec2 p = point_[i];
-  // The boundary rows of add_boundary_rows(), evaluated at u_hat.
-  const double k = profile_.boundary_gain;
-  const double m = profile_.boundary_margin_m;
-  if (uy > k * cube(profile_.boundary_y_max_m - m - p.y)) return false;
-  if (-uy > k * cube(p.y - profile_.boundary_y_min_m - m)) return false;
-  if (ux > k * cube(profile_.boundary_x_max_m - m - p.x)) return false;
-  if (-ux > k * cube(p.x - profile_.boundary_x_min_m - m)) return false;
+  for (const OwnRow& row : boundary_rows(profile_, point_[i]))
+    if (row.a.x * ux + row.a.y * uy > row.b) return false;
   const double bound = profile_.octagon_bound_mps;
   if (bound > 0.0)
     for (const Vec2 normal : kOctagonNormals)
@@ -450,15 +462,13 @@ void UnicycleBarrier::add_pair_rows(std::span<const RobotPair> pairs) {
 }
 
 void UnicycleBarrier::add_boundary_rows(std::span<const std::int32_t> robots) {
-  const double k = profile_.boundary_gain;
-  const double m = profile_.boundary_margin_m;
   for (const std::int32_t i : robots) {
     const int v = var_[i];
-    const Vec2 p = point_[i];
-    append_row(k * cube(profile_.boundary_y_max_m - m - p.y))[v + 1] = 1.0;
-    append_row(k * cube(p.y - profile_.boundary_y_min_m - m))[v + 1] = -1.0;
-    append_row(k * cube(profile_.boundary_x_max_m - m - p.x))[v] = 1.0;
-    append_row(k * cube(p.x - profile_.boundary_x_min_m - m))[v] = -1.0;
+    for (const OwnRow& own : boundary_rows(profile_, point_[i])) {
+      double* row = append_row(own.b);
+      row[v] = own.a.x;
+      row[v + 1] = own.a.y;
+    }
   }
 }
 
