@@ -122,11 +122,18 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
   // Per station, the time until every robot known to be bound for it has charged: what a
   // newcomer would wait. One pass over robot i's records, each adding to its station's sum
   // (in record order, so the sums are the same as station by station).
+  // Stale records count too, less the time since they were written: a charge lasts hundreds of
+  // iterations, so a queue heard of before a robot was cut off is still mostly there. Counting
+  // only fresh records, a robot alone at the bins saw every queue empty and joined the nearest
+  // station's, four robots deep, while the other station served one; two died waiting
+  // (paper-slow seed 133).
   const std::int64_t now = view.world.iteration;
   station_wait_.assign(view.scenario.def().sites.stations.size(), 0.0);
   for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (k == i || !fresh(i, k, now)) continue;
+    if (k == i) continue;
     const RobotRecord& rec = gossip_.known(i, k);
+    if (rec.stamp < 0) continue;
+    const double age_iterations = static_cast<double>(now - rec.stamp);
     if (!rec.station.valid() || rec.state == RobotState::kDead) continue;
     const RobotParamsDef& p = view.scenario.robot(k);
     const double net = p.charge_pct - p.static_drain_pct;
@@ -139,8 +146,8 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
                                        view.scenario.def().dt_s, false);
     }
     if (net > 0.0)
-      station_wait_[rec.station.index()] +=
-          std::max(0.0, rec.charge_to_pct - std::max(0.0, arrival_pct)) / net;
+      station_wait_[rec.station.index()] += std::max(
+          0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
   }
   return station_wait_;
 }
