@@ -1,5 +1,6 @@
 // Gossip: records move one hop per exchange round, cut-off robots keep what they last heard,
-// loss and delay behave as configured, and messages and bytes are counted.
+// loss and delay behave as configured, messages and bytes are counted, and with a record horizon
+// a record goes no farther than the horizon and old records can be forgotten.
 #include "endure/comms/gossip.hpp"
 
 #include <gtest/gtest.h>
@@ -112,6 +113,67 @@ TEST(Gossip, CountsOneMessagePerNeighbourAndBytesPerRecordUntilQuiet) {
   EXPECT_EQ(gossip.rounds(), 4);
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(gossip.known(i, k).stamp, 1);
+}
+
+TEST(Gossip, RecordsCarryTheNumberOfEdgesTheyCrossed) {
+  const CommGraph graph = line_graph(kChain, 0.6);
+  Gossip gossip(4, CommsDef{}, 1);
+  gossip.publish(0, record_at(7, 0.0));
+  for (int round = 0; round < 3; ++round) gossip.exchange_round(graph);
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(gossip.known(k, 0).hops, static_cast<int>(k));
+}
+
+TEST(Gossip, ARecordTravelsNoFartherThanTheHorizon) {
+  // Horizon 2 on the chain 0 - 1 - 2 - 3: robots 1 and 2 hear robot 0, robot 3 never does,
+  // however many rounds run, while robot 3's own record reaches robot 1 (two hops).
+  CommsDef comms;
+  comms.record_horizon_hops = 2;
+  const CommGraph graph = line_graph(kChain, 0.6);
+  Gossip gossip(4, comms, 1);
+  for (std::size_t i = 0; i < 4; ++i) gossip.publish(i, record_at(7, static_cast<double>(i)));
+  for (int round = 0; round < 10; ++round) gossip.exchange_round(graph);
+  EXPECT_EQ(gossip.known(1, 0).stamp, 7);
+  EXPECT_EQ(gossip.known(2, 0).stamp, 7);
+  EXPECT_EQ(gossip.known(3, 0).stamp, -1);
+  EXPECT_EQ(gossip.known(1, 3).stamp, 7);
+  EXPECT_EQ(gossip.known(0, 3).stamp, -1);
+  // Each robot holds only what reached it: itself and the robots within two hops.
+  EXPECT_EQ(gossip.records_of(0).size(), 3u);
+  EXPECT_EQ(gossip.records_of(1).size(), 4u);
+  EXPECT_EQ(gossip.records_of(3).size(), 3u);
+  // A fresher record of robot 0 still stops at robot 2.
+  gossip.publish(0, record_at(8, 0.0));
+  for (int round = 0; round < 10; ++round) gossip.exchange_round(graph);
+  EXPECT_EQ(gossip.known(2, 0).stamp, 8);
+  EXPECT_EQ(gossip.known(3, 0).stamp, -1);
+}
+
+TEST(Gossip, RecordsAreHeldInRobotOrder) {
+  const CommGraph graph = line_graph({0.0, 0.5, 1.0}, 0.6);
+  Gossip gossip(3, CommsDef{}, 1);
+  gossip.publish(2, record_at(1, 1.0));
+  gossip.publish(1, record_at(1, 0.5));
+  for (int round = 0; round < 3; ++round) gossip.exchange_round(graph);
+  gossip.publish(0, record_at(2, 0.0));  // its own record arrives last, goes first
+  const std::vector<Gossip::Entry>& held = gossip.records_of(0);
+  ASSERT_EQ(held.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(held[k].about, static_cast<std::int32_t>(k));
+}
+
+TEST(Gossip, ForgetBeforeDropsOldRecordsOfOthersButNotOwnRecord) {
+  const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
+  Gossip gossip(2, CommsDef{}, 1);
+  gossip.publish(0, record_at(3, 0.0));
+  gossip.publish(1, record_at(5, 0.5));
+  gossip.exchange_round(graph);
+  gossip.forget_before(4);
+  EXPECT_EQ(gossip.known(1, 0).stamp, -1);  // stamped 3: forgotten
+  EXPECT_EQ(gossip.known(0, 1).stamp, 5);
+  EXPECT_EQ(gossip.known(0, 0).stamp, 3);  // its own record stays, whatever its stamp
+  // A forgotten robot is learnt again from its next record.
+  gossip.publish(0, record_at(6, 0.0));
+  gossip.exchange_round(graph);
+  EXPECT_EQ(gossip.known(1, 0).stamp, 6);
 }
 
 }  // namespace

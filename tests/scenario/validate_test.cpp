@@ -173,6 +173,8 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
        "comms.drop_probability", "[0, 1]"},
       {"negative delay", [](ScenarioDef& d) { d.comms.delay_rounds = -1; }, "comms.delay_rounds",
        "got -1"},
+      {"negative record horizon", [](ScenarioDef& d) { d.comms.record_horizon_hops = -1; },
+       "comms.record_horizon_hops", "got -1"},
       {"E_min above 100", [](ScenarioDef& d) { d.policy.min_energy_pct = 101; },
        "policy.min_energy_pct", "[0, 100]"},
       {"deadlock noise above pi", [](ScenarioDef& d) { d.policy.deadlock_noise_rad = 4; },

@@ -5,6 +5,11 @@
 // fresher one, so information floods a connected component (max-consensus on freshness) and a
 // cut-off robot keeps only what it last heard. Messages can be lost (drop_probability) or
 // delayed (delay_rounds); messages, bytes and rounds are counted.
+//
+// With comms.record_horizon_hops = H > 0 a record is relayed only while it has travelled fewer
+// than H hops, so it reaches the robots within H hops of its writer and no farther, and records
+// older than a cut-off can be forgotten (forget_before). Each robot stores only the records it
+// has heard, sorted by robot id, so memory and a round's work follow what robots hear, not N^2.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +36,7 @@ struct RobotRecord {
   double bid_utility = 0.0;  ///< its utility for `claim` (paper eq. 2), for conflict resolution
   StationId station;         ///< station it heads to, queues at or charges at, if any
   double charge_to_pct = 0.0;
+  std::int32_t hops = 0;  ///< edges it crossed to reach its holder (0: the holder wrote it)
 
   /// Bytes this record takes on the wire (fixed-size encoding), for the message_bytes metric.
   static constexpr std::int64_t kWireBytes = 48;
@@ -44,13 +50,26 @@ class Gossip {
   /// two rounds of one iteration supersedes the earlier record); it is sent in the next round.
   void publish(std::size_t i, const RobotRecord& record);
 
+  /// Every robot forgets the records of others stamped before `stamp` (its own is kept).
+  void forget_before(std::int64_t stamp);
+
   /// One exchange round over `graph`: every alive robot sends the records it has freshly learnt
   /// to each neighbour (one message per neighbour, if it has anything new), subject to loss and
   /// delay. Returns the number of messages sent.
   std::int64_t exchange_round(const CommGraph& graph);
 
-  /// What robot i currently knows about robot k (its own record when k == i).
-  const RobotRecord& known(std::size_t i, std::size_t k) const { return table_[i * n_ + k]; }
+  /// One record robot i holds: about robot `about`.
+  struct Entry {
+    std::int32_t about;
+    bool fresh;  ///< robot i must still forward it
+    RobotRecord record;
+  };
+
+  /// What robot i currently knows about robot k (its own record when k == i); a record with
+  /// stamp -1 if it has not heard of k (or forgot it). O(log of what i holds).
+  const RobotRecord& known(std::size_t i, std::size_t k) const;
+  /// Every record robot i holds, its own included, in ascending robot id.
+  const std::vector<Entry>& records_of(std::size_t i) const { return held_[i]; }
   std::size_t robot_count() const { return n_; }
 
   std::int64_t messages_sent() const { return messages_sent_; }
@@ -60,7 +79,7 @@ class Gossip {
 
  private:
   struct Outgoing {
-    std::int32_t from, about;
+    std::int32_t from, slot;  ///< held_[from][slot] is sent
   };
   struct InFlight {
     std::int64_t deliver_round;
@@ -68,13 +87,14 @@ class Gossip {
     std::int32_t about;
     RobotRecord record;
   };
+  /// Robot i's entry about `about`, inserted (never heard of) if missing.
+  Entry& entry(std::size_t i, std::size_t about);
   bool learn(std::size_t i, std::size_t about, const RobotRecord& record);
 
   std::size_t n_;
   CommsDef comms_;
-  std::vector<RobotRecord> table_;   ///< n x n: table_[i*n + k] = i's record of k
-  std::vector<std::uint8_t> fresh_;  ///< n x n: 1 if i must still forward its record of k
-  std::vector<Outgoing> outgoing_;   ///< scratch: fresh records to send this round
+  std::vector<std::vector<Entry>> held_;  ///< per robot, the records it holds, by robot id
+  std::vector<Outgoing> outgoing_;        ///< scratch: fresh records to send this round
   std::vector<InFlight> in_flight_;
   std::vector<Rng> drop_rng_;  ///< one loss stream per sending robot
   std::int64_t messages_sent_ = 0;

@@ -52,6 +52,21 @@ bool beats(double utility_a, std::size_t id_a, double utility_b, std::size_t id_
   return utility_a > utility_b || (utility_a == utility_b && id_a < id_b);
 }
 
+// Calls f(k, record) for each record robot i holds of another robot k, in ascending k.
+template <class F>
+void for_each_other(const Gossip& gossip, std::size_t i, F&& f) {
+  for (const Gossip::Entry& e : gossip.records_of(i))
+    if (static_cast<std::size_t>(e.about) != i) f(static_cast<std::size_t>(e.about), e.record);
+}
+
+bool is_fresh(const RobotRecord& rec, std::int64_t now) {
+  return rec.stamp >= 0 && now - rec.stamp <= kStaleRecordIterations;
+}
+
+bool is_believed_alive(const RobotRecord& rec) {
+  return rec.stamp >= 0 && rec.state != RobotState::kDead && rec.energy_pct > 0.0;
+}
+
 Vec2 clamp_to_arena(Vec2 p, const ArenaDef& arena, double margin_m) {
   return {std::clamp(p.x, arena.x_min_m + margin_m, arena.x_max_m - margin_m),
           std::clamp(p.y, arena.y_min_m + margin_m, arena.y_max_m - margin_m)};
@@ -81,23 +96,12 @@ EnergyAwarePolicy::EnergyAwarePolicy(const Scenario& scenario, std::uint64_t see
     : gossip_(scenario.robot_count(), scenario.def().comms, seed) {
   const std::size_t n = scenario.robot_count();
   agents_.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    Agent& a = agents_.emplace_back(Rng(seed, RngPurpose::kDeadlockNoise, i));
-    a.close_since.assign(n, -1);
-    a.lost.assign(n, 0);
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    agents_.emplace_back(Rng(seed, RngPurpose::kDeadlockNoise, i));
 }
 
 bool EnergyAwarePolicy::fresh(std::size_t i, std::size_t k, std::int64_t now) const {
-  const RobotRecord& rec = gossip_.known(i, k);
-  return rec.stamp >= 0 && now - rec.stamp <= kStaleRecordIterations;
-}
-
-bool EnergyAwarePolicy::believed_alive(std::size_t i, std::size_t k, std::int64_t now) const {
-  if (k == i) return true;
-  const RobotRecord& rec = gossip_.known(i, k);
-  (void)now;
-  return rec.stamp >= 0 && rec.state != RobotState::kDead && rec.energy_pct > 0.0;
+  return is_fresh(gossip_.known(i, k), now);
 }
 
 RobotRecord EnergyAwarePolicy::own_record(const PolicyView& view, std::size_t i) const {
@@ -129,12 +133,9 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
   // (paper-slow seed 133).
   const std::int64_t now = view.world.iteration;
   station_wait_.assign(view.scenario.def().sites.stations.size(), 0.0);
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (k == i) continue;
-    const RobotRecord& rec = gossip_.known(i, k);
-    if (rec.stamp < 0) continue;
+  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+    if (!rec.station.valid() || rec.state == RobotState::kDead) return;
     const double age_iterations = static_cast<double>(now - rec.stamp);
-    if (!rec.station.valid() || rec.state == RobotState::kDead) continue;
     const RobotParamsDef& p = view.scenario.robot(k);
     const double net = p.charge_pct - p.static_drain_pct;
     // A robot still driving there arrives with less than it has now.
@@ -148,7 +149,7 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
     if (net > 0.0)
       station_wait_[rec.station.index()] += std::max(
           0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
-  }
+  });
   return station_wait_;
 }
 
@@ -167,7 +168,6 @@ StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i)
   const ScenarioDef& def = view.scenario.def();
   const RobotParamsDef& params = view.scenario.robot(i);
   const Vec2 p = view.world.robots.pose[i].position();
-  const std::int64_t now = view.world.iteration;
   const double speed = cruise_speed_mps(view.scenario, i);
   StationId best = nearest_station(view.scenario, p);
   double best_score = std::numeric_limits<double>::infinity();
@@ -178,12 +178,11 @@ StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i)
         travel_energy_pct(params, view.planner.path_length_m(p, pad), speed, def.dt_s, false);
     if (travel_pct + def.policy.min_energy_pct > view.world.robots.energy_pct[i]) continue;
     double residents = 0.0;
-    for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-      if (k == i || !believed_alive(i, k, now)) continue;
-      const RobotRecord& rec = gossip_.known(i, k);
-      if (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM)
+    for_each_other(gossip_, i, [&](std::size_t, const RobotRecord& rec) {
+      if (is_believed_alive(rec) &&
+          (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM))
         residents += 1.0;
-    }
+    });
     // A resident costs about one charge of waiting (20% of static drain at the paper's rates);
     // travel is paid once.
     const double score = residents * 20.0 + travel_pct;
@@ -214,13 +213,11 @@ Vec2 EnergyAwarePolicy::park_spot(const PolicyView& view, std::size_t i, Station
     const std::size_t k_spot = (i + n) % kParkSpotsPerStation;
     const double spot = bearing(park_position(view.scenario, s, k_spot));
     double clearance = kPi;
-    for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-      const RobotRecord& rec = gossip_.known(i, k);
-      if (k == i || !fresh(i, k, now) || rec.station != s || rec.state == RobotState::kDead ||
-          rec.state == RobotState::kCharging)
-        continue;
-      clearance = std::min(clearance, apart_rad(spot, bearing(rec.position_m)));
-    }
+    for_each_other(gossip_, i, [&](std::size_t, const RobotRecord& rec) {
+      if (is_fresh(rec, now) && rec.station == s && rec.state != RobotState::kDead &&
+          rec.state != RobotState::kCharging)
+        clearance = std::min(clearance, apart_rad(spot, bearing(rec.position_m)));
+    });
     if (clearance > best_clearance) best_clearance = clearance, best = k_spot;
   }
   return park_position(view.scenario, s, best);
@@ -237,24 +234,19 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   in.capacity_pct = params.battery_capacity_pct;
   in.min_energy_pct = def.policy.min_energy_pct;
   in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
-  in.stations = 0;  // in service
-  in.alive_robots = 0;
+  in.stations = 0;      // in service
+  in.alive_robots = 1;  // itself
   in.rank = 0;
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (!believed_alive(i, k, now)) continue;
-    ++in.alive_robots;
-    const RobotRecord& rec = gossip_.known(i, k);
-    if (k != i && !rec.station.valid() &&
-        (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < i)))
-      ++in.rank;
-  }
   // A station is busy if another robot, by a fresh record, is bound for it.
   station_busy_.assign(def.sites.stations.size(), 0);
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (k == i || !fresh(i, k, now)) continue;
-    const StationId s = gossip_.known(i, k).station;
-    if (s.valid()) station_busy_[s.index()] = 1;
-  }
+  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+    if (is_fresh(rec, now) && rec.station.valid()) station_busy_[rec.station.index()] = 1;
+    if (!is_believed_alive(rec)) return;
+    ++in.alive_robots;
+    if (!rec.station.valid() &&
+        (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < i)))
+      ++in.rank;
+  });
   in.free_stations = 0;
   for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
     if (!view.world.stations[s].in_service) continue;
@@ -357,12 +349,12 @@ void EnergyAwarePolicy::give_way_en_route(const PolicyView& view, std::size_t i,
     return;
   const std::int64_t now = view.world.iteration;
   bool lower_bound_there = false;
-  for (std::size_t k = 0; k < gossip_.robot_count() && !lower_bound_there; ++k) {
-    const RobotRecord& rec = gossip_.known(i, k);
+  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
     lower_bound_there =
-        k != i && fresh(i, k, now) && rec.station == s && rec.state != RobotState::kDead &&
-        (rec.energy_pct < r.energy_pct[i] || (rec.energy_pct == r.energy_pct[i] && k < i));
-  }
+        lower_bound_there ||
+        (is_fresh(rec, now) && rec.station == s && rec.state != RobotState::kDead &&
+         (rec.energy_pct < r.energy_pct[i] || (rec.energy_pct == r.energy_pct[i] && k < i)));
+  });
   if (!lower_bound_there) return;
   RechargeInputs in = a.recharge;
   in.any_feasible_task = best_option(a.options) >= 0;
@@ -413,9 +405,10 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
   const double remaining_iterations = std::max(0.0, task.charge_to_pct - r.energy_pct[i]) / net;
   const std::int64_t now = view.world.iteration;
   const Vec2 pad = def.sites.stations[task.station.index()].position_m;
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    const RobotRecord& rec = gossip_.known(i, k);
-    if (k == i || !fresh(i, k, now) || rec.station != task.station ||
+  for (const Gossip::Entry& e : gossip_.records_of(i)) {
+    const auto k = static_cast<std::size_t>(e.about);
+    const RobotRecord& rec = e.record;
+    if (k == i || !is_fresh(rec, now) || rec.station != task.station ||
         rec.state != RobotState::kWaitForCharger)
       continue;
     // Critical: it could not wait out this charge and the swap, then drive from its slot to the
@@ -453,16 +446,17 @@ std::int32_t EnergyAwarePolicy::closest_unheard(const PolicyView& view, std::siz
   bool hears_anyone = false;
   std::int32_t closest = -1;
   double closest_m = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (k == i) continue;
-    if (fresh(i, k, now)) {
+  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+    if (is_fresh(rec, now)) {
       hears_anyone = true;
-      continue;
+      return;
     }
-    if (a.lost[k] || !believed_alive(i, k, now)) continue;
-    const double d = distance(p, gossip_.known(i, k).position_m);
+    if (!is_believed_alive(rec) ||
+        std::binary_search(a.lost.begin(), a.lost.end(), static_cast<std::int32_t>(k)))
+      return;
+    const double d = distance(p, rec.position_m);
     if (d < closest_m) closest = static_cast<std::int32_t>(k), closest_m = d;
-  }
+  });
   return hears_anyone && closest_m > range_m ? -1 : closest;
 }
 
@@ -484,14 +478,13 @@ bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
   std::vector<std::uint8_t>& allowed = a.allowed;
   allowed.assign(treasures, 1);
   bool heard_anyone = false;
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k) {
-    if (k == i || !fresh(i, k, now)) continue;
+  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+    if (!is_fresh(rec, now)) return;
     heard_anyone = true;
-    const RobotRecord& rec = gossip_.known(i, k);
-    if (!rec.claim.valid() || rec.state == RobotState::kDead) continue;
+    if (!rec.claim.valid() || rec.state == RobotState::kDead) return;
     const std::size_t j = rec.claim.index();
     if (beats(rec.bid_utility, k, a.options[j].utility, i)) allowed[j] = 0;
-  }
+  });
   const TreasureId before = a.claim;
   if (a.claim.valid() && (!allowed[a.claim.index()] || !a.options[a.claim.index()].feasible))
     a.claim = TreasureId{};  // outbid (or no longer affordable): exclude it and bid again
@@ -515,23 +508,27 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
   Agent& a = agents_[i];
   if (!def.policy.deadlock_avoidance || !is_moving(r.state[i]) ||
       commands[i].kind != Command::Kind::kKeep) {
-    std::fill(a.close_since.begin(), a.close_since.end(), -1);
+    a.close_since.clear();
     return;
   }
   const Vec2 p = r.pose[i].position();
   const auto hold_iterations =
       static_cast<std::int64_t>(std::ceil(def.policy.deadlock_time_s / def.dt_s));
-  std::vector<std::uint8_t>& near = a.near;
-  near.assign(gossip_.robot_count(), 0);
+  // The robots too close now, each with the iteration it came too close (kept from last
+  // iteration's list if it was already there); robots no longer close drop out.
+  std::vector<CloseSince>& near = a.near;
+  near.clear();
   for (std::int32_t k32 : view.graph.neighbors_of(i)) {
     const auto k = static_cast<std::size_t>(k32);
     const RobotRecord& rec = gossip_.known(i, k);
-    if (!fresh(i, k, now) || !is_moving(rec.state) ||
+    if (!is_fresh(rec, now) || !is_moving(rec.state) ||
         distance(p, rec.position_m) >= def.policy.deadlock_distance_m)
       continue;
-    near[k] = 1;
-    if (a.close_since[k] < 0) a.close_since[k] = now;
-    if (now - a.close_since[k] < hold_iterations) continue;
+    const auto before = std::find_if(a.close_since.begin(), a.close_since.end(),
+                                     [&](const CloseSince& c) { return c.robot == k32; });
+    const std::int64_t since = before != a.close_since.end() ? before->since : now;
+    near.push_back({k32, since});
+    if (now - since < hold_iterations) continue;
     // Deadlocked (paper Sec. 2.3). Two robots that both back away meet again on the same line
     // (a robot called to a pad and one leaving it, in a corner, did so until the caller ran
     // dry), so only one escapes: the one without right of way (see right_of_way()) yields,
@@ -541,7 +538,7 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
     const bool yields = right_of_way(rec.state, rec.energy_pct, k, r.state[i], r.energy_pct[i], i);
     detections_.emplace_back(static_cast<std::int32_t>(std::min(i, k)),
                              static_cast<std::int32_t>(std::max(i, k)));
-    std::fill(a.close_since.begin(), a.close_since.end(), -1);
+    a.close_since.clear();
     if (!yields) return;
     const double escape_s = def.policy.escape_time_s;
     const double reach_m = cruise_speed_mps(view.scenario, i) * escape_s;
@@ -552,8 +549,7 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
     commands[i] = Command::escape(goal, static_cast<std::int64_t>(std::ceil(escape_s / def.dt_s)));
     return;
   }
-  for (std::size_t k = 0; k < near.size(); ++k)
-    if (!near[k]) a.close_since[k] = -1;
+  std::swap(a.close_since, near);
 }
 
 void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_t i,
@@ -567,8 +563,9 @@ void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_
     return;
   const Vec2 p = r.pose[i].position();
   const std::int32_t closest = closest_unheard(view, i);
-  for (std::size_t k = 0; k < gossip_.robot_count(); ++k)
-    if (a.lost[k] && fresh(i, k, now)) a.lost[k] = 0;  // heard again: no longer lost
+  std::erase_if(a.lost, [&](std::int32_t k) {  // heard again: no longer lost
+    return fresh(i, static_cast<std::size_t>(k), now);
+  });
   if (r.detour[i] == Detour::kReconnect) {
     const bool target_heard =
         a.reconnect_target < 0 || fresh(i, static_cast<std::size_t>(a.reconnect_target), now);
@@ -582,7 +579,8 @@ void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_
     // the spot, and the barrier keeps the searcher a safety radius away from it for good.
     if (distance(p, r.detour_goal_m[i]) > def.sites.arrival_radius_m && now < a.reconnect_deadline)
       return;
-    a.lost[static_cast<std::size_t>(a.reconnect_target)] = 1;
+    a.lost.insert(std::upper_bound(a.lost.begin(), a.lost.end(), a.reconnect_target),
+                  a.reconnect_target);
     commands[i] = Command::release();
     a.reconnect_target = -1;
     return;
@@ -635,6 +633,8 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
     for (std::size_t i = 0; i < n; ++i) agents_[i].estimates = seeds[i];
     initialized_ = true;
   }
+  if (view.scenario.def().comms.record_horizon_hops > 0)
+    gossip_.forget_before(view.world.iteration - kForgetIterations);
   // (1) Own bookkeeping and the recharging planner, on last iteration's knowledge.
   for (std::size_t i = 0; i < n; ++i) {
     if (!r.alive[i]) continue;

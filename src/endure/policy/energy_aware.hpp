@@ -18,6 +18,10 @@ namespace endure {
 /// Records older than this many iterations are not trusted for claims or station plans: the
 /// robot that wrote them may have moved on, died or been cut off.
 inline constexpr std::int64_t kStaleRecordIterations = 30;
+/// With a record horizon (comms.record_horizon_hops > 0), records older than this are forgotten,
+/// so an agent holds what it heard in the last 10 s near it, not everyone it ever met. Longer
+/// than kStaleRecordIterations: connectivity maintenance drives back to robots no longer heard.
+inline constexpr std::int64_t kForgetIterations = 10 * kStaleRecordIterations;
 
 /// Iterations a robot leaving the pad takes to clear it for the next one (about 0.15 m at
 /// cruise); the next robot's drive from its slot is counted on top.
@@ -36,7 +40,13 @@ class EnergyAwarePolicy final : public Policy {
   const RobotRecord& known(std::size_t i, std::size_t k) const { return gossip_.known(i, k); }
 
  private:
-  /// One robot's private memory: what its own agent remembers between iterations.
+  /// A robot too close to an agent's robot, and the iteration it came too close.
+  struct CloseSince {
+    std::int32_t robot;
+    std::int64_t since;
+  };
+  /// One robot's private memory: what its own agent remembers between iterations. Its per-robot
+  /// lists hold only the few robots concerned, so an agent's size does not grow with N.
   struct Agent : EstimateTracker {
     explicit Agent(Rng noise_stream) : noise(noise_stream) {}
     std::vector<TreasureOption> options;  ///< this iteration's utilities
@@ -45,13 +55,13 @@ class EnergyAwarePolicy final : public Policy {
     double wait_pct = 0.0;    ///< energy the shortest expected station wait would cost
     RechargeInputs recharge;  ///< this iteration's planner inputs (any_feasible_task unset)
     bool bidding = false;     ///< takes part in this iteration's auction
-    std::vector<std::uint8_t> allowed;      ///< scratch: treasures it may bid on this round
-    std::vector<std::uint8_t> near;         ///< scratch: robots too close this iteration
-    std::vector<std::int64_t> close_since;  ///< per robot: iteration it came too close, or -1
+    std::vector<std::uint8_t> allowed;    ///< scratch: treasures it may bid on this round
+    std::vector<CloseSince> near;         ///< scratch: robots too close this iteration
+    std::vector<CloseSince> close_since;  ///< robots too close at its last check
     std::int32_t reconnect_target = -1;
     std::int64_t reconnect_deadline = 0;  ///< gives up reconnecting at this iteration
     bool planned_charge = false;          ///< its charge task is a planned one (not forced)
-    std::vector<std::uint8_t> lost;       ///< robots given up on after a failed reconnection
+    std::vector<std::int32_t> lost;  ///< robots given up on after a failed reconnection, sorted
     Rng noise;
   };
 
@@ -74,7 +84,6 @@ class EnergyAwarePolicy final : public Policy {
   Vec2 park_spot(const PolicyView& view, std::size_t i, StationId s) const;
   /// Algorithm 1's inputs for robot i from what it knows (any_feasible_task left true).
   RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
-  bool believed_alive(std::size_t i, std::size_t k, std::int64_t now) const;
   bool fresh(std::size_t i, std::size_t k, std::int64_t now) const;
   /// Expected wait (iterations) at each station by robot i's records; valid until the next call.
   const std::vector<double>& expected_waits(const PolicyView& view, std::size_t i) const;

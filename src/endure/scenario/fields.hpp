@@ -153,6 +153,7 @@ void visit_fields(D& d, V& v) {
   v.field("comms.rounds_per_iteration", d.comms.rounds_per_iteration);
   v.field("comms.drop_probability", d.comms.drop_probability);
   v.field("comms.delay_rounds", d.comms.delay_rounds);
+  v.field("comms.record_horizon_hops", d.comms.record_horizon_hops);
 
   v.field("motion.controller", d.motion.controller);
 

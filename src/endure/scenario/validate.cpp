@@ -292,6 +292,7 @@ void validate_comms(const CommsDef& c, Problems& p) {
                          kMaxRoundsPerIteration);
   require_in_range(p, "comms.drop_probability", c.drop_probability, 0.0, 1.0);
   require_count_in_range(p, "comms.delay_rounds", c.delay_rounds, 0, kMaxIterations);
+  require_count_in_range(p, "comms.record_horizon_hops", c.record_horizon_hops, 0, kMaxRobots);
 }
 
 void validate_policy(const PolicyDef& q, Problems& p) {
