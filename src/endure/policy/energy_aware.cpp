@@ -147,8 +147,8 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
                                        view.scenario.def().dt_s, false);
     }
     if (net > 0.0)
-      station_wait_[rec.station.index()] += std::max(
-          0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
+      station_wait_[rec.station.index()] +=
+          std::max(0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
   });
   return station_wait_;
 }
