@@ -38,7 +38,6 @@ void SpatialGrid::set_cell_size(double cell_size_m) {
 }
 
 void SpatialGrid::reserve(std::size_t point_count) {
-  points_.reserve(point_count);
   cell_of_.reserve(point_count);
   sorted_.reserve(point_count);
   cell_points_.reserve(point_count);
@@ -46,14 +45,11 @@ void SpatialGrid::reserve(std::size_t point_count) {
 }
 
 void SpatialGrid::build(std::span<const Vec2> points) {
-  points_.assign(points.begin(), points.end());
-  fill_cells();
+  fill_cells(points.size(), [&](std::size_t i) { return points[i]; });
 }
 
 void SpatialGrid::build(std::span<const Pose> poses) {
-  points_.resize(poses.size());
-  for (std::size_t i = 0; i < poses.size(); ++i) points_[i] = poses[i].position();
-  fill_cells();
+  fill_cells(poses.size(), [&](std::size_t i) { return poses[i].position(); });
 }
 
 std::int64_t SpatialGrid::cell_x(double x) const {
@@ -70,16 +66,17 @@ std::int64_t SpatialGrid::reach_cells(double radius_m) const {
   return static_cast<std::int64_t>(std::min(cells, cap));
 }
 
-void SpatialGrid::fill_cells() {
-  const std::size_t n = points_.size();
+template <class PointAt>
+void SpatialGrid::fill_cells(std::size_t n, PointAt point_at) {
   ENDURE_ASSERT(n < static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()),
                 "too many points for 32-bit grid indices");
   double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
   if (n > 0) {
-    x_min = x_max = points_[0].x;
-    y_min = y_max = points_[0].y;
+    x_min = x_max = point_at(0).x;
+    y_min = y_max = point_at(0).y;
   }
-  for (const Vec2 p : points_) {
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p = point_at(i);
     ENDURE_ASSERT(std::isfinite(p.x) && std::isfinite(p.y), "grid point is not finite");
     x_min = std::min(x_min, p.x);
     x_max = std::max(x_max, p.x);
@@ -109,8 +106,9 @@ void SpatialGrid::fill_cells() {
   cell_of_.resize(n);
   sorted_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t cx = std::min(cell_x(points_[i].x), nx_ - 1);
-    const std::int64_t cy = std::min(cell_y(points_[i].y), ny_ - 1);
+    const Vec2 p = point_at(i);
+    const std::int64_t cx = std::min(cell_x(p.x), nx_ - 1);
+    const std::int64_t cy = std::min(cell_y(p.y), ny_ - 1);
     const auto c = static_cast<std::int32_t>(std::max<std::int64_t>(0, cy * nx_ + cx));
     cell_of_[i] = c;
     ++cell_start_[static_cast<std::size_t>(c) + 1];
@@ -127,16 +125,15 @@ void SpatialGrid::fill_cells() {
   cell_start_[0] = 0;
   cell_points_.resize(n);
   for (std::size_t k = 0; k < n; ++k)
-    cell_points_[k] = points_[static_cast<std::size_t>(sorted_[k])];
+    cell_points_[k] = point_at(static_cast<std::size_t>(sorted_[k]));
 }
 
 std::size_t SpatialGrid::nearest(Vec2 p) const {
-  ENDURE_ASSERT(!points_.empty(), "nearest() needs at least one point");
-  std::size_t best = points_.size();
+  ENDURE_ASSERT(size() > 0, "nearest() needs at least one point");
+  std::size_t best = size();
   double best_sq = 0.0;
-  const auto consider = [&](std::size_t i) {
-    const double d_sq = norm_sq(points_[i] - p);
-    if (best == points_.size() || d_sq < best_sq || (d_sq == best_sq && i < best)) {
+  const auto consider = [&](std::size_t i, double d_sq) {
+    if (best == size() || d_sq < best_sq || (d_sq == best_sq && i < best)) {
       best = i;
       best_sq = d_sq;
     }
@@ -149,7 +146,7 @@ std::size_t SpatialGrid::nearest(Vec2 p) const {
   const double far_y =
       std::max(std::abs(p.y - y0_), std::abs(p.y - (y0_ + cell_m_ * static_cast<double>(ny_))));
   const double cover_m = std::sqrt(far_x * far_x + far_y * far_y) + cell_m_;
-  for (double radius_m = cell_m_; best == points_.size(); radius_m *= 2.0)
+  for (double radius_m = cell_m_; best == size(); radius_m *= 2.0)
     for_each_neighbor(p, std::min(radius_m, cover_m), consider);
   return best;
 }

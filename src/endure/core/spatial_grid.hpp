@@ -34,32 +34,32 @@ class SpatialGrid {
   /// Reserves buffers for up to `point_count` points so that later builds do not allocate.
   void reserve(std::size_t point_count);
 
-  /// Rebuilds the grid over `points` (copied). No allocation once reserve()d or grown.
+  /// Rebuilds the grid over `points` (copied in cell order). No allocation once reserve()d or
+  /// grown.
   void build(std::span<const Vec2> points);
   /// Rebuilds the grid over the positions of `poses`.
   void build(std::span<const Pose> poses);
 
   /// Number of points in the last build.
-  std::size_t size() const { return points_.size(); }
-  /// The i-th point of the last build.
-  Vec2 point(std::size_t i) const { return points_[i]; }
+  std::size_t size() const { return sorted_.size(); }
 
   /// Calls f(i, j) or f(i, j, dist_sq_m2) once for every unordered pair i < j whose distance is
   /// <= radius_m (squared distance compared against radius_m * radius_m).
   template <class F>
   void for_each_pair_within(double radius_m, F&& f) const;
 
-  /// Calls f(i) or f(i, dist_sq_m2) for every point i with distance(p, point(i)) <= radius_m.
+  /// Calls f(i) or f(i, dist_sq_m2) for every point i of the last build within radius_m of p.
   template <class F>
   void for_each_neighbor(Vec2 p, double radius_m, F&& f) const;
 
   /// The point nearest to p, ties to the lowest index: exactly what a linear scan keeping the
-  /// first strict minimum of norm_sq(point(i) - p) returns, in about O(1) at uniform density.
+  /// first strict minimum of the squared distance to p returns, in about O(1) at uniform density.
   /// size() must be > 0.
   std::size_t nearest(Vec2 p) const;
 
  private:
-  void fill_cells();
+  template <class PointAt>
+  void fill_cells(std::size_t n, PointAt point_at);
   std::int64_t cell_x(double x) const;
   std::int64_t cell_y(double y) const;
   std::int64_t reach_cells(double radius_m) const;
@@ -71,14 +71,13 @@ class SpatialGrid {
   double inv_cell_ = 1.0;  // 1 / cell_m_
   double x0_ = 0.0;        // lower-left corner of cell (0, 0)
   double y0_ = 0.0;
-  std::int64_t nx_ = 0;  // cells along x
-  std::int64_t ny_ = 0;  // cells along y
-  std::vector<Vec2> points_;
+  std::int64_t nx_ = 0;                // cells along x
+  std::int64_t ny_ = 0;                // cells along y
   std::vector<std::int32_t> cell_of_;  // cell index of each point
   std::vector<std::int32_t>
       cell_start_;  // CSR over cells: points of c are sorted_[start[c]..start[c+1])
   std::vector<std::int32_t> sorted_;  // point indices ordered by cell, ascending within a cell
-  std::vector<Vec2> cell_points_;     // points_[sorted_[k]], contiguous for the sweeps
+  std::vector<Vec2> cell_points_;     // point sorted_[k], contiguous for the sweeps
 };
 
 template <class F>
@@ -94,7 +93,7 @@ void SpatialGrid::emit_pair(F& f, std::size_t a, std::size_t b, double d2) {
 
 template <class F>
 void SpatialGrid::for_each_pair_within(double radius_m, F&& f) const {
-  if (points_.size() < 2 || !(radius_m >= 0.0)) return;
+  if (size() < 2 || !(radius_m >= 0.0)) return;
   const double r2 = radius_m * radius_m;
   const std::int64_t reach = reach_cells(radius_m);
   for (std::int64_t cy = 0; cy < ny_; ++cy) {
@@ -139,7 +138,7 @@ void SpatialGrid::for_each_pair_within(double radius_m, F&& f) const {
 
 template <class F>
 void SpatialGrid::for_each_neighbor(Vec2 p, double radius_m, F&& f) const {
-  if (points_.empty() || !(radius_m >= 0.0)) return;
+  if (size() == 0 || !(radius_m >= 0.0)) return;
   const double r2 = radius_m * radius_m;
   // The box is a hair wider than the radius so rounding cannot drop a point exactly radius_m
   // away; it is clamped to the grid because no point lies outside it.
