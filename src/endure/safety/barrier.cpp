@@ -144,8 +144,6 @@ void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist
     n_robots_ = static_cast<int>(n);
     var_.assign(n, -1);
     fixed_.resize(n);
-    cos_.resize(n);
-    sin_.resize(n);
     point_.resize(n);
     prescaled_.resize(n);
     u_hat_.resize(2 * n);
@@ -157,13 +155,15 @@ void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist
   const double d = profile_.barrier_projection_m;
   const bool prescale = !(profile_.octagon_bound_mps > 0.0);
   const double limit = profile_.magnitude_limit_mps;
+  if (headings.empty()) {
+    compute_headings(poses, own_headings_);
+    headings = own_headings_;
+  }
+  heading_ = headings;  // map_back() turns the SI answers back with the same headings
   free_.clear();
   for (size_t i = 0; i < n; ++i) {
-    const Heading h = headings.empty() ? heading_of(poses[i].theta) : headings[i];
-    const double c = h.cos;
-    const double s = h.sin;
-    cos_[i] = c;
-    sin_[i] = s;
+    const double c = heading_[i].cos;
+    const double s = heading_[i].sin;
     point_[i] = Vec2{poses[i].x + d * c, poses[i].y + d * s};
     prescaled_[i] = 0;
     fixed_[i] = !fixed.empty() && fixed[i] ? 1 : 0;
@@ -532,8 +532,9 @@ void UnicycleBarrier::map_back(std::span<Twist> twists) const {
     Twist out = twists[i];
     // An untouched robot keeps its command bit for bit (the round trip would round it).
     if (prescaled_[i] || ux != u_hat_[2 * i] || uy != u_hat_[2 * i + 1]) {
-      out.v = cos_[i] * ux + sin_[i] * uy;
-      out.omega = inv_d * (-sin_[i] * ux + cos_[i] * uy);
+      const Heading h = heading_[i];
+      out.v = h.cos * ux + h.sin * uy;
+      out.omega = inv_d * (-h.sin * ux + h.cos * uy);
     }
     if (omega_limit > 0.0) out.omega = std::clamp(out.omega, -omega_limit, omega_limit);
     twists[i] = out;

@@ -144,7 +144,8 @@ class UnicycleBarrier {
   std::vector<RobotPair> pair_buffer_;
   std::vector<int> var_;  // first QP variable of each robot in the QP being built, -1 otherwise
   std::vector<std::uint8_t> fixed_;
-  std::vector<double> cos_, sin_;
+  std::vector<Heading> own_headings_;    // computed here when filter() is given no headings
+  std::span<const Heading> heading_;     // the headings of this filter() call
   std::vector<Vec2> point_;              // SI look-ahead points (m)
   std::vector<std::uint8_t> prescaled_;  // v1: nominal SI velocity was scaled down to the limit
   std::vector<double> u_hat_;            // nominal SI velocity of each robot (2 per robot)
