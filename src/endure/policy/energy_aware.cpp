@@ -126,14 +126,21 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
   // Per station, the time until every robot known to be bound for it has charged: what a
   // newcomer would wait. One pass over robot i's records, each adding to its station's sum
   // (in record order, so the sums are the same as station by station).
-  // Stale records count too, less the time since they were written: a charge lasts hundreds of
-  // iterations, so a queue heard of before a robot was cut off is still mostly there. Counting
-  // only fresh records, a robot alone at the bins saw every queue empty and joined the nearest
-  // station's, four robots deep, while the other station served one; two died waiting
-  // (paper-slow seed 133).
+  // A robot that hears nobody counts its stale records too, less the time since they were
+  // written: a charge lasts hundreds of iterations, so a queue heard of before it was cut off is
+  // still mostly there. Counting only fresh records, a robot alone at the bins saw every queue
+  // empty and joined the nearest station's, four robots deep, while the other station served
+  // one; two died waiting (paper-slow seed 133). While it hears others it counts fresh records
+  // only, as before: stale ones there (robots in another component, which may have left the
+  // station) cost about 1% of treasures and value on paper-slow and saved no robot.
   const std::int64_t now = view.world.iteration;
   station_wait_.assign(view.scenario.def().sites.stations.size(), 0.0);
+  bool hears_anyone = false;
+  for_each_other(gossip_, i, [&](std::size_t, const RobotRecord& rec) {
+    hears_anyone = hears_anyone || is_fresh(rec, now);
+  });
   for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+    if (rec.stamp < 0 || (hears_anyone && !is_fresh(rec, now))) return;
     if (!rec.station.valid() || rec.state == RobotState::kDead) return;
     const double age_iterations = static_cast<double>(now - rec.stamp);
     const RobotParamsDef& p = view.scenario.robot(k);
