@@ -8,4 +8,5 @@ endure_add_test(policy
   energy_planning_test.cpp
   no_death_test.cpp
   faults_test.cpp
+  record_horizon_test.cpp
 )

@@ -27,7 +27,9 @@ double thread_cpu_seconds() {
 
 Scenario bench_scenario(const BenchRequest& request, const std::string& file) {
   RunSpec spec;
-  spec.overrides = request.overrides;
+  // The bench's own default first, so a --set of the same key wins.
+  spec.overrides = {"comms.record_horizon_hops=" + std::to_string(kBenchRecordHorizonHops)};
+  spec.overrides.insert(spec.overrides.end(), request.overrides.begin(), request.overrides.end());
   spec.overrides.push_back("policy.name=\"" + request.policy + "\"");
   spec.seed = request.seed;
   spec.iterations = request.warmup_iterations + request.segment_iterations;

@@ -10,6 +10,13 @@
 
 namespace endure {
 
+/// The record horizon (comms.record_horizon_hops) the bench scene uses unless overridden, so
+/// energy-aware plans with its neighbourhood, not the whole swarm (docs/architecture.md,
+/// "Allocation at scale"). Two robots that can both reach a treasure are at most twice the
+/// energy reach apart: 2 x 5.8 m at the paper's rates and full battery (17.2 % per metre at
+/// 0.2 m/s), that is 12 hops of the 1 m comm range when the hops are straight.
+inline constexpr std::int64_t kBenchRecordHorizonHops = 12;
+
 /// What to measure. Time is the measuring thread's CPU time (the same as wall time on an idle
 /// core, and not inflated when other processes share the machine). The timed iterations come in
 /// segments, each on a fresh simulation (seed, seed + 1, ...) after an untimed warm-up, so that

@@ -104,6 +104,33 @@ bool EnergyAwarePolicy::fresh(std::size_t i, std::size_t k, std::int64_t now) co
   return is_fresh(gossip_.known(i, k), now);
 }
 
+std::int64_t EnergyAwarePolicy::option_slot(const Agent& a, TreasureId j) {
+  const auto it =
+      std::lower_bound(a.options.begin(), a.options.end(), j,
+                       [](const TreasureOption& o, TreasureId t) { return o.treasure < t; });
+  return it != a.options.end() && it->treasure == j ? it - a.options.begin() : -1;
+}
+
+bool EnergyAwarePolicy::feasible(const Agent& a, TreasureId j) {
+  const std::int64_t m = option_slot(a, j);
+  return m >= 0 && a.options[static_cast<std::size_t>(m)].feasible;
+}
+
+std::size_t EnergyAwarePolicy::station_count(const PolicyView& view, const Agent& a) {
+  return a.stations.empty() ? view.scenario.def().sites.stations.size() : a.stations.size();
+}
+
+std::size_t EnergyAwarePolicy::station_at(const Agent& a, std::size_t m) {
+  return a.stations.empty() ? m : static_cast<std::size_t>(a.stations[m]);
+}
+
+std::int64_t EnergyAwarePolicy::station_slot(const Agent& a, StationId s) {
+  if (a.stations.empty()) return static_cast<std::int64_t>(s.index());
+  const auto id = static_cast<std::int32_t>(s.index());
+  const auto it = std::lower_bound(a.stations.begin(), a.stations.end(), id);
+  return it != a.stations.end() && *it == id ? it - a.stations.begin() : -1;
+}
+
 RobotRecord EnergyAwarePolicy::own_record(const PolicyView& view, std::size_t i) const {
   const RobotColumns& r = view.world.robots;
   const Agent& a = agents_[i];
@@ -134,7 +161,8 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
   // only, as before: stale ones there (robots in another component, which may have left the
   // station) cost about 1% of treasures and value on paper-slow and saved no robot.
   const std::int64_t now = view.world.iteration;
-  station_wait_.assign(view.scenario.def().sites.stations.size(), 0.0);
+  const Agent& a = agents_[i];
+  station_wait_.assign(station_count(view, a), 0.0);
   bool hears_anyone = false;
   for_each_other(gossip_, i, [&](std::size_t, const RobotRecord& rec) {
     hears_anyone = hears_anyone || is_fresh(rec, now);
@@ -142,6 +170,8 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
   for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
     if (rec.stamp < 0 || (hears_anyone && !is_fresh(rec, now))) return;
     if (!rec.station.valid() || rec.state == RobotState::kDead) return;
+    const std::int64_t slot = station_slot(a, rec.station);
+    if (slot < 0) return;
     const double age_iterations = static_cast<double>(now - rec.stamp);
     const RobotParamsDef& p = view.scenario.robot(k);
     const double net = p.charge_pct - p.static_drain_pct;
@@ -154,7 +184,7 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
                                        view.scenario.def().dt_s, false);
     }
     if (net > 0.0)
-      station_wait_[rec.station.index()] +=
+      station_wait_[static_cast<std::size_t>(slot)] +=
           std::max(0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
   });
   return station_wait_;
@@ -165,10 +195,13 @@ StationChoice EnergyAwarePolicy::best_station(const PolicyView& view, std::size_
   // report it, docs/paper-map.md): none is chosen while out.
   const bool planner = view.scenario.def().policy.recharge_planner;
   const std::vector<double>* waits = planner ? &expected_waits(view, i) : nullptr;
+  const Agent& a = agents_[i];
   return cheapest_station(
       view.scenario, view.planner, i, view.world.robots.pose[i].position(),
-      [&](StationId s) { return waits ? (*waits)[s.index()] : 0.0; },
-      [&](StationId s) { return view.world.stations[s.index()].in_service; });
+      [&](StationId s) {
+        return waits ? (*waits)[static_cast<std::size_t>(station_slot(a, s))] : 0.0;
+      },
+      [&](StationId s) { return view.world.stations[s.index()].in_service; }, a.stations);
 }
 
 StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i) const {
@@ -178,7 +211,9 @@ StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i)
   const double speed = cruise_speed_mps(view.scenario, i);
   StationId best = nearest_station(view.scenario, p);
   double best_score = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+  const Agent& a = agents_[i];
+  for (std::size_t m = 0; m < station_count(view, a); ++m) {
+    const std::size_t s = station_at(a, m);
     if (!view.world.stations[s].in_service) continue;
     const Vec2 pad = def.sites.stations[s].position_m;
     const double travel_pct =
@@ -245,9 +280,10 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   in.alive_robots = 1;  // itself
   in.rank = 0;
   // A station is busy if another robot, by a fresh record, is bound for it.
-  station_busy_.assign(def.sites.stations.size(), 0);
+  station_busy_.assign(station_count(view, a), 0);
   for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
-    if (is_fresh(rec, now) && rec.station.valid()) station_busy_[rec.station.index()] = 1;
+    const std::int64_t slot = rec.station.valid() ? station_slot(a, rec.station) : -1;
+    if (is_fresh(rec, now) && slot >= 0) station_busy_[static_cast<std::size_t>(slot)] = 1;
     if (!is_believed_alive(rec)) return;
     ++in.alive_robots;
     if (!rec.station.valid() &&
@@ -255,10 +291,10 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
       ++in.rank;
   });
   in.free_stations = 0;
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
-    if (!view.world.stations[s].in_service) continue;
+  for (std::size_t m = 0; m < station_count(view, a); ++m) {
+    if (!view.world.stations[station_at(a, m)].in_service) continue;
     ++in.stations;
-    in.free_stations += station_busy_[s] ? 0 : 1;
+    in.free_stations += station_busy_[m] ? 0 : 1;
   }
   const StationChoice station = best_station(view, i);
   in.to_station_pct = station.travel_pct;
@@ -287,10 +323,21 @@ void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
     a.claim = TreasureId{};
     a.claim_utility = 0.0;
   }
+  // Sites out of energy reach cannot be fetched (their options would be infeasible), so only
+  // those within reach are scored. With a record horizon the agent also plans only with the
+  // stations within reach (the nearest one if none is): the robots it hears are near too.
+  const Vec2 p = r.pose[i].position();
+  const double reach_m = energy_reach_m(view.scenario, i, r.energy_pct[i]);
+  if (view.scenario.def().comms.record_horizon_hops > 0) {
+    view.scenario.stations_within(p, reach_m, a.stations);
+    if (a.stations.empty())
+      a.stations.push_back(static_cast<std::int32_t>(view.scenario.nearest_station(p).index()));
+  }
   a.recharge = recharge_inputs(view, i);
   a.wait_pct = a.recharge.wait_pct;
-  evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i],
-                     a.wait_pct, a.options);
+  view.scenario.treasures_within(p, reach_m, a.treasures_near);
+  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], a.wait_pct,
+                         a.treasures_near, a.options);
 }
 
 void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
@@ -304,8 +351,8 @@ void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   const RobotParamsDef& params = view.scenario.robot(i);
   RechargeInputs in = a.recharge;  // gathered this iteration by start_iteration()
   const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
-  in.any_feasible_task = heading_to_treasure ? a.options[r.task[i].treasure.index()].feasible
-                                             : best_option(a.options) >= 0;
+  in.any_feasible_task =
+      heading_to_treasure ? feasible(a, r.task[i].treasure) : best_option(a.options) >= 0;
 
   RechargeDecision d;
   if (def.policy.recharge_planner) {
@@ -489,20 +536,26 @@ bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
     if (!is_fresh(rec, now)) return;
     heard_anyone = true;
     if (!rec.claim.valid() || rec.state == RobotState::kDead) return;
-    const std::size_t j = rec.claim.index();
-    if (beats(rec.bid_utility, k, a.options[j].utility, i)) allowed[j] = 0;
+    const std::int64_t m = option_slot(a, rec.claim);  // out of reach: not competing for it
+    if (m >= 0 && beats(rec.bid_utility, k, a.options[static_cast<std::size_t>(m)].utility, i))
+      allowed[static_cast<std::size_t>(m)] = 0;
   });
   const TreasureId before = a.claim;
-  if (a.claim.valid() && (!allowed[a.claim.index()] || !a.options[a.claim.index()].feasible))
-    a.claim = TreasureId{};  // outbid (or no longer affordable): exclude it and bid again
+  if (a.claim.valid()) {
+    const std::int64_t m = option_slot(a, a.claim);
+    if (m < 0 || !allowed[static_cast<std::size_t>(m)] ||
+        !a.options[static_cast<std::size_t>(m)].feasible)
+      a.claim = TreasureId{};  // outbid (or no longer affordable): exclude it and bid again
+  }
   if (!a.claim.valid()) {
     const std::int64_t b = best_option(a.options, allowed);
     if (b >= 0) {
-      a.claim = TreasureId{static_cast<std::size_t>(b)};
+      a.claim = a.options[static_cast<std::size_t>(b)].treasure;
       if (!heard_anyone) ++self_assignments_;
     }
   }
-  a.claim_utility = a.claim.valid() ? a.options[a.claim.index()].utility : 0.0;
+  a.claim_utility =
+      a.claim.valid() ? a.options[static_cast<std::size_t>(option_slot(a, a.claim))].utility : 0.0;
   if (a.claim != before) ++claim_changes_;
   return a.claim != before;
 }

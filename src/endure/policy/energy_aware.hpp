@@ -49,8 +49,12 @@ class EnergyAwarePolicy final : public Policy {
   /// lists hold only the few robots concerned, so an agent's size does not grow with N.
   struct Agent : EstimateTracker {
     explicit Agent(Rng noise_stream) : noise(noise_stream) {}
-    std::vector<TreasureOption> options;  ///< this iteration's utilities
-    TreasureId claim;                     ///< the treasure this agent holds in the auction
+    std::vector<TreasureOption> options;  ///< this iteration's utilities, of sites within reach
+    std::vector<std::int32_t> treasures_near;  ///< scratch: treasure sites within energy reach
+    /// Stations it plans with, ascending: empty = all (no record horizon), else those within
+    /// energy reach this iteration (or the nearest one).
+    std::vector<std::int32_t> stations;
+    TreasureId claim;  ///< the treasure this agent holds in the auction
     double claim_utility = 0.0;
     double wait_pct = 0.0;    ///< energy the shortest expected station wait would cost
     RechargeInputs recharge;  ///< this iteration's planner inputs (any_feasible_task unset)
@@ -85,7 +89,16 @@ class EnergyAwarePolicy final : public Policy {
   /// Algorithm 1's inputs for robot i from what it knows (any_feasible_task left true).
   RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
   bool fresh(std::size_t i, std::size_t k, std::int64_t now) const;
-  /// Expected wait (iterations) at each station by robot i's records; valid until the next call.
+  /// Index into a.options of treasure j's option, -1 if j is out of reach.
+  static std::int64_t option_slot(const Agent& a, TreasureId j);
+  static bool feasible(const Agent& a, TreasureId j);
+  /// The stations agent a plans with: how many, the m-th one, and where station s is (-1: not
+  /// among them). Per-station scratch (station_wait_, station_busy_) is indexed so.
+  static std::size_t station_count(const PolicyView& view, const Agent& a);
+  static std::size_t station_at(const Agent& a, std::size_t m);
+  static std::int64_t station_slot(const Agent& a, StationId s);
+  /// Expected wait (iterations) at each of robot i's stations (station_at order) by its
+  /// records; valid until the next call.
   const std::vector<double>& expected_waits(const PolicyView& view, std::size_t i) const;
   void track_deadlock_resolution(const PolicyView& view);
 

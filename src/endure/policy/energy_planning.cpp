@@ -27,50 +27,86 @@ double to_nearest_station_pct(const Scenario& scenario, const PathPlanner& plann
 
 }  // namespace
 
-void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
-                        Vec2 position, double energy_pct, double extra_reserve_pct,
-                        std::vector<TreasureOption>& out) {
+namespace {
+
+// Treasure site j as robot `robot` at `position` sees it (paper eqs. 1-2).
+TreasureOption evaluate_treasure(const Scenario& scenario, const PathPlanner& planner,
+                                 std::size_t robot, Vec2 position, double energy_pct,
+                                 double extra_reserve_pct, std::size_t j) {
   const ScenarioDef& def = scenario.def();
   const RobotParamsDef& params = scenario.robot(robot);
   const double speed = cruise_speed_mps(scenario, robot);
-  out.resize(def.sites.treasures.size());
   // Without obstacles the legs that do not depend on the robot's position are the straight
   // lines Scenario measured once (path_length_m is then the same distance()).
   const bool straight = !planner.has_obstacles();
-  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
-    const TreasureDef& t = def.sites.treasures[j];
-    const std::size_t bin_index = scenario.treasure_bin(j).index();
-    const Vec2 bin = def.sites.bins[bin_index].position_m;
-    const double reach_m = planner.path_length_m(position, t.position_m);
-    const double carry_m =
-        straight ? scenario.treasure_carry_m(j) : planner.path_length_m(t.position_m, bin);
-    TreasureOption& o = out[j];
-    o.treasure = TreasureId{j};
-    o.tau_pct = travel_energy_pct(params, reach_m, speed, def.dt_s, false);
-    o.carry_pct = travel_energy_pct(params, carry_m, speed, def.dt_s, true);
-    o.reserve_pct = straight ? travel_energy_pct(params, scenario.bin_to_station_m(bin_index),
-                                                 speed, def.dt_s, false)
-                             : to_nearest_station_pct(scenario, planner, robot, bin, false);
-    o.utility = def.policy.value_weight * t.value - (o.tau_pct + o.carry_pct);
-    o.task_iterations = travel_iterations(reach_m + carry_m, speed, def.dt_s);
-    // At or below E_min a robot takes no task (paper Sec. 3); above it, a task must leave the
-    // way to a station, the arrival reserve and the expected wait there.
-    o.feasible = std::isfinite(o.utility) && energy_pct > def.policy.min_energy_pct &&
-                 energy_pct >= o.tau_pct + o.carry_pct + o.reserve_pct +
-                                   def.policy.arrival_reserve_pct + extra_reserve_pct;
-  }
+  const TreasureDef& t = def.sites.treasures[j];
+  const std::size_t bin_index = scenario.treasure_bin(j).index();
+  const Vec2 bin = def.sites.bins[bin_index].position_m;
+  const double reach_m = planner.path_length_m(position, t.position_m);
+  const double carry_m =
+      straight ? scenario.treasure_carry_m(j) : planner.path_length_m(t.position_m, bin);
+  TreasureOption o;
+  o.treasure = TreasureId{j};
+  o.tau_pct = travel_energy_pct(params, reach_m, speed, def.dt_s, false);
+  o.carry_pct = travel_energy_pct(params, carry_m, speed, def.dt_s, true);
+  o.reserve_pct = straight ? travel_energy_pct(params, scenario.bin_to_station_m(bin_index), speed,
+                                               def.dt_s, false)
+                           : to_nearest_station_pct(scenario, planner, robot, bin, false);
+  o.utility = def.policy.value_weight * t.value - (o.tau_pct + o.carry_pct);
+  o.task_iterations = travel_iterations(reach_m + carry_m, speed, def.dt_s);
+  // At or below E_min a robot takes no task (paper Sec. 3); above it, a task must leave the
+  // way to a station, the arrival reserve and the expected wait there.
+  o.feasible = std::isfinite(o.utility) && energy_pct > def.policy.min_energy_pct &&
+               energy_pct >= o.tau_pct + o.carry_pct + o.reserve_pct +
+                                 def.policy.arrival_reserve_pct + extra_reserve_pct;
+  return o;
+}
+
+}  // namespace
+
+void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
+                        Vec2 position, double energy_pct, double extra_reserve_pct,
+                        std::vector<TreasureOption>& out) {
+  out.resize(scenario.def().sites.treasures.size());
+  for (std::size_t j = 0; j < out.size(); ++j)
+    out[j] =
+        evaluate_treasure(scenario, planner, robot, position, energy_pct, extra_reserve_pct, j);
+}
+
+void evaluate_treasure_list(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
+                            Vec2 position, double energy_pct, double extra_reserve_pct,
+                            std::span<const std::int32_t> treasures,
+                            std::vector<TreasureOption>& out) {
+  out.resize(treasures.size());
+  for (std::size_t m = 0; m < treasures.size(); ++m)
+    out[m] = evaluate_treasure(scenario, planner, robot, position, energy_pct, extra_reserve_pct,
+                               static_cast<std::size_t>(treasures[m]));
+}
+
+double energy_reach_m(const Scenario& scenario, std::size_t robot, double energy_pct) {
+  // travel_energy_pct is linear in the distance: (alpha / (v dt) + beta) per metre.
+  const RobotParamsDef& params = scenario.robot(robot);
+  const double per_m =
+      params.static_drain_pct / (cruise_speed_mps(scenario, robot) * scenario.def().dt_s) +
+      params.move_drain_pct_per_m;
+  if (!(per_m > 0.0)) return std::numeric_limits<double>::infinity();
+  // Widened by a relative 1e-9 and 1 nm so rounding never drops a site just within reach.
+  return std::max(0.0, energy_pct) / per_m * (1.0 + 1e-9) + 1e-9;
 }
 
 StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& planner,
                                std::size_t robot, Vec2 position,
                                const std::function<double(StationId)>& wait_iterations,
-                               const std::function<bool(StationId)>& usable) {
+                               const std::function<bool(StationId)>& usable,
+                               std::span<const std::int32_t> candidates) {
   const ScenarioDef& def = scenario.def();
   const RobotParamsDef& params = scenario.robot(robot);
   const double speed = cruise_speed_mps(scenario, robot);
   StationChoice best;
   double best_cost = std::numeric_limits<double>::infinity();
-  for (std::size_t s = 0; s < def.sites.stations.size(); ++s) {
+  const std::size_t count = candidates.empty() ? def.sites.stations.size() : candidates.size();
+  for (std::size_t m = 0; m < count; ++m) {
+    const std::size_t s = candidates.empty() ? m : static_cast<std::size_t>(candidates[m]);
     const StationId id{s};
     if (usable && !usable(id)) continue;
     const double path_m = planner.path_length_m(position, def.sites.stations[s].position_m);

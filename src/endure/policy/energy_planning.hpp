@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "endure/core/ids.hpp"
@@ -34,6 +35,17 @@ struct TreasureOption {
 void evaluate_treasures(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
                         Vec2 position, double energy_pct, double extra_reserve_pct,
                         std::vector<TreasureOption>& out);
+/// As evaluate_treasures(), for the treasure sites `treasures` only (one option each, in that
+/// order).
+void evaluate_treasure_list(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
+                            Vec2 position, double energy_pct, double extra_reserve_pct,
+                            std::span<const std::int32_t> treasures,
+                            std::vector<TreasureOption>& out);
+
+/// The farthest straight-line distance (m) robot `robot` can drive on `energy_pct` (a little
+/// more, never less): a site farther than this is out of its reach (planned paths are never
+/// shorter than the straight line). Infinite if driving costs nothing.
+double energy_reach_m(const Scenario& scenario, std::size_t robot, double energy_pct);
 
 /// A station as one robot sees it.
 struct StationChoice {
@@ -44,11 +56,13 @@ struct StationChoice {
 
 /// The station that costs robot `robot` at `position` the least energy to reach and wait at:
 /// travel energy plus alpha times `wait_iterations(s)`. Stations for which `usable(s)` is false
-/// are skipped (an invalid station is returned if none is usable).
+/// are skipped (an invalid station is returned if none is usable). Only the stations in
+/// `candidates` are considered when it is not empty (ascending index; ties: the first).
 StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& planner,
                                std::size_t robot, Vec2 position,
                                const std::function<double(StationId)>& wait_iterations,
-                               const std::function<bool(StationId)>& usable = {});
+                               const std::function<bool(StationId)>& usable = {},
+                               std::span<const std::int32_t> candidates = {});
 
 /// Index into `options` of the feasible option with the highest utility (ties: lower
 /// treasure index) among those with allowed[j] != 0 (empty: all allowed); -1 if none.

@@ -2,6 +2,7 @@
 // FNV-1a 64 over a canonical byte stream of every field (key path, then the value's exact bits,
 // little-endian), walked through visit_fields(): stable across runs, builds and platforms with
 // IEEE doubles, and changed by any change to any field.
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstdint>
@@ -108,6 +109,27 @@ std::uint64_t scenario_def_hash(const ScenarioDef& def) {
   return state;
 }
 
+namespace {
+
+void sites_within(const SpatialGrid& grid, Vec2 p, double radius_m,
+                  std::vector<std::int32_t>& out) {
+  out.clear();
+  if (grid.size() == 0) return;
+  grid.for_each_neighbor(p, radius_m,
+                         [&](std::size_t i) { out.push_back(static_cast<std::int32_t>(i)); });
+  std::sort(out.begin(), out.end());
+}
+
+}  // namespace
+
+void Scenario::treasures_within(Vec2 p, double radius_m, std::vector<std::int32_t>& out) const {
+  sites_within(treasure_grid_, p, radius_m, out);
+}
+
+void Scenario::stations_within(Vec2 p, double radius_m, std::vector<std::int32_t>& out) const {
+  sites_within(station_grid_, p, radius_m, out);
+}
+
 std::string Scenario::hash_hex() const {
   static constexpr std::array<char, 16> kDigits = {'0', '1', '2', '3', '4', '5', '6', '7',
                                                    '8', '9', 'a', 'b', 'c', 'd', 'e', 'f'};
@@ -134,6 +156,9 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   points.clear();
   for (const StationDef& s : def.sites.stations) points.push_back(s.position_m);
   scenario.station_grid_.build(points);
+  points.clear();
+  for (const TreasureDef& t : def.sites.treasures) points.push_back(t.position_m);
+  scenario.treasure_grid_.build(points);
   for (const TreasureDef& t : def.sites.treasures) {
     const BinId bin = scenario.nearest_bin(t.position_m);
     scenario.treasure_bin_.push_back(bin);

@@ -32,6 +32,10 @@ class Scenario {
   /// The bin / station nearest to p (ties: lower index), from a grid built once.
   BinId nearest_bin(Vec2 p) const { return BinId{bin_grid_.nearest(p)}; }
   StationId nearest_station(Vec2 p) const { return StationId{station_grid_.nearest(p)}; }
+  /// The treasure sites / stations within `radius_m` of p, ascending index, into `out`
+  /// (cleared first). O(what is found) at uniform site density, from grids built once.
+  void treasures_within(Vec2 p, double radius_m, std::vector<std::int32_t>& out) const;
+  void stations_within(Vec2 p, double radius_m, std::vector<std::int32_t>& out) const;
   /// Stable 64-bit hash of every field of the def (the scenario's identity in results).
   std::uint64_t hash() const { return hash_; }
   /// hash() as 16 lower-case hex digits.
@@ -47,6 +51,7 @@ class Scenario {
   std::vector<double> bin_to_station_m_;
   SpatialGrid bin_grid_{1.0};
   SpatialGrid station_grid_{1.0};
+  SpatialGrid treasure_grid_{1.0};
   std::uint64_t hash_ = 0;
 };
 
