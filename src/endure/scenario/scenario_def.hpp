@@ -100,9 +100,9 @@ struct CommsDef {
   std::int64_t rounds_per_iteration = 4;  ///< message exchange rounds (one hop each)
   double drop_probability = 0.0;          ///< each message lost independently
   std::int64_t delay_rounds = 0;          ///< extra rounds a message spends in transit
-  /// Energy-aware gossip: a record is relayed only until it has crossed this many edges, and
-  /// agents forget old records (docs/architecture.md, "Allocation at scale"). 0: unlimited, the
-  /// paper's consensus over the whole connected component.
+  /// Energy-aware gossip: a record is relayed only until it has crossed this many edges, agents
+  /// forget old records and plan with the stations within energy reach (docs/architecture.md,
+  /// "Allocation at scale"). 0: unlimited, the paper's consensus over the connected component.
   std::int64_t record_horizon_hops = 0;
 };
 
