@@ -53,6 +53,19 @@ std::vector<Frame> paper_like_run(const RobotariumProfile& profile, int steps) {
   return frames;
 }
 
+// The timed loop: the same poses and nominal commands filtered every iteration.
+BarrierStats time_filter(benchmark::State& state, UnicycleBarrier& barrier,
+                         const std::vector<Pose>& poses, const std::vector<Twist>& nominal) {
+  BarrierStats stats;
+  std::vector<Twist> twists(nominal.size());
+  for (auto _ : state) {
+    twists = nominal;
+    barrier.filter(poses, twists, stats);
+    benchmark::DoNotOptimize(twists.data());
+  }
+  return stats;
+}
+
 void filter_paper_like(benchmark::State& state, const RobotariumProfile& profile) {
   const std::vector<Frame> frames = paper_like_run(profile, 1200);
   UnicycleBarrier barrier(profile);
@@ -95,13 +108,7 @@ void BM_BarrierFilterCrowdV1(benchmark::State& state) {
     nominal.push_back({0.15, jitter(rng) * 20.0});
   }
   UnicycleBarrier barrier(robotarium_v1());
-  BarrierStats stats;
-  std::vector<Twist> twists(n);
-  for (auto _ : state) {
-    twists = nominal;
-    barrier.filter(poses, twists, stats);
-    benchmark::DoNotOptimize(twists.data());
-  }
+  const BarrierStats stats = time_filter(state, barrier, poses, nominal);
   state.counters["active_rows_per_solve"] =
       static_cast<double>(stats.active_rows) / static_cast<double>(stats.solves);
   state.counters["rows"] = barrier.last_qp().m;
@@ -164,12 +171,6 @@ void BM_QpDenseHessian(benchmark::State& state) {
 BENCHMARK(BM_QpScaledIdentity)->Arg(10)->Arg(40)->Arg(100);
 BENCHMARK(BM_QpDenseHessian)->Arg(10)->Arg(40)->Arg(100);
 
-}  // namespace
-}  // namespace endure
-
-namespace endure {
-namespace {
-
 // N robots at the paper's density (5 per 6.4 m^2) with 0.15 m/s commands in random directions:
 // the barrier as `endure bench` sees it, dense QP (one QP with all N(N-1)/2 pair rows) against
 // the exact fast path (cut rows, one QP per cluster). Same answer (tests/safety).
@@ -191,13 +192,7 @@ void barrier_at_paper_density(benchmark::State& state, bool fast_paths) {
   profile.boundary_y_min_m = -scale;
   profile.boundary_y_max_m = scale;
   UnicycleBarrier barrier(profile, {}, BarrierOptions{fast_paths, false});
-  BarrierStats stats;
-  std::vector<Twist> twists(n);
-  for (auto _ : state) {
-    twists = nominal;
-    barrier.filter(poses, twists, stats);
-    benchmark::DoNotOptimize(twists.data());
-  }
+  const BarrierStats stats = time_filter(state, barrier, poses, nominal);
   state.counters["qps_per_filter"] =
       static_cast<double>(stats.subproblems) / static_cast<double>(stats.solves);
   state.counters["robot_filters_per_s"] =
