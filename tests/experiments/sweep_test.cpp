@@ -7,6 +7,7 @@
 
 #include "endure/core/errors.hpp"
 #include "endure/io/sweep_toml.hpp"
+#include "support/input_problems.hpp"
 #include "support/temp_dir.hpp"
 
 namespace endure {
@@ -30,17 +31,7 @@ class SweepTest : public test::TempDirTest {
   }
 };
 
-/// The problems of an InputError as one string, for matching.
-std::string problems_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    std::string all;
-    for (const auto& p : e.problems()) all += p.to_string() + "\n";
-    return all;
-  }
-  return "(no error)";
-}
+using test::problems_of;
 
 TEST_F(SweepTest, GridIsTheCartesianProductTimesSeeds) {
   const SweepPlan p = plan(kGridSweep);

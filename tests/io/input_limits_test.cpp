@@ -15,24 +15,13 @@
 #include "endure/io/toml_limits.hpp"
 #include "endure/io/trace_input.hpp"
 #include "endure/scenario/scenario.hpp"
+#include "support/input_problems.hpp"
 #include "support/temp_dir.hpp"
 
 namespace endure {
 namespace {
 
-/// The problems of the InputError that `f` throws, one per line (fails if it throws none).
-template <class F>
-std::string problems_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    std::string all;
-    for (const InputProblem& p : e.problems()) all += p.to_string() + "\n";
-    return all;
-  }
-  ADD_FAILURE() << "expected an InputError";
-  return "";
-}
+using test::problems_of;
 
 class InputLimitsTest : public test::TempDirTest {
  protected:
