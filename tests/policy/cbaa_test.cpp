@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "endure/metrics/run.hpp"
 #include "support/scenes.hpp"
 
 namespace endure {
@@ -123,6 +129,82 @@ TEST(Cbaa, AfterAPickUpTheSiteIsAuctionedAgain) {
   EXPECT_EQ(commands[1].kind, Command::Kind::kFetch);
   EXPECT_EQ(policy.belief(0, 0).winner, 1);
   EXPECT_EQ(policy.belief(0, 0).epoch, 1);
+}
+
+// A decide-only run that exercises every path of the lists: 12 robots on three loose chains,
+// lossy and delayed messages, pick-ups (epochs), deliveries, charging, a death. Robots move 5 cm
+// per iteration straight to their targets, drain 0.4 % per iteration and gain 2 % while
+// charging; no motion or safety module is involved, so only the policy decides the outcome.
+struct Outcome {
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a over claims, commands, world, counters
+  std::int64_t pickups = 0;
+  std::int64_t deliveries = 0;
+  std::int64_t charge_starts = 0;
+};
+
+Outcome decide_only_run(std::int64_t record_horizon_hops) {
+  ScenarioDef def = paper_with_robots({{-1.2, -0.6, 0.0},
+                                       {-0.8, -0.6, 0.0},
+                                       {-0.4, -0.6, 0.0},
+                                       {0.0, -0.6, 0.0},
+                                       {0.4, -0.6, 0.0},
+                                       {0.8, -0.6, 0.0},
+                                       {-1.2, 0.6, 0.0},
+                                       {-0.7, 0.6, 0.0},
+                                       {-0.2, 0.6, 0.0},
+                                       {0.3, 0.6, 0.0},
+                                       {1.2, 0.1, 0.0},
+                                       {1.2, -0.3, 0.0}});
+  def.comms.comm_range_m = 0.55;
+  def.comms.drop_probability = 0.2;
+  def.comms.delay_rounds = 1;
+  def.comms.record_horizon_hops = record_horizon_hops;
+  Situation s(def);
+  CbaaPolicy policy(s.scenario, 5);
+  Outcome out;
+  const auto mix = [&](std::uint64_t v) { out.hash = (out.hash ^ v) * 1099511628211ull; };
+  RobotColumns& r = s.world.robots;
+  for (int t = 0; t < 400; ++t) {
+    const auto commands = s.decide_and_apply(policy);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      mix(static_cast<std::uint64_t>(commands[i].kind));
+      mix(static_cast<std::uint64_t>(policy.claim(i).valid() ? policy.claim(i).index() + 1 : 0));
+    }
+    StepEvents events;
+    if (t == 150) kill_robot(s.world, 3, events);
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      if (!r.alive[i]) continue;
+      if (const auto target = robot_target(s.scenario, s.world, i)) {
+        const Vec2 d = *target - r.pose[i].position();
+        const double len = std::sqrt(norm_sq(d));
+        const Vec2 p = len <= 0.05 ? *target : r.pose[i].position() + d * (0.05 / len);
+        r.pose[i] = Pose{p.x, p.y, r.pose[i].theta};
+      }
+      r.energy_pct[i] = r.state[i] == RobotState::kCharging ? std::min(100.0, r.energy_pct[i] + 2.0)
+                                                            : r.energy_pct[i] - 0.4;
+    }
+    resolve_arrivals(s.scenario, s.world, events);
+    out.pickups += static_cast<std::int64_t>(events.pickups.size());
+    out.deliveries += static_cast<std::int64_t>(events.deliveries.size());
+    out.charge_starts += static_cast<std::int64_t>(events.charge_starts.size());
+    ++s.world.iteration;
+  }
+  mix(world_hash(s.world));
+  for (const auto& [key, value] : policy.counters())
+    if (key != "message_bytes") mix(static_cast<std::uint64_t>(value));
+  return out;
+}
+
+TEST(Cbaa, ADecideOnlyRunKeepsTheOutcomeOfTheDenseLists) {
+  // Pinned when every agent held an entry for every site and scored every site: the sparse
+  // lists and the scoring within energy reach must change nothing (message_bytes aside: a
+  // message now carries only the entries its sender holds).
+  const Outcome out = decide_only_run(0);
+  EXPECT_EQ(fmt::format("{:016x}", out.hash), "f1937ffc9a078541");
+  // The run reaches every path: epochs (pick-ups), deliveries and recharges.
+  EXPECT_GT(out.pickups, 2);
+  EXPECT_GT(out.deliveries, 0);
+  EXPECT_GT(out.charge_starts, 0);
 }
 
 }  // namespace

@@ -17,7 +17,19 @@
 // neighbour in an iteration's first round, and in later rounds only if its list changed. A list
 // sent in round r arrives after comms.delay_rounds more rounds (possibly in a later iteration),
 // as in comms/gossip.hpp; a receiver that died meanwhile gets nothing.
+//
+// Sparse lists. A site nobody has bid on has the default entry (epoch 0, no winner), and merging
+// a default entry never changes one, so an agent stores only the entries it has heard, sorted by
+// site, and sends only those: the same outcome as full lists. An agent scores only the sites
+// within its energy reach (energy_reach_m); a site beyond it has an infeasible option, so no bid
+// changes. With a record horizon H each entry counts the edges it has crossed since its writer
+// (the bidder, or the winner releasing it) wrote it and is relayed only while that count is below
+// H, and entries unrefreshed for kCbaaForgetIterations are forgotten: what an agent holds and
+// sends is then bounded by the bids written within H hops in the last 10 s.
 #include "endure/policy/cbaa.hpp"
+
+#include <algorithm>
+#include <iterator>
 
 #include "endure/comms/comm_graph.hpp"
 #include "endure/motion/path_planner.hpp"
@@ -29,6 +41,30 @@ namespace endure {
 
 namespace {
 
+// What an agent believes of a site it holds no entry for: nobody has bid on it.
+const CbaaEntry kNoEntry{};
+
+bool site_before(const CbaaHeldEntry& e, std::int32_t treasure) {
+  return e.treasure < treasure;
+}
+
+// The entry of `list` for `treasure`, or null if it holds none.
+CbaaEntry* find_entry(std::vector<CbaaHeldEntry>& list, std::int32_t treasure) {
+  const auto it = std::lower_bound(list.begin(), list.end(), treasure, site_before);
+  return it != list.end() && it->treasure == treasure ? &it->entry : nullptr;
+}
+
+// The entry of `list` for `treasure`, inserted (the default entry) if missing.
+CbaaEntry& entry_for(std::vector<CbaaHeldEntry>& list, std::int32_t treasure) {
+  const auto it = std::lower_bound(list.begin(), list.end(), treasure, site_before);
+  if (it != list.end() && it->treasure == treasure) return it->entry;
+  return list.insert(it, CbaaHeldEntry{treasure, CbaaEntry{}})->entry;
+}
+
+std::int32_t site_of(TreasureId j) {
+  return static_cast<std::int32_t>(j.index());
+}
+
 // True if the entry holds a winner who confirmed the bid recently.
 bool held(const CbaaEntry& e, std::int64_t now) {
   return e.winner >= 0 && now - e.stamp <= kCbaaStaleIterations;
@@ -39,17 +75,26 @@ bool outbids(double bid, std::int32_t id, const CbaaEntry& e, std::int64_t now) 
   return !held(e, now) || bid > e.bid || (bid == e.bid && id < e.winner);
 }
 
-// Max-consensus of one entry with a neighbour's: returns true if `mine` changed.
-bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now) {
+// Max-consensus of one entry with a neighbour's (its hops already counting the edge to here):
+// returns true if `mine` changed. With `keep_shortest` (a record horizon) the same entry heard
+// by a shorter way takes that hop count, so it is relayed as far as the horizon allows.
+bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now, bool keep_shortest) {
   if (theirs.epoch != mine.epoch) {
     if (theirs.epoch < mine.epoch) return false;
     mine = theirs;  // a newer auction of this site supersedes older bids
     return true;
   }
   if (theirs.winner == mine.winner) {
-    if (theirs.stamp <= mine.stamp) return false;
-    mine = theirs;  // a fresher confirmation (or a newer bid) of the same winner
-    return true;
+    if (theirs.stamp > mine.stamp) {
+      mine = theirs;  // a fresher confirmation (or a newer bid) of the same winner
+      return true;
+    }
+    if (keep_shortest && theirs.stamp == mine.stamp && theirs.bid == mine.bid &&
+        theirs.hops < mine.hops) {
+      mine.hops = theirs.hops;
+      return true;
+    }
+    return false;
   }
   if (!held(theirs, now) || !outbids(theirs.bid, theirs.winner, mine, now)) return false;
   mine = theirs;
@@ -59,27 +104,37 @@ bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now) {
 }  // namespace
 
 CbaaPolicy::CbaaPolicy(const Scenario& scenario, std::uint64_t seed)
-    : inbox_(scenario.robot_count()),
+    : record_horizon_hops_(scenario.def().comms.record_horizon_hops),
       drop_probability_(scenario.def().comms.drop_probability),
       delay_rounds_(scenario.def().comms.delay_rounds) {
   const std::size_t n = scenario.robot_count();
   agents_.reserve(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    Agent& a = agents_.emplace_back(Rng(seed, RngPurpose::kMessageDrop, n + i));
-    a.table.assign(scenario.def().sites.treasures.size(), CbaaEntry{});
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    agents_.emplace_back(Rng(seed, RngPurpose::kMessageDrop, n + i));
+}
+
+const CbaaEntry& CbaaPolicy::belief(std::size_t i, std::size_t j) const {
+  const std::vector<CbaaHeldEntry>& list = agents_[i].list;
+  const auto treasure = static_cast<std::int32_t>(j);
+  const auto it = std::lower_bound(list.begin(), list.end(), treasure, site_before);
+  return it != list.end() && it->treasure == treasure ? it->entry : kNoEntry;
 }
 
 void CbaaPolicy::give_up_claim(std::size_t i, std::int64_t now) {
   Agent& a = agents_[i];
   if (!a.claim.valid()) return;
-  CbaaEntry& e = a.table[a.claim.index()];
-  if (e.winner == static_cast<std::int32_t>(i)) {
-    e = CbaaEntry{e.epoch + 1, 0.0, -1, now};  // auction the site afresh
+  CbaaEntry* e = find_entry(a.list, site_of(a.claim));
+  if (e != nullptr && e->winner == static_cast<std::int32_t>(i)) {
+    *e = CbaaEntry{e->epoch + 1, 0.0, now, -1, 0};  // auction the site afresh
     a.changed = true;
   }
   a.claim = TreasureId{};
   ++claim_changes_;
+}
+
+void CbaaPolicy::forget_before(std::int64_t stamp) {
+  for (Agent& a : agents_)
+    std::erase_if(a.list, [&](const CbaaHeldEntry& e) { return e.entry.stamp < stamp; });
 }
 
 namespace {
@@ -103,8 +158,11 @@ void CbaaPolicy::start_iteration(const PolicyView& view, std::size_t i,
   const RobotColumns& r = view.world.robots;
   const std::int64_t now = view.world.iteration;
   Agent& a = agents_[i];
-  evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i], 0.0,
-                     a.options);
+  // Only the sites within energy reach can be feasible, so only those are scored.
+  const Vec2 p = r.pose[i].position();
+  view.scenario.treasures_within(p, energy_reach_m(view.scenario, i, r.energy_pct[i]), a.near);
+  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], 0.0, a.near,
+                         a.options);
   if (r.carrying[i].valid()) give_up_claim(i, now);  // picked up: the task is done
   a.bidding = !r.carrying[i].valid() && r.task[i].kind != Task::Kind::kCharge;
   // The fixed threshold, checked only by an available robot (it finishes a task it holds).
@@ -123,13 +181,11 @@ void CbaaPolicy::start_iteration(const PolicyView& view, std::size_t i,
     ++recharges_;
     return;
   }
-  if (!a.bidding) return;
-  if (a.claim.valid()) {
-    CbaaEntry& e = a.table[a.claim.index()];
-    if (e.winner == static_cast<std::int32_t>(i)) {
-      e.stamp = now;  // confirm the bid, so others keep trusting it
-      a.changed = true;
-    }
+  if (!a.bidding || !a.claim.valid()) return;
+  CbaaEntry* e = find_entry(a.list, site_of(a.claim));
+  if (e != nullptr && e->winner == static_cast<std::int32_t>(i)) {
+    e->stamp = now;  // confirm the bid, so others keep trusting it
+    a.changed = true;
   }
 }
 
@@ -138,19 +194,30 @@ bool CbaaPolicy::bundle_phase(std::size_t i, std::int64_t now) {
   if (!a.bidding) return false;
   const auto id = static_cast<std::int32_t>(i);
   const TreasureId before = a.claim;
-  if (a.claim.valid() && a.table[a.claim.index()].winner != id) {
-    a.claim = TreasureId{};  // outbid: release and bid again
-    ++claim_changes_;
+  if (a.claim.valid()) {
+    const CbaaEntry* e = find_entry(a.list, site_of(a.claim));
+    if (e == nullptr || e->winner != id) {
+      a.claim = TreasureId{};  // outbid: release and bid again
+      ++claim_changes_;
+    }
   }
   if (a.claim.valid()) return a.claim != before;
-  std::vector<std::uint8_t> allowed(a.options.size(), 0);
-  for (std::size_t j = 0; j < a.options.size(); ++j)
-    allowed[j] = outbids(a.options[j].utility, id, a.table[j], now) ? 1 : 0;
-  const std::int64_t best = best_option(a.options, allowed);
+  // Both lists ascend by site, so one walk pairs each option with the entry for its site.
+  allowed_.assign(a.options.size(), 0);
+  auto held_it = a.list.cbegin();
+  for (std::size_t m = 0; m < a.options.size(); ++m) {
+    const std::int32_t j = a.near[m];
+    while (held_it != a.list.cend() && held_it->treasure < j) ++held_it;
+    const CbaaEntry& e =
+        held_it != a.list.cend() && held_it->treasure == j ? held_it->entry : kNoEntry;
+    allowed_[m] = outbids(a.options[m].utility, id, e, now) ? 1 : 0;
+  }
+  const std::int64_t best = best_option(a.options, allowed_);
   if (best < 0) return a.claim != before;
-  const auto j = static_cast<std::size_t>(best);
-  a.table[j] = CbaaEntry{a.table[j].epoch, a.options[j].utility, id, now};
-  a.claim = TreasureId{j};
+  const auto m = static_cast<std::size_t>(best);
+  CbaaEntry& e = entry_for(a.list, a.near[m]);
+  e = CbaaEntry{e.epoch, a.options[m].utility, now, id, 0};
+  a.claim = a.options[m].treasure;
   a.changed = true;
   ++claim_changes_;
   return a.claim != before;
@@ -159,18 +226,29 @@ bool CbaaPolicy::bundle_phase(std::size_t i, std::int64_t now) {
 void CbaaPolicy::consensus_round(const PolicyView& view) {
   const RobotColumns& r = view.world.robots;
   const std::size_t n = agents_.size();
-  // Synchronous round: every sender's list as it stood at the start of the round.
-  std::vector<std::uint8_t> sends(n, 0);
+  // Synchronous round: every sender's list as it stood at the start of the round, the hop to
+  // the receiver counted, entries at the horizon held back.
+  outbox_.clear();
+  outbox_begin_.assign(n + 1, 0);
+  sends_.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k) {
+    outbox_begin_[k] = outbox_.size();
     if (!r.alive[k] || !agents_[k].changed) continue;
-    sends[k] = 1;
-    inbox_[k] = agents_[k].table;
+    sends_[k] = 1;
     agents_[k].changed = false;
+    for (const CbaaHeldEntry& e : agents_[k].list) {
+      if (record_horizon_hops_ > 0 && e.entry.hops >= record_horizon_hops_) continue;
+      outbox_.push_back(e);
+      ++outbox_.back().entry.hops;
+    }
   }
-  const auto bytes = static_cast<std::int64_t>(agents_.empty() ? 0 : agents_[0].table.size()) *
-                     CbaaEntry::kWireBytes;
+  outbox_begin_[n] = outbox_.size();
   for (std::size_t k = 0; k < n; ++k) {
-    if (!sends[k]) continue;
+    if (!sends_[k]) continue;
+    const std::span<const CbaaHeldEntry> message(outbox_.data() + outbox_begin_[k],
+                                                 outbox_begin_[k + 1] - outbox_begin_[k]);
+    const std::int64_t bytes =
+        kMessageHeaderBytes + static_cast<std::int64_t>(message.size()) * CbaaHeldEntry::kWireBytes;
     for (std::int32_t to32 : view.graph.neighbors_of(k)) {
       const auto to = static_cast<std::size_t>(to32);
       if (!r.alive[to]) continue;
@@ -181,9 +259,10 @@ void CbaaPolicy::consensus_round(const PolicyView& view) {
         continue;
       }
       if (delay_rounds_ > 0)
-        in_flight_.push_back({exchange_rounds_ + 1 + delay_rounds_, to32, inbox_[k]});
+        in_flight_.push_back({exchange_rounds_ + 1 + delay_rounds_, to32,
+                              std::vector<CbaaHeldEntry>(message.begin(), message.end())});
       else
-        deliver(view, to, inbox_[k]);
+        deliver(view, to, message);
     }
   }
   ++exchange_rounds_;
@@ -192,7 +271,7 @@ void CbaaPolicy::consensus_round(const PolicyView& view) {
   for (std::size_t m = 0; m < in_flight_.size(); ++m) {
     InFlight& f = in_flight_[m];
     if (f.deliver_round <= exchange_rounds_)
-      deliver(view, static_cast<std::size_t>(f.to), f.table);
+      deliver(view, static_cast<std::size_t>(f.to), f.entries);
     else if (keep++ != m)
       in_flight_[keep - 1] = std::move(f);
   }
@@ -200,17 +279,38 @@ void CbaaPolicy::consensus_round(const PolicyView& view) {
 }
 
 void CbaaPolicy::deliver(const PolicyView& view, std::size_t to,
-                         const std::vector<CbaaEntry>& table) {
+                         std::span<const CbaaHeldEntry> entries) {
   if (!view.world.robots.alive[to]) return;
   Agent& receiver = agents_[to];
-  for (std::size_t j = 0; j < receiver.table.size(); ++j)
-    receiver.changed |= merge(receiver.table[j], table[j], view.world.iteration);
+  const std::int64_t now = view.world.iteration;
+  const bool keep_shortest = record_horizon_hops_ > 0;
+  // Both lists ascend by site: merge the entries the receiver holds in place, collect the rest.
+  additions_.clear();
+  auto mine = receiver.list.begin();
+  for (const CbaaHeldEntry& theirs : entries) {
+    while (mine != receiver.list.end() && mine->treasure < theirs.treasure) ++mine;
+    if (mine != receiver.list.end() && mine->treasure == theirs.treasure) {
+      receiver.changed |= merge(mine->entry, theirs.entry, now, keep_shortest);
+      continue;
+    }
+    CbaaHeldEntry added{theirs.treasure, CbaaEntry{}};
+    if (merge(added.entry, theirs.entry, now, keep_shortest)) additions_.push_back(added);
+  }
+  if (additions_.empty()) return;
+  receiver.changed = true;
+  merged_.clear();
+  std::merge(receiver.list.begin(), receiver.list.end(), additions_.begin(), additions_.end(),
+             std::back_inserter(merged_), [](const CbaaHeldEntry& a, const CbaaHeldEntry& b) {
+               return a.treasure < b.treasure;
+             });
+  receiver.list.swap(merged_);
 }
 
 void CbaaPolicy::decide(const PolicyView& view, std::vector<Command>& commands) {
   const RobotColumns& r = view.world.robots;
   const std::size_t n = r.size();
   const std::int64_t now = view.world.iteration;
+  if (record_horizon_hops_ > 0) forget_before(now - kCbaaForgetIterations);
   for (std::size_t i = 0; i < n; ++i) {
     if (!r.alive[i]) continue;
     start_iteration(view, i, commands);

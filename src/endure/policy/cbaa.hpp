@@ -4,9 +4,15 @@
 // policy.cbaa_low_battery_pct an idle robot charges at the nearest station up to
 // policy.cbaa_charge_target_pct. Each robot runs its own agent: its winning-bid list y, its
 // winner list z, and what reached it from its neighbours over the communication graph.
+//
+// The lists are sparse: an agent holds an entry only for the sites it has heard a bid or a
+// release of, sorted by site, and sends only those. With comms.record_horizon_hops = H > 0 an
+// entry is relayed only within H hops of the bidder that wrote it and forgotten after
+// kCbaaForgetIterations without a refresh (docs/architecture.md, "Allocation at scale").
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "endure/core/ids.hpp"
@@ -20,6 +26,11 @@ namespace endure {
 /// it (dead, or cut off), so others may bid on the treasure again.
 inline constexpr std::int64_t kCbaaStaleIterations = 30;
 
+/// With a record horizon (comms.record_horizon_hops > 0), an entry stamped this many iterations
+/// ago is forgotten, so an agent holds the bids of the last 10 s near it, not of every site it
+/// ever heard of. Much longer than kCbaaStaleIterations: a forgotten bid had long stopped counting.
+inline constexpr std::int64_t kCbaaForgetIterations = 10 * kCbaaStaleIterations;
+
 /// A robot with no feasible task tops up only when at least this far (pct) below the charge
 /// target, so a full robot with nothing to do does not shuttle on and off a pad.
 inline constexpr double kCbaaTopUpMarginPct = 5.0;
@@ -30,33 +41,46 @@ inline constexpr double kCbaaTopUpMarginPct = 5.0;
 struct CbaaEntry {
   std::int64_t epoch = 0;
   double bid = 0.0;          ///< y_j: the winning bid (utility U_ij of the winner)
-  std::int32_t winner = -1;  ///< z_j: the winning robot, -1 for none
   std::int64_t stamp = -1;   ///< iteration the winner last confirmed the bid
+  std::int32_t winner = -1;  ///< z_j: the winning robot, -1 for none
+  std::int32_t hops = 0;     ///< edges it crossed since its writer wrote it (0: the holder did)
+};
 
-  /// Bytes one entry takes on the wire (fixed-size encoding), for the message_bytes metric.
-  static constexpr std::int64_t kWireBytes = 28;
+/// An entry of an agent's sparse list: its belief about treasure site `treasure`.
+struct CbaaHeldEntry {
+  std::int32_t treasure = -1;
+  CbaaEntry entry;
+
+  /// Bytes one entry takes on the wire (site 4, epoch 8, bid 8, stamp 8, winner 4, hops 4).
+  static constexpr std::int64_t kWireBytes = 36;
 };
 
 class CbaaPolicy final : public Policy {
  public:
+  /// Bytes a message takes on the wire besides its entries (sender and entry count).
+  static constexpr std::int64_t kMessageHeaderBytes = 8;
+
   CbaaPolicy(const Scenario& scenario, std::uint64_t seed);
   std::string_view name() const override { return "cbaa"; }
   void decide(const PolicyView& view, std::vector<Command>& commands) override;
   PolicyCounters counters() const override;
 
-  /// Robot i's belief about treasure j (for tests).
-  const CbaaEntry& belief(std::size_t i, std::size_t j) const { return agents_[i].table[j]; }
+  /// Robot i's belief about treasure j (a default entry if it holds none), for tests.
+  const CbaaEntry& belief(std::size_t i, std::size_t j) const;
+  /// Every entry robot i holds, by ascending site.
+  std::span<const CbaaHeldEntry> entries_of(std::size_t i) const { return agents_[i].list; }
   /// The treasure robot i's agent holds in the auction, or invalid.
   TreasureId claim(std::size_t i) const { return agents_[i].claim; }
 
  private:
   struct Agent {
     explicit Agent(Rng drop_stream) : drop(drop_stream) {}
-    std::vector<CbaaEntry> table;         ///< y and z, one entry per treasure
-    std::vector<TreasureOption> options;  ///< this iteration's bids c_ij and feasibility
+    std::vector<CbaaHeldEntry> list;      ///< y and z: the entries heard, by ascending site
+    std::vector<std::int32_t> near;       ///< sites within energy reach this iteration, ascending
+    std::vector<TreasureOption> options;  ///< this iteration's bids c_ij and feasibility, as near
     TreasureId claim;                     ///< the treasure this agent believes it won
     bool bidding = false;                 ///< idle (or heading to its claim) and not charging
-    bool changed = true;                  ///< table changed since it last sent it
+    bool changed = true;                  ///< list changed since it last sent it
     Rng drop;                             ///< message loss stream (comms.drop_probability)
   };
 
@@ -64,18 +88,26 @@ class CbaaPolicy final : public Policy {
   bool bundle_phase(std::size_t i, std::int64_t now);
   void consensus_round(const PolicyView& view);
   void give_up_claim(std::size_t i, std::int64_t now);
+  void forget_before(std::int64_t stamp);
 
   /// A list on its way to a neighbour: comms.delay_rounds extra rounds in transit.
   struct InFlight {
     std::int64_t deliver_round;
     std::int32_t to;
-    std::vector<CbaaEntry> table;
+    std::vector<CbaaHeldEntry> entries;
   };
-  void deliver(const PolicyView& view, std::size_t to, const std::vector<CbaaEntry>& table);
+  void deliver(const PolicyView& view, std::size_t to, std::span<const CbaaHeldEntry> entries);
 
   std::vector<Agent> agents_;
-  std::vector<std::vector<CbaaEntry>> inbox_;  ///< scratch: tables sent this round
-  std::vector<InFlight> in_flight_;            ///< delayed lists, in sending order
+  std::int64_t record_horizon_hops_ = 0;
+  std::vector<CbaaHeldEntry> outbox_;  ///< scratch: this round's messages, sender by sender
+  std::vector<std::size_t>
+      outbox_begin_;                 ///< scratch: sender k's entries start at [k], end at [k+1]
+  std::vector<std::uint8_t> sends_;  ///< scratch: whether robot k sends this round
+  std::vector<CbaaHeldEntry> additions_;  ///< scratch: entries new to a receiver
+  std::vector<CbaaHeldEntry> merged_;     ///< scratch: a receiver's list with the additions
+  std::vector<std::uint8_t> allowed_;     ///< scratch: the options a bid may take
+  std::vector<InFlight> in_flight_;       ///< delayed lists, in sending order
   double drop_probability_ = 0.0;
   std::int64_t delay_rounds_ = 0;
   std::int64_t messages_sent_ = 0;
