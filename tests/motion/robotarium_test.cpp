@@ -230,9 +230,10 @@ TEST(CountViolations, ActuatorUsesUnthresholdedCommandsAndSkipsIgnoredRobots) {
 namespace endure {
 namespace {
 
-// Large teams go through the neighbour grid; the counts and the running minimum must be the
-// plain pair loop's exactly, on dense and on sparse teams (where the first step finds no pair
-// within the grid's first reach and falls back).
+// Large teams go through the neighbour grid, or take their pairs from the step's near pairs when
+// those reach far enough; the counts and the running minimum must be the plain pair loop's
+// exactly, on dense and on sparse teams (where the first step finds no pair within the grid's
+// first reach and falls back, and the near pairs never reach the closest pair).
 TEST(CountViolations, LargeTeamsCountExactlyAsThePlainPairLoop) {
   std::mt19937_64 rng(9);
   for (const double half_width_m : {1.5, 40.0}) {
@@ -240,10 +241,14 @@ TEST(CountViolations, LargeTeamsCountExactlyAsThePlainPairLoop) {
     std::vector<Pose> poses(150);
     for (Pose& p : poses) p = {coord(rng), coord(rng) * 0.6, turn(rng)};
     const std::vector<Twist> still(poses.size());
-    ViolationCounts grid_counts, plain;
-    ViolationScratch scratch;
+    ViolationCounts grid_counts, near_counts, plain;
+    ViolationScratch scratch, near_scratch;
+    NearPairs near;
+    SpatialGrid near_grid;
     for (int step = 0; step < 5; ++step) {
       count_violations(poses, still, kV2, grid_counts, scratch);
+      find_near_pairs(poses, 1.0, near_grid, near);
+      count_violations(poses, still, kV2, near_counts, near_scratch, {}, {}, &near);
       // The plain loop, as the Robotarium's _validate does it.
       std::int64_t close = 0;
       for (std::size_t i = 0; i < poses.size(); ++i)
@@ -260,6 +265,8 @@ TEST(CountViolations, LargeTeamsCountExactlyAsThePlainPairLoop) {
       plain.collision_pairs += close;
       ASSERT_EQ(grid_counts.collision_pairs, plain.collision_pairs) << half_width_m;
       ASSERT_EQ(grid_counts.min_distance_m, plain.min_distance_m) << half_width_m;
+      ASSERT_EQ(near_counts.collision_pairs, plain.collision_pairs) << half_width_m;
+      ASSERT_EQ(near_counts.min_distance_m, plain.min_distance_m) << half_width_m;
       for (Pose& p : poses) p.x += 0.01 * coord(rng) / half_width_m;  // move a little
     }
     EXPECT_GT(grid_counts.collision_pairs + (half_width_m > 10 ? 1 : 0), 0);

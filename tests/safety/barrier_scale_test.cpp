@@ -107,6 +107,42 @@ TEST_P(FastPath, DecentralisedBarrierKeepsEveryPairRowItCovers) {
   EXPECT_GT(binding, 0);  // some pair rows were tight: the check was not vacuous
 }
 
+// The fast paths take their candidate pairs from the step's near pairs when those reach the cutoff
+// plus both look-ahead offsets, and sweep their own grid otherwise: the answer and the work are the
+// same bit for bit either way. Lists from 0.45 to 0.6 m reach the cutoff (about 0.43 m for v1)
+// but not always the offsets as well.
+TEST_P(FastPath, NearPairsGiveTheSameAnswerAsTheBarriersOwnGrid) {
+  const RobotariumProfile profile = profile_named(GetParam());
+  for (const bool decentralized : {false, true})
+    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+      const Crowd c = crowd(40, seed % 2 ? 0.3 : 0.4, seed);
+      const BarrierOptions options{true, decentralized};
+      UnicycleBarrier own(profile, {}, options);
+      BarrierStats own_stats;
+      std::vector<Twist> expected = c.nominal;
+      const bool ok = own.filter(c.poses, expected, own_stats, c.fixed);
+      for (const double radius_m : {1.0, 0.6, 0.55, 0.5, 0.45, 0.2}) {
+        SCOPED_TRACE(testing::Message()
+                     << "seed " << seed << " radius " << radius_m << " dec " << decentralized);
+        NearPairs near;
+        SpatialGrid grid;
+        find_near_pairs(c.poses, radius_m, grid, near);
+        UnicycleBarrier shared(profile, {}, options);
+        BarrierStats stats;
+        std::vector<Twist> t = c.nominal;
+        ASSERT_EQ(shared.filter(c.poses, t, stats, c.fixed, {}, &near), ok);
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          ASSERT_EQ(t[i].v, expected[i].v) << "robot " << i;
+          ASSERT_EQ(t[i].omega, expected[i].omega) << "robot " << i;
+        }
+        EXPECT_EQ(stats.subproblems, own_stats.subproblems);
+        EXPECT_EQ(stats.active_rows, own_stats.active_rows);
+        EXPECT_EQ(stats.pair_rows, own_stats.pair_rows);
+        EXPECT_EQ(stats.rebuilds, own_stats.rebuilds);
+      }
+    }
+}
+
 INSTANTIATE_TEST_SUITE_P(BothProfiles, FastPath, testing::Values("v1", "v2"));
 
 // Slow commands in a tight crowd: robots pushed apart answer faster than any nominal command,

@@ -10,9 +10,9 @@ namespace {
 
 // Per-thread scratch buffers, so that rebuilding a graph every iteration allocates nothing.
 struct Scratch {
-  std::vector<std::int32_t> edges;    // pairs (i, j) as they are found
-  std::vector<std::int32_t> offsets;  // write cursor per row
-  std::vector<std::int32_t> stack;    // component flood fill
+  NearPairs near;                    // the pairs within range, when the caller gives none
+  std::vector<std::int32_t> cursor;  // write cursor per row
+  std::vector<std::int32_t> stack;   // component flood fill
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -42,27 +42,28 @@ void sort_row(std::int32_t* begin, std::int32_t* end) {
   }
 }
 
-// Builds the CSR rows from one sweep over the pairs: count each robot's degree, scatter every
-// pair into the rows of both ends, then sort each (short) row ascending.
-template <class ForEachPair>
-void fill_adjacency(std::size_t n, ForEachPair&& for_each_pair, Scratch& tmp, CommGraph& out) {
-  tmp.edges.clear();
-  for_each_pair([&](std::size_t i, std::size_t j) {
-    tmp.edges.push_back(static_cast<std::int32_t>(i));
-    tmp.edges.push_back(static_cast<std::int32_t>(j));
-  });
+// Builds the CSR rows from the pairs whose robots are both alive: count each robot's degree,
+// scatter every pair into the rows of both ends, then sort each (short) row ascending.
+void fill_adjacency(std::size_t n, std::span<const RobotPair> pairs,
+                    std::span<const std::uint8_t> alive, std::vector<std::int32_t>& cursor,
+                    CommGraph& out) {
+  const auto linked = [&](const RobotPair& p) {
+    return alive[static_cast<std::size_t>(p.i)] != 0 && alive[static_cast<std::size_t>(p.j)] != 0;
+  };
   out.offsets.assign(n + 1, 0);
-  for (const std::int32_t e : tmp.edges) ++out.offsets[static_cast<std::size_t>(e) + 1];
+  for (const RobotPair& p : pairs)
+    if (linked(p)) {
+      ++out.offsets[static_cast<std::size_t>(p.i) + 1];
+      ++out.offsets[static_cast<std::size_t>(p.j) + 1];
+    }
   for (std::size_t i = 0; i < n; ++i) out.offsets[i + 1] += out.offsets[i];
-  out.neighbors.resize(tmp.edges.size());
-  std::vector<std::int32_t>& cursor = tmp.offsets;
+  out.neighbors.resize(static_cast<std::size_t>(out.offsets[n]));
   cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
-  for (std::size_t k = 0; k < tmp.edges.size(); k += 2) {
-    const auto i = static_cast<std::size_t>(tmp.edges[k]);
-    const auto j = static_cast<std::size_t>(tmp.edges[k + 1]);
-    out.neighbors[static_cast<std::size_t>(cursor[i]++)] = tmp.edges[k + 1];
-    out.neighbors[static_cast<std::size_t>(cursor[j]++)] = tmp.edges[k];
-  }
+  for (const RobotPair& p : pairs)
+    if (linked(p)) {
+      out.neighbors[static_cast<std::size_t>(cursor[static_cast<std::size_t>(p.i)]++)] = p.j;
+      out.neighbors[static_cast<std::size_t>(cursor[static_cast<std::size_t>(p.j)]++)] = p.i;
+    }
   for (std::size_t i = 0; i < n; ++i)
     sort_row(out.neighbors.data() + out.offsets[i], out.neighbors.data() + out.offsets[i + 1]);
 }
@@ -108,34 +109,27 @@ void build_comm_graph_brute_force(std::span<const Pose> poses, std::span<const s
   check_inputs(poses, alive, range_m);
   const std::size_t n = poses.size();
   const double range_sq = range_m * range_m;
-  auto for_each_pair = [&](auto&& f) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!alive[i]) continue;
-      for (std::size_t j = i + 1; j < n; ++j)
-        if (alive[j] && in_range(poses[i].position(), poses[j].position(), range_sq)) f(i, j);
-    }
-  };
-  fill_adjacency(n, for_each_pair, scratch(), out);
+  NearPairs& near = scratch().near;
+  near.radius_m = range_m;
+  near.pairs.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j)
+      if (in_range(poses[i].position(), poses[j].position(), range_sq))
+        near.pairs.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
+  build_comm_graph(near, alive, out);
+}
+
+void build_comm_graph(const NearPairs& near, std::span<const std::uint8_t> alive, CommGraph& out) {
+  fill_adjacency(alive.size(), near.pairs, alive, scratch().cursor, out);
   label_components(out, scratch().stack);
 }
 
 void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
                       double range_m, CommGraph& out, SpatialGrid& grid) {
-  if (poses.size() < kCommGraphGridThreshold) {
-    build_comm_graph_brute_force(poses, alive, range_m, out);
-    return;
-  }
   check_inputs(poses, alive, range_m);
-  // A zero range still links robots on the same spot; the grid needs a positive cell.
-  grid.set_cell_size(std::max(range_m, 1e-6));
-  grid.build(poses);
-  auto for_each_pair = [&](auto&& f) {
-    grid.for_each_pair_within(range_m, [&](std::size_t i, std::size_t j) {
-      if (alive[i] && alive[j]) f(i, j);
-    });
-  };
-  fill_adjacency(poses.size(), for_each_pair, scratch(), out);
-  label_components(out, scratch().stack);
+  NearPairs& near = scratch().near;
+  find_near_pairs(poses, range_m, grid, near);
+  build_comm_graph(near, alive, out);
 }
 
 void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "endure/core/near_pairs.hpp"
 #include "endure/core/spatial_grid.hpp"
 #include "endure/core/vec2.hpp"
 
@@ -38,10 +39,6 @@ struct CommGraph {
   std::size_t robot_count() const { return component.size(); }
 };
 
-/// Below this many robots the graph is built by checking all pairs; at or above it, with a
-/// SpatialGrid. Both give identical graphs.
-inline constexpr std::size_t kCommGraphGridThreshold = 48;
-
 /// Builds the disc graph into `out`, reusing its buffers and `grid` (no allocation once sized).
 /// alive[i] != 0 marks robot i alive; range_m is comm_range_m (edge when distance <= range_m).
 void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
@@ -49,6 +46,9 @@ void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t>
 /// As above with a grid scratch owned by the calling thread.
 void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
                       double range_m, CommGraph& out);
+/// Builds the graph from the pairs within the range (near.radius_m = comm_range_m), keeping
+/// those whose robots are both alive; alive.size() is the robot count.
+void build_comm_graph(const NearPairs& near, std::span<const std::uint8_t> alive, CommGraph& out);
 /// As above, returning a fresh graph.
 CommGraph build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
                            double range_m);

@@ -2,6 +2,7 @@
 list(APPEND ENDURE_SOURCES
   core/errors.cpp
   core/geometry.cpp
+  core/near_pairs.cpp
   core/rng.cpp
   core/spatial_grid.cpp
 )

@@ -26,13 +26,14 @@ constexpr std::size_t kGridMinRobots = 32;
 constexpr double kFirstReachM = 1.0;
 
 // Every pair i<j whose collision-circle centres are within `diameter`, and the running minimum
-// distance. Only pairs closer than max(diameter, min_distance) can change either, so the grid
-// visits just those. On the first step (minimum still infinite) it tries a reach of
+// distance. Only pairs closer than max(diameter, min_distance) can change either, so only those
+// are visited: from `near` when its radius covers that reach (centres are `offset_m` from the
+// robots'), else from a grid. On the first step (minimum still infinite) the grid tries a reach of
 // kFirstReachM: if any pair is that close, the closest pair is among those visited. Small teams,
-// and teams with no pair that close, take the plain loop. Both compute d the same way, so the
-// results are identical.
-std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter, double& min_distance,
-                               SpatialGrid& grid) {
+// and teams with no pair that close, take the plain loop. Every path computes d the same way, so
+// the results are identical.
+std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter, double offset_m,
+                               double& min_distance, SpatialGrid& grid, const NearPairs* near) {
   std::int64_t pairs = 0;
   const auto visit = [&](std::size_t i, std::size_t j) {
     const double dx = centres[i].x - centres[j].x;
@@ -46,15 +47,26 @@ std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter, d
     for (std::size_t i = 0; i + 1 < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) visit(i, j);
   };
+  const double reach_m =
+      std::max(diameter, std::isfinite(min_distance) ? min_distance : kFirstReachM);
+  // A hair wider than the reach, so rounding cannot drop a pair that counts.
+  const double wide_reach_m = reach_m * (1.0 + 1e-9) + 1e-12;
+  if (near != nullptr && std::isfinite(min_distance) && near->covers(reach_m, offset_m)) {
+    const double wide_reach_sq = wide_reach_m * wide_reach_m;
+    for (const RobotPair& p : near->pairs) {
+      const Vec2 d =
+          centres[static_cast<std::size_t>(p.j)] - centres[static_cast<std::size_t>(p.i)];
+      if (d.x * d.x + d.y * d.y <= wide_reach_sq)
+        visit(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
+    }
+    return pairs;
+  }
   if (n < kGridMinRobots) {
     plain_loop();
     return pairs;
   }
   grid.build(centres);
-  const double reach_m =
-      std::max(diameter, std::isfinite(min_distance) ? min_distance : kFirstReachM);
-  // A hair wider than the reach, so rounding in the grid's squared test cannot drop a pair.
-  grid.for_each_pair_within(reach_m * (1.0 + 1e-9) + 1e-12, visit);
+  grid.for_each_pair_within(wide_reach_m, visit);
   if (!std::isfinite(min_distance)) plain_loop();  // no pair within the first reach
   return pairs;
 }
@@ -222,7 +234,7 @@ bool at_position(Vec2 p, Vec2 goal, double tolerance_m) {
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
                       ViolationScratch& scratch, std::span<const std::uint8_t> ignore,
-                      std::span<const Heading> headings) {
+                      std::span<const Heading> headings, const NearPairs* near) {
   ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
   ENDURE_ASSERT(ignore.empty() || ignore.size() == poses.size(), "one ignore flag per robot");
   ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per robot");
@@ -240,8 +252,8 @@ void count_violations(std::span<const Pose> poses, std::span<const Twist> comman
     const Heading h = headings.empty() ? heading_of(p.theta) : headings[i];
     centres.push_back({p.x + off * h.cos, p.y + off * h.sin});
   }
-  const std::int64_t pairs =
-      count_close_pairs(centres, profile.collision_diameter_m, counts.min_distance_m, scratch.grid);
+  const std::int64_t pairs = count_close_pairs(centres, profile.collision_diameter_m, off,
+                                               counts.min_distance_m, scratch.grid, near);
   counts.collision_pairs += pairs;
   if (pairs > 0) ++counts.collision_steps;
 

@@ -9,6 +9,7 @@
 #include <span>
 #include <vector>
 
+#include "endure/core/near_pairs.hpp"
 #include "endure/core/spatial_grid.hpp"
 #include "endure/core/vec2.hpp"
 #include "endure/motion/robotarium_profile.hpp"
@@ -106,11 +107,12 @@ struct ViolationScratch {
 /// Adds one step's violations to `counts`, on PRE-step poses and UNTHRESHOLDED commands, as the
 /// simulator does before it thresholds and integrates (§3 step 2, §4). Robots with
 /// `ignore[i] != 0` (e.g. dead) skip the actuator check but still count as bodies. `headings`,
-/// if given, are heading_of() the poses.
+/// if given, are heading_of() the poses; `near`, if given, are the pairs of these poses within
+/// some radius, used instead of a grid sweep whenever the radius is wide enough.
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
                       ViolationScratch& scratch, std::span<const std::uint8_t> ignore = {},
-                      std::span<const Heading> headings = {});
+                      std::span<const Heading> headings = {}, const NearPairs* near = nullptr);
 /// The same with fresh buffers, for one-off checks.
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,

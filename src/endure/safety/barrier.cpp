@@ -99,7 +99,7 @@ DenseQp UnicycleBarrier::last_qp() const {
 
 bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twists,
                              BarrierStats& stats, std::span<const std::uint8_t> fixed,
-                             std::span<const Heading> headings) {
+                             std::span<const Heading> headings, const NearPairs* near) {
   ENDURE_ASSERT(twists.size() == poses.size(), "one twist per pose");
   ENDURE_ASSERT(fixed.empty() || fixed.size() == poses.size(), "one fixed flag per pose");
   ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per pose");
@@ -112,6 +112,8 @@ bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twist
     return true;
   }
   prepare(poses, twists, fixed, headings);
+  near_ = near;
+  grid_built_ = false;
   if (free_.empty()) {
     map_back(twists);
     return true;
@@ -200,12 +202,31 @@ bool UnicycleBarrier::solve_dense(BarrierStats& stats) {
   return solve_qp(free_, all_pairs_, stats);
 }
 
+const SpatialGrid& UnicycleBarrier::points_grid() {
+  if (!grid_built_) grid_.build(point_);
+  grid_built_ = true;
+  return grid_;
+}
+
 void UnicycleBarrier::collect_pairs(double cutoff_m) {
   pairs_.clear();
-  grid_.for_each_pair_within(cutoff_m, [&](std::size_t i, std::size_t j) {
+  const auto keep = [&](std::size_t i, std::size_t j) {
     if (fixed_[i] && fixed_[j]) return;  // nothing either can do
     pairs_.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
-  });
+  };
+  // Look-ahead points are barrier_projection_m from the robot centres, so two of them within the
+  // cutoff belong to robots within cutoff + 2 d.
+  if (near_ != nullptr && near_->covers(cutoff_m, profile_.barrier_projection_m)) {
+    const double cutoff_sq = cutoff_m * cutoff_m;
+    for (const RobotPair& p : near_->pairs) {
+      // The grid's squared test, so both sources keep the same pairs.
+      const Vec2 d = point_[p.j] - point_[p.i];
+      if (d.x * d.x + d.y * d.y <= cutoff_sq)
+        keep(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
+    }
+    return;
+  }
+  points_grid().for_each_pair_within(cutoff_m, keep);
 }
 
 void UnicycleBarrier::sort_pairs_by_robots() {
@@ -229,7 +250,6 @@ double UnicycleBarrier::largest_speed() const {
 }
 
 bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
-  grid_.build(point_);
   const double gain = profile_.barrier_gain;
   const double ds = profile_.barrier_safety_radius_m;
   double speed_bound = largest_speed();  // u_ holds u_hat before any solve
@@ -297,8 +317,7 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
   return ok;
 }
 
-bool UnicycleBarrier::dropped_rows_hold(double cutoff_m, double speed_bound_mps,
-                                        double speed_mps) const {
+bool UnicycleBarrier::dropped_rows_hold(double cutoff_m, double speed_bound_mps, double speed_mps) {
   const double gain = profile_.barrier_gain;
   const double ds_sq = profile_.barrier_safety_radius_m * profile_.barrier_safety_radius_m;
   // Beyond this reach no row can bind even at the fastest answer (pair_row_cutoff_m()).
@@ -311,7 +330,7 @@ bool UnicycleBarrier::dropped_rows_hold(double cutoff_m, double speed_bound_mps,
     // A dropped row of two robots within the bound is slack by the cutoff's construction.
     if (speed_of(static_cast<std::size_t>(k)) <= speed_bound_mps) continue;
     bool holds = true;
-    grid_.for_each_neighbor(point_[k], reach_m, [&](std::size_t j, double d2) {
+    points_grid().for_each_neighbor(point_[k], reach_m, [&](std::size_t j, double d2) {
       // Rows within the cutoff were in the solved QPs (same squared test as collect_pairs()).
       if (static_cast<std::int32_t>(j) == k || d2 <= cutoff_sq || !holds) return;
       const Vec2 d = point_[k] - point_[j];
@@ -343,7 +362,6 @@ bool UnicycleBarrier::nominal_is_feasible(std::int32_t i) const {
 }
 
 bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
-  grid_.build(point_);
   const double gain = profile_.barrier_gain;
   const double ds = profile_.barrier_safety_radius_m;
   double speed_bound = largest_speed();
@@ -412,6 +430,7 @@ bool UnicycleBarrier::solve_qp(std::span<const std::int32_t> robots,
     g_[2 * k + 1] = -u_hat_[2 * i + 1];
   }
   add_pair_rows(pairs);
+  stats.pair_rows += rows_;
   add_boundary_rows(robots);
   add_octagon_rows(robots);
   add_obstacle_rows(robots);

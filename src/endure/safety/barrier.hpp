@@ -6,6 +6,7 @@
 #include <span>
 #include <vector>
 
+#include "endure/core/near_pairs.hpp"
 #include "endure/core/spatial_grid.hpp"
 #include "endure/core/vec2.hpp"
 #include "endure/motion/robotarium.hpp"
@@ -21,16 +22,11 @@ struct BarrierStats {
   std::int64_t subproblems = 0;  ///< QPs actually solved: 1 dense, one per cluster or per robot
   std::int64_t failures = 0;     ///< filter() calls where some QP was infeasible or hit its limit
   std::int64_t active_rows = 0;  ///< active constraints at the optimum, summed
+  std::int64_t pair_rows = 0;    ///< pair rows built into the QPs, summed
   std::int64_t iterations = 0;   ///< solver iterations, summed
   std::int64_t rebuilds = 0;     ///< fast path: a pair-row cutoff proved too short and was widened
   std::int64_t rows_rechecked =
       0;  ///< fast path: the speed bound broke, but every dropped row held
-};
-
-/// Two robots (indices into the pose array, i < j) that get a pair row.
-struct RobotPair {
-  std::int32_t i = 0;
-  std::int32_t j = 0;
 };
 
 /// How the barrier is solved (docs/architecture.md, "Barrier at scale").
@@ -79,9 +75,12 @@ class UnicycleBarrier {
   /// so its pair rows constrain only the other robot. Returns false if a QP failed (v1: the last
   /// iterate is used; v2: every robot is commanded zero, or with the decentralised barrier the
   /// robot whose QP failed). With fewer than 2 robots the commands are returned unchanged (fixed
-  /// robots are still zeroed). `headings`, if given, are heading_of() the poses.
+  /// robots are still zeroed). `headings`, if given, are heading_of() the poses. `near`, if
+  /// given, are the pairs of these poses within some radius: the fast paths take their candidate
+  /// pairs from it instead of sweeping a grid whenever the radius covers the cutoff.
   bool filter(std::span<const Pose> poses, std::span<Twist> twists, BarrierStats& stats,
-              std::span<const std::uint8_t> fixed = {}, std::span<const Heading> headings = {});
+              std::span<const std::uint8_t> fixed = {}, std::span<const Heading> headings = {},
+              const NearPairs* near = nullptr);
 
   /// The last QP solved (the whole one, or the last cluster's / robot's): H = I, g = -u_hat.
   /// Variables are the SI velocities (x, y) of its robots, in robot order. Empty if none.
@@ -99,8 +98,11 @@ class UnicycleBarrier {
   bool solve_dense(BarrierStats& stats);
   bool solve_clustered(BarrierStats& stats);
   bool solve_decentralized(BarrierStats& stats);
-  // Candidate pairs within `cutoff_m` into pairs_, in the grid's (deterministic) order.
+  // Candidate pairs within `cutoff_m` into pairs_, from near_ when it covers the cutoff, else from
+  // the grid; the callers sort them, so the two orders give the same QPs.
   void collect_pairs(double cutoff_m);
+  // The grid over the look-ahead points, built on first use in a filter() call.
+  const SpatialGrid& points_grid();
   // Sorts pairs_ by (i, j), the reference's row order.
   void sort_pairs_by_robots();
   double largest_speed() const;
@@ -108,7 +110,7 @@ class UnicycleBarrier {
   // `cutoff_m` still holds at the answer, which then is the full QP's optimum (the full QP's
   // feasible set lies inside the reduced one's), so no rebuild is needed. Only rows of robots
   // faster than the bound can be violated, so only those are checked.
-  bool dropped_rows_hold(double cutoff_m, double speed_bound_mps, double speed_mps) const;
+  bool dropped_rows_hold(double cutoff_m, double speed_bound_mps, double speed_mps);
   // True if robot i's nominal velocity satisfies its own (boundary, octagon) rows exactly.
   bool nominal_is_feasible(std::int32_t i) const;
   // Builds and solves the QP over `robots` (all free) with the pair rows `pairs`; writes u_.
@@ -127,6 +129,8 @@ class UnicycleBarrier {
   BarrierOptions options_;
   QpSolver solver_;
   SpatialGrid grid_;
+  bool grid_built_ = false;          // grid_ holds this filter() call's points
+  const NearPairs* near_ = nullptr;  // the candidate pairs of this filter() call, if any
   int n_robots_ = 0;
   int vars_ = 0;  // variables of the QP being built: 2 per robot in it
   int rows_ = 0;

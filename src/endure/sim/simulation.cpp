@@ -43,15 +43,18 @@ Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uin
   previous_poses_.resize(n);
   fixed_.resize(n, 0);
   distance_m_.resize(n, 0.0);
-  build_comm_graph(world_.robots.pose, world_.robots.alive, scenario_.def().comms.comm_range_m,
-                   graph_);
+  find_near_pairs(world_.robots.pose, scenario_.def().comms.comm_range_m, near_grid_, near_pairs_);
+  build_comm_graph(near_pairs_, world_.robots.alive, graph_);
 }
 
 void Simulation::step() {
   events_.clear();
   apply_faults(faults_, world_, events_);
   RobotColumns& robots = world_.robots;
-  build_comm_graph(robots.pose, robots.alive, scenario_.def().comms.comm_range_m, graph_);
+  // One sweep for the pairs within the communication range; the barrier and the collision count
+  // take their (closer) pairs from it too. Poses do not change until step_unicycles().
+  find_near_pairs(robots.pose, scenario_.def().comms.comm_range_m, near_grid_, near_pairs_);
+  build_comm_graph(near_pairs_, robots.alive, graph_);
   std::fill(commands_.begin(), commands_.end(), Command{});
   policy_->decide(PolicyView{scenario_, world_, graph_, planner_}, commands_);
   apply_commands(scenario_, world_, commands_);
@@ -59,11 +62,11 @@ void Simulation::step() {
   track_goals(scenario_, world_, planner_, profile_, headings_, twists_);
   if (scenario_.def().safety.barrier) {
     for (std::size_t i = 0; i < robots.size(); ++i) fixed_[i] = robots.alive[i] ? 0 : 1;
-    if (!barrier_.filter(robots.pose, twists_, barrier_stats_, fixed_, headings_))
+    if (!barrier_.filter(robots.pose, twists_, barrier_stats_, fixed_, headings_, &near_pairs_))
       ++events_.barrier_failures;
   }
   count_violations(robots.pose, twists_, profile_, violations_, violation_scratch_, fixed_,
-                   headings_);
+                   headings_, &near_pairs_);
   std::copy(robots.pose.begin(), robots.pose.end(), previous_poses_.begin());
   step_unicycles(robots.pose, twists_, profile_, headings_);
   apply_energy(scenario_, world_, previous_poses_, distance_m_, events_);

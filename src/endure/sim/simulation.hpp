@@ -53,6 +53,8 @@ class Simulation {
   std::unique_ptr<Policy> policy_;
   FaultSchedule faults_;
   // Per-iteration buffers, kept to avoid allocation in the loop.
+  NearPairs near_pairs_;  // robots within the communication range, found once per step
+  SpatialGrid near_grid_;
   CommGraph graph_;
   std::vector<Command> commands_;
   std::vector<Twist> twists_;

@@ -1,0 +1,46 @@
+// The pairs of robots close to each other in one iteration, found once by a grid sweep and shared
+// by everything that needs pairs within some distance: the communication graph (pairs within the
+// range), the barrier's pair rows and the collision count (pairs much closer than that). A
+// consumer whose distance, widened by what its points can be off the robot centres, fits inside
+// the radius takes its pairs from this list; otherwise it sweeps a grid of its own. Either way it
+// sees the same pairs, so results do not depend on which path it took.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "endure/core/spatial_grid.hpp"
+#include "endure/core/vec2.hpp"
+
+namespace endure {
+
+/// Two robots (indices into the pose array, i < j).
+struct RobotPair {
+  std::int32_t i = 0;
+  std::int32_t j = 0;
+};
+
+/// Every pair i < j of robot centres at most radius_m apart (squared distance compared against
+/// radius_m * radius_m), dead robots included. The order is the grid's (deterministic); the
+/// consumers sort what they keep.
+struct NearPairs {
+  double radius_m = 0.0;
+  std::vector<RobotPair> pairs;
+
+  /// True if every pair of points, each at most `offset_m` from its robot's centre, that are at
+  /// most `distance_m` apart is a pair of this list. The small margin covers rounding.
+  bool covers(double distance_m, double offset_m) const {
+    return (distance_m + 2.0 * offset_m) * (1.0 + 1e-9) + 1e-12 <= radius_m;
+  }
+};
+
+/// Below this many robots the pairs are found by checking all of them; at or above it, with a
+/// SpatialGrid. Both find the same pairs.
+inline constexpr std::size_t kNearPairsGridThreshold = 48;
+
+/// Fills `out` with the pairs of `poses` within `radius_m` (>= 0), reusing its buffers and `grid`.
+void find_near_pairs(std::span<const Pose> poses, double radius_m, SpatialGrid& grid,
+                     NearPairs& out);
+
+}  // namespace endure
