@@ -176,5 +176,41 @@ TEST(Gossip, ForgetBeforeDropsOldRecordsOfOthersButNotOwnRecord) {
   EXPECT_EQ(gossip.known(1, 0).stamp, 6);
 }
 
+TEST(Gossip, ClaimNewsComesOnlyWithAClaimBidOrStateChangeOrANewlyFreshRobot) {
+  // Robot 1 hears robot 0 over one edge. A fresher record that only moved brings no news; one
+  // with another claim, bid or state does, and so does one that makes robot 0 fresh again
+  // (stamped at or after the watched stamp where the held one was before it).
+  const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
+  Gossip gossip(2, CommsDef{}, 1);
+  gossip.watch_claims(0);
+  EXPECT_TRUE(gossip.take_claim_news(1));  // everyone starts with news
+  EXPECT_FALSE(gossip.take_claim_news(1));
+  const auto hear = [&](const RobotRecord& rec) {
+    gossip.publish(0, rec);
+    gossip.exchange_round(graph);
+    return gossip.take_claim_news(1);
+  };
+  RobotRecord rec = record_at(3, 0.0);
+  EXPECT_TRUE(hear(rec));  // never heard of before
+  rec.position_m.x = 0.1;
+  rec.energy_pct = 49.0;
+  EXPECT_FALSE(hear(rec));
+  rec.claim = TreasureId{2};
+  EXPECT_TRUE(hear(rec));
+  rec.bid_utility = 0.5;
+  EXPECT_TRUE(hear(rec));
+  rec.state = RobotState::kGoToTreasure;
+  EXPECT_TRUE(hear(rec));
+  EXPECT_FALSE(hear(rec));
+  gossip.watch_claims(10);
+  EXPECT_TRUE(gossip.take_claim_news(1));
+  rec.stamp = 9;  // still before the watched stamp: as stale as the held one
+  EXPECT_FALSE(hear(rec));
+  rec.stamp = 10;
+  EXPECT_TRUE(hear(rec));
+  rec.stamp = 11;
+  EXPECT_FALSE(hear(rec));
+}
+
 }  // namespace
 }  // namespace endure

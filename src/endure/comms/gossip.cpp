@@ -1,6 +1,7 @@
 #include "endure/comms/gossip.hpp"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "endure/comms/comm_graph.hpp"
 
@@ -18,7 +19,7 @@ bool entry_before(const Gossip::Entry& e, std::size_t about) {
 }  // namespace
 
 Gossip::Gossip(std::size_t robot_count, const CommsDef& comms, std::uint64_t seed)
-    : n_(robot_count), comms_(comms), held_(robot_count) {
+    : n_(robot_count), comms_(comms), held_(robot_count), claim_news_(robot_count, 1) {
   drop_rng_.reserve(n_);
   for (std::size_t i = 0; i < n_; ++i) drop_rng_.emplace_back(seed, RngPurpose::kMessageDrop, i);
 }
@@ -52,57 +53,97 @@ void Gossip::forget_before(std::int64_t stamp) {
     });
 }
 
+void Gossip::watch_claims(std::int64_t fresh_from_stamp) {
+  fresh_from_stamp_ = fresh_from_stamp;
+  std::fill(claim_news_.begin(), claim_news_.end(), 1);
+}
+
+bool Gossip::take_claim_news(std::size_t i) {
+  const bool news = claim_news_[i] != 0;
+  claim_news_[i] = 0;
+  return news;
+}
+
+void Gossip::take(std::size_t i, Entry& mine, const RobotRecord& record) {
+  const RobotRecord& old = mine.record;
+  if (old.claim != record.claim || old.bid_utility != record.bid_utility ||
+      old.state != record.state ||
+      (old.stamp < fresh_from_stamp_ && record.stamp >= fresh_from_stamp_))
+    claim_news_[i] = 1;
+  mine.record = record;
+  mine.fresh = true;
+}
+
 bool Gossip::learn(std::size_t i, std::size_t about, const RobotRecord& record) {
   if (about == i) return false;
   Entry& mine = entry(i, about);
   if (record.version <= mine.record.version) return false;
-  mine.record = record;
-  mine.fresh = true;
+  take(i, mine, record);
   return true;
+}
+
+void Gossip::learn_run(std::size_t to, std::span<const Sent> run) {
+  // The run ascends in robot id, as held_[to] does, so one forward sweep finds every entry.
+  std::vector<Entry>& held = held_[to];
+  std::size_t at = 0;
+  for (const Sent& s : run) {
+    const auto about = static_cast<std::size_t>(s.about);
+    if (about == to) continue;
+    at = static_cast<std::size_t>(std::lower_bound(held.begin() + static_cast<std::ptrdiff_t>(at),
+                                                   held.end(), about, entry_before) -
+                                  held.begin());
+    if (at == held.size() || held[at].about != s.about)
+      held.insert(held.begin() + static_cast<std::ptrdiff_t>(at),
+                  Entry{s.about, false, RobotRecord{}});
+    Entry& mine = held[at];
+    if (s.record.version > mine.record.version) take(to, mine, s.record);
+  }
 }
 
 std::int64_t Gossip::exchange_round(const CommGraph& graph) {
   ++rounds_;
   std::int64_t sent = 0;
-  // Collect what every robot sends this round before anyone learns, so a record moves one hop
-  // per round whatever the robot order. A record that has travelled the horizon stops here.
+  // Copy what every robot sends this round (each fresh record once, one hop further) before
+  // anyone learns, so a record moves one hop per round whatever the robot order. A record that
+  // has travelled the horizon stops here.
   const std::int64_t horizon = comms_.record_horizon_hops;
-  std::vector<Outgoing>& outgoing = outgoing_;
-  outgoing.clear();
+  sent_.clear();
+  senders_.clear();
   for (std::size_t i = 0; i < n_; ++i) {
-    std::vector<Entry>& held = held_[i];
-    for (std::size_t slot = 0; slot < held.size(); ++slot) {
-      if (!held[slot].fresh) continue;
-      held[slot].fresh = false;
-      if (horizon > 0 && held[slot].record.hops >= horizon) continue;
-      outgoing.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(slot)});
+    const std::size_t first = sent_.size();
+    for (Entry& e : held_[i]) {
+      if (!e.fresh) continue;
+      e.fresh = false;
+      if (horizon > 0 && e.record.hops >= horizon) continue;
+      sent_.push_back({e.about, e.record});
+      ++sent_.back().record.hops;
     }
+    if (sent_.size() > first) senders_.push_back({static_cast<std::int32_t>(i), first});
   }
-  // One message per (sender, neighbour) carrying every fresh record of the sender.
-  std::size_t begin = 0;
-  while (begin < outgoing.size()) {
-    std::size_t end = begin;
-    const std::int32_t from = outgoing[begin].from;
-    while (end < outgoing.size() && outgoing[end].from == from) ++end;
-    const auto records = static_cast<std::int64_t>(end - begin);
-    const std::vector<Entry>& held = held_[static_cast<std::size_t>(from)];
-    for (std::int32_t to : graph.neighbors_of(static_cast<std::size_t>(from))) {
+  senders_.push_back({-1, sent_.size()});
+  // One message per (sender, neighbour) carrying every fresh record of the sender. Without a
+  // delay it is learnt at once: the copies above make that the same as learning after all
+  // sends, and the records are learnt in the same order.
+  for (std::size_t run = 0; run + 1 < senders_.size(); ++run) {
+    const auto from = static_cast<std::size_t>(senders_[run].from);
+    const std::span<const Sent> records(sent_.data() + senders_[run].begin,
+                                        senders_[run + 1].begin - senders_[run].begin);
+    for (std::int32_t to : graph.neighbors_of(from)) {
       ++sent;
-      bytes_sent_ += 8 + records * RobotRecord::kWireBytes;
-      if (comms_.drop_probability > 0.0 &&
-          drop_rng_[static_cast<std::size_t>(from)].bernoulli(comms_.drop_probability)) {
+      bytes_sent_ += 8 + static_cast<std::int64_t>(records.size()) * RobotRecord::kWireBytes;
+      if (comms_.drop_probability > 0.0 && drop_rng_[from].bernoulli(comms_.drop_probability)) {
         ++messages_dropped_;
         continue;
       }
-      for (std::size_t m = begin; m < end; ++m) {
-        const Entry& e = held[static_cast<std::size_t>(outgoing[m].slot)];
-        in_flight_.push_back({rounds_ + comms_.delay_rounds, to, e.about, e.record});
-        ++in_flight_.back().record.hops;
+      if (comms_.delay_rounds == 0) {
+        learn_run(static_cast<std::size_t>(to), records);
+        continue;
       }
+      for (const Sent& s : records)
+        in_flight_.push_back({rounds_ + comms_.delay_rounds, to, s.about, s.record});
     }
-    begin = end;
   }
-  // Deliver everything due this round; delayed messages wait in flight.
+  // Deliver the delayed messages due this round; later ones wait in flight.
   std::size_t keep = 0;
   for (std::size_t m = 0; m < in_flight_.size(); ++m) {
     InFlight& f = in_flight_[m];

@@ -13,6 +13,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "endure/core/ids.hpp"
@@ -58,6 +59,14 @@ class Gossip {
   /// delay. Returns the number of messages sent.
   std::int64_t exchange_round(const CommGraph& graph);
 
+  /// Starts watching for claim news: from now on robot i has news when it learns a record that
+  /// differs from the one it held in claim, bid utility or state, or that is stamped at or after
+  /// `fresh_from_stamp` where the held one was not (a robot it now hears). Every robot starts
+  /// with news. Lets an auction skip a re-bid whose inputs have not changed.
+  void watch_claims(std::int64_t fresh_from_stamp);
+  /// Whether robot i has had claim news since the last call for i (or watch_claims); clears it.
+  bool take_claim_news(std::size_t i);
+
   /// One record robot i holds: about robot `about`.
   struct Entry {
     std::int32_t about;
@@ -78,8 +87,15 @@ class Gossip {
   std::int64_t rounds() const { return rounds_; }
 
  private:
-  struct Outgoing {
-    std::int32_t from, slot;  ///< held_[from][slot] is sent
+  /// A record as sent this round (one hop further than its sender holds it).
+  struct Sent {
+    std::int32_t about;
+    RobotRecord record;
+  };
+  /// Robot `from` sends sent_[begin, next sender's begin).
+  struct Sender {
+    std::int32_t from;
+    std::size_t begin;
   };
   struct InFlight {
     std::int64_t deliver_round;
@@ -90,13 +106,20 @@ class Gossip {
   /// Robot i's entry about `about`, inserted (never heard of) if missing.
   Entry& entry(std::size_t i, std::size_t about);
   bool learn(std::size_t i, std::size_t about, const RobotRecord& record);
+  /// Robot i's entry takes `record` (fresher than the held one), noting claim news.
+  void take(std::size_t i, Entry& mine, const RobotRecord& record);
+  /// Robot `to` learns every record of one message (ascending robot id).
+  void learn_run(std::size_t to, std::span<const Sent> run);
 
   std::size_t n_;
   CommsDef comms_;
   std::vector<std::vector<Entry>> held_;  ///< per robot, the records it holds, by robot id
-  std::vector<Outgoing> outgoing_;        ///< scratch: fresh records to send this round
+  std::vector<Sent> sent_;                ///< scratch: the records sent this round, by sender
+  std::vector<Sender> senders_;           ///< scratch: where each sender's records begin
   std::vector<InFlight> in_flight_;
-  std::vector<Rng> drop_rng_;  ///< one loss stream per sending robot
+  std::vector<Rng> drop_rng_;             ///< one loss stream per sending robot
+  std::vector<std::uint8_t> claim_news_;  ///< per robot, see watch_claims()
+  std::int64_t fresh_from_stamp_ = 0;
   std::int64_t messages_sent_ = 0;
   std::int64_t messages_dropped_ = 0;
   std::int64_t bytes_sent_ = 0;

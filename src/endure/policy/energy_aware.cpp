@@ -713,11 +713,16 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
     }
     gossip_.publish(i, rec);
   }
+  // A re-bid on the same options and the same claims heard returns the claim it returned
+  // before, so an agent re-bids only when it has heard a claim, bid or state change, or a robot
+  // it did not hear fresh before (same results, far fewer passes over its records).
+  gossip_.watch_claims(std::max<std::int64_t>(0, view.world.iteration - kStaleRecordIterations));
   for (std::int64_t round = 0; round < view.scenario.def().comms.rounds_per_iteration; ++round) {
     gossip_.exchange_round(view.graph);
     bool changed = false;
     for (std::size_t i = 0; i < n; ++i) {
       if (!r.alive[i] || commands[i].kind == Command::Kind::kCharge) continue;
+      if (!gossip_.take_claim_news(i)) continue;
       if (auction_step(view, i)) {
         changed = true;
         RobotRecord rec = own_record(view, i);
