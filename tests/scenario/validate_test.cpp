@@ -120,6 +120,29 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
        "robots.initial_poses[4]", "outside the arena"},
       {"too crowded to place", [](ScenarioDef& d) { d.robots.count = 1000; },
        "robots.min_spacing_m", "cannot place 1000 robots"},
+      {"placement tiles along one axis only",
+       [](ScenarioDef& d) { d.robots.placement_tiles_x = 2; }, "robots.placement_tiles_y",
+       "must be 0 exactly when robots.placement_tiles_x is"},
+      {"more placement tiles than robots",
+       [](ScenarioDef& d) {
+         d.robots.placement_tiles_x = 3;
+         d.robots.placement_tiles_y = 2;
+       },
+       "robots.placement_tiles_x", "gives 6 tiles for 5 robots"},
+      {"negative placement tiles",
+       [](ScenarioDef& d) {
+         d.robots.placement_tiles_x = -1;
+         d.robots.placement_tiles_y = -1;
+       },
+       "robots.placement_tiles_x", "must be in [0, 100000], got -1"},
+      {"too crowded for one placement tile",
+       [](ScenarioDef& d) {
+         d.robots.count = 150;
+         d.robots.placement_tiles_x = 10;
+         d.robots.placement_tiles_y = 10;
+       },
+       "robots.min_spacing_m",
+       "cannot place 150 robots 0.2 m apart in the arena's placement tiles"},
       {"treasure outside arena",
        [](ScenarioDef& d) {
          d.sites.treasures[2].position_m = {0, -1.2};

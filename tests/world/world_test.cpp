@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "endure/world/transitions.hpp"
 #include "support/scenes.hpp"
 
@@ -115,6 +117,43 @@ TEST(World, RandomInitialPosesAreSpacedAndSeeded) {
   for (std::size_t i = 0; i < a.robots.size(); ++i)
     for (std::size_t j = i + 1; j < a.robots.size(); ++j)
       EXPECT_GE(distance(a.robots.pose[i].position(), a.robots.pose[j].position()), 0.2);
+}
+
+TEST(World, PlacementTilesDealRobotsToTilesInIndexOrder) {
+  // The scaled paper scene: 4 x 3 copies of the 3.2 x 2 m arena, 5 robots per tile on average.
+  const ScenarioDef def = scaled_paper_scenario_def(57);
+  ASSERT_EQ(def.robots.placement_tiles_x, 4);
+  ASSERT_EQ(def.robots.placement_tiles_y, 3);
+  const WorldState w = make_world(make_scenario(def), 3);
+  const std::size_t n = w.robots.size();
+  const auto tile_of = [&](Vec2 p) {
+    const auto tx = static_cast<std::size_t>(std::floor((p.x - def.arena.x_min_m) / 3.2));
+    const auto ty = static_cast<std::size_t>(std::floor((p.y - def.arena.y_min_m) / 2.0));
+    return ty * 4 + tx;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p = w.robots.pose[i].position();
+    const std::size_t tile = tile_of(p);
+    // Tile t holds robots t * n / 12 .. (t + 1) * n / 12 - 1, inside the paper's 2.5 x 1.5 box.
+    EXPECT_GE(i, tile * n / 12) << "robot " << i;
+    EXPECT_LT(i, (tile + 1) * n / 12) << "robot " << i;
+    const double x_in = p.x - def.arena.x_min_m - 3.2 * static_cast<double>(tile % 4);
+    const double y_in = p.y - def.arena.y_min_m - 2.0 * static_cast<double>(tile / 4);
+    EXPECT_GE(x_in, 0.35);
+    EXPECT_LE(x_in, 3.2 - 0.35);
+    EXPECT_GE(y_in, 0.25);
+    EXPECT_LE(y_in, 2.0 - 0.25);
+    for (std::size_t j = i + 1; j < n; ++j)
+      EXPECT_GE(distance(p, w.robots.pose[j].position()), def.robots.min_spacing_m);
+  }
+  // Without tiles the same team spreads over the whole arena in no order.
+  ScenarioDef whole = def;
+  whole.robots.placement_tiles_x = whole.robots.placement_tiles_y = 0;
+  const WorldState u = make_world(make_scenario(whole), 3);
+  std::size_t in_dealt_tile = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    in_dealt_tile += tile_of(u.robots.pose[i].position()) == i * 12 / n ? 1 : 0;
+  EXPECT_LT(in_dealt_tile, n / 3);
 }
 
 }  // namespace

@@ -137,6 +137,8 @@ void visit_fields(D& d, V& v) {
   v.field("robots.count", d.robots.count);
   v.field("robots.min_spacing_m", d.robots.min_spacing_m);
   v.field("robots.initial_poses", d.robots.initial_poses);
+  v.field("robots.placement_tiles_x", d.robots.placement_tiles_x);
+  v.field("robots.placement_tiles_y", d.robots.placement_tiles_y);
   visit_robot_params(d.robots.params, v, "robots.");
   v.table_array("robots.overrides", d.robots.overrides);
 

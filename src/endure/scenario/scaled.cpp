@@ -1,7 +1,8 @@
 // The paper scenario scaled up for speed and scale studies (issue 6, `endure bench`): the paper's
 // 3.2 x 2 m arena with its sites is one tile; N robots get ceil(N / 5) tiles laid out in a grid
 // as square as possible, so robot density, sites per robot and the distances inside a tile are
-// the paper's at every N.
+// the paper's at every N. Robots are dealt to the tiles (robots.placement_tiles_x/y), each tile's
+// drawn inside it as the paper's are in its arena.
 #include <cmath>
 
 #include "endure/scenario/scenario_def.hpp"
@@ -19,6 +20,9 @@ ScenarioDef scaled_paper_scenario_def(std::int64_t robots) {
   ScenarioDef def = tile;
   def.name = "paper-x" + std::to_string(robots);
   def.robots.count = robots;
+  // Each tile's robots start in it, so robot indices follow the tiles as the sites' do.
+  def.robots.placement_tiles_x = cols;
+  def.robots.placement_tiles_y = rows;
   def.arena = {tile.arena.x_min_m, tile.arena.x_min_m + static_cast<double>(cols) * tile_w_m,
                tile.arena.y_min_m, tile.arena.y_min_m + static_cast<double>(rows) * tile_h_m};
   def.sites.treasures.clear();

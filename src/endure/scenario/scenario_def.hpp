@@ -53,6 +53,13 @@ struct RobotsDef {
   double min_spacing_m = 0.2;
   /// Explicit initial poses [x, y, theta]; when empty, poses are drawn from the seed.
   std::vector<Pose> initial_poses;
+  /// Drawn poses: 0 x 0 draws them over the whole arena. X x Y > 0 cuts the arena into X by Y
+  /// equal tiles and deals the robots out in index order (tile t, row-major from the lower left,
+  /// gets robots t * count / (X Y) onwards), each drawn inside its tile as it would be inside a
+  /// one-tile arena: a tiled copy of a scene keeps each copy's team, and neighbouring robots get
+  /// neighbouring indices.
+  std::int64_t placement_tiles_x = 0;
+  std::int64_t placement_tiles_y = 0;
   RobotParamsDef params;  ///< TOML: the keys directly under [robots]
   std::vector<RobotOverrideDef> overrides;
 };

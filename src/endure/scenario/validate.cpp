@@ -222,25 +222,47 @@ void validate_overrides(const RobotsDef& robots, Problems& p) {
   }
 }
 
+void validate_placement(const RobotsDef& r, Problems& p) {
+  require_count_in_range(p, "robots.placement_tiles_x", r.placement_tiles_x, 0, kMaxRobots);
+  require_count_in_range(p, "robots.placement_tiles_y", r.placement_tiles_y, 0, kMaxRobots);
+  if ((r.placement_tiles_x == 0) != (r.placement_tiles_y == 0))
+    p.add("robots.placement_tiles_y",
+          "must be 0 exactly when robots.placement_tiles_x is (both 0: the whole arena)");
+  else if (r.placement_tiles_x > 0 && r.placement_tiles_x <= kMaxRobots &&
+           r.placement_tiles_y <= kMaxRobots && r.placement_tiles_x * r.placement_tiles_y > r.count)
+    p.add("robots.placement_tiles_x",
+          "gives " + std::to_string(r.placement_tiles_x * r.placement_tiles_y) + " tiles for " +
+              std::to_string(r.count) + " robots; use at most one tile per robot");
+}
+
 void validate_spacing(const ScenarioDef& d, Problems& p) {
   const RobotsDef& r = d.robots;
   require_non_negative(p, "robots.min_spacing_m", r.min_spacing_m);
   if (!r.initial_poses.empty() || !std::isfinite(r.min_spacing_m) || r.min_spacing_m <= 0.0) return;
   // Random sequential placement jams near 55% disc coverage; refuse well before it, so that the
-  // pose drawer always terminates.
-  const double w = d.arena.x_max_m - d.arena.x_min_m - 2.0 * r.min_spacing_m;
-  const double h = d.arena.y_max_m - d.arena.y_min_m - 2.0 * r.min_spacing_m;
+  // pose drawer always terminates. With tiles, the fullest tile is the one that counts.
+  const bool tiled = r.placement_tiles_x > 0 && r.placement_tiles_y > 0 &&
+                     r.placement_tiles_x * r.placement_tiles_y <= r.count;
+  const std::int64_t cols = tiled ? r.placement_tiles_x : 1;
+  const std::int64_t rows = tiled ? r.placement_tiles_y : 1;
+  const std::int64_t per_tile = (r.count + cols * rows - 1) / (cols * rows);
+  const double w =
+      (d.arena.x_max_m - d.arena.x_min_m) / static_cast<double>(cols) - 2.0 * r.min_spacing_m;
+  const double h =
+      (d.arena.y_max_m - d.arena.y_min_m) / static_cast<double>(rows) - 2.0 * r.min_spacing_m;
   const double disc_area = kPi * 0.25 * r.min_spacing_m * r.min_spacing_m;
-  const double needed = static_cast<double>(r.count) * disc_area;
+  const double needed = static_cast<double>(per_tile) * disc_area;
   if (w <= 0.0 || h <= 0.0 || needed > 0.3 * w * h)
     p.add("robots.min_spacing_m", "cannot place " + std::to_string(r.count) + " robots " +
-                                      fmt_num(r.min_spacing_m) +
-                                      " m apart in the arena; lower it or give initial_poses");
+                                      fmt_num(r.min_spacing_m) + " m apart in the arena" +
+                                      (tiled ? "'s placement tiles" : "") +
+                                      "; lower it or give initial_poses");
 }
 
 void validate_robots(const ScenarioDef& d, Problems& p) {
   const RobotsDef& r = d.robots;
   require_count_in_range(p, "robots.count", r.count, 1, kMaxRobots);
+  validate_placement(r, p);
   validate_spacing(d, p);
   if (!r.initial_poses.empty() && static_cast<std::int64_t>(r.initial_poses.size()) != r.count)
     p.add("robots.initial_poses", "has " + std::to_string(r.initial_poses.size()) +

@@ -44,31 +44,46 @@ bool inside_obstacle(Vec2 p, const ObstaclesDef& obstacles, double margin_m) {
 
 // Rejection sampling as the Robotarium's generate_initial_conditions does (robotarium-model.md §9),
 // inside the arena shrunk like its default 2.5 x 1.5 box in the 3.2 x 2 arena, and clear of
-// obstacles. Headings uniform in [-pi, pi).
+// obstacles. Headings uniform in [-pi, pi). With placement tiles, each tile's robots are drawn
+// inside the tile, shrunk the same way (by at most a quarter of its side).
 std::vector<Pose> random_initial_poses(const Scenario& scenario, std::uint64_t seed) {
   const ScenarioDef& def = scenario.def();
   const std::size_t n = scenario.robot_count();
-  const double margin_x = 0.35, margin_y = 0.25;
-  const double x_lo = def.arena.x_min_m + margin_x, x_hi = def.arena.x_max_m - margin_x;
-  const double y_lo = def.arena.y_min_m + margin_y, y_hi = def.arena.y_max_m - margin_y;
+  const bool tiled = def.robots.placement_tiles_x > 0;
+  const std::int64_t cols = tiled ? def.robots.placement_tiles_x : 1;
+  const std::int64_t rows = tiled ? def.robots.placement_tiles_y : 1;
+  const auto tiles = static_cast<std::size_t>(cols * rows);
+  const double tile_w = (def.arena.x_max_m - def.arena.x_min_m) / static_cast<double>(cols);
+  const double tile_h = (def.arena.y_max_m - def.arena.y_min_m) / static_cast<double>(rows);
+  const double margin_x = tiled ? std::min(0.35, tile_w / 4.0) : 0.35;
+  const double margin_y = tiled ? std::min(0.25, tile_h / 4.0) : 0.25;
   const double spacing = def.robots.min_spacing_m;
   const double clearance = def.obstacles.clearance_m + 0.055;
   Rng rng(seed, RngPurpose::kInitialPoses);
   std::vector<Pose> poses;
   poses.reserve(n);
-  const std::size_t max_candidates = 1000 + 1000 * n;
-  for (std::size_t tries = 0; poses.size() < n && tries < max_candidates; ++tries) {
-    const Vec2 p{rng.uniform(x_lo, x_hi), rng.uniform(y_lo, y_hi)};
-    if (inside_obstacle(p, def.obstacles, clearance)) continue;
-    const bool clear = std::all_of(poses.begin(), poses.end(), [&](const Pose& q) {
-      return norm_sq(q.position() - p) >= spacing * spacing;
-    });
-    if (clear) poses.push_back({p.x, p.y, 0.0});
+  for (std::size_t t = 0; t < tiles; ++t) {
+    const std::size_t end = (t + 1) * n / tiles;  // tile t gets robots t n / tiles .. end - 1
+    const double x0 =
+        def.arena.x_min_m + tile_w * static_cast<double>(static_cast<std::int64_t>(t) % cols);
+    const double y0 =
+        def.arena.y_min_m + tile_h * static_cast<double>(static_cast<std::int64_t>(t) / cols);
+    const double x_lo = x0 + margin_x, x_hi = (tiled ? x0 + tile_w : def.arena.x_max_m) - margin_x;
+    const double y_lo = y0 + margin_y, y_hi = (tiled ? y0 + tile_h : def.arena.y_max_m) - margin_y;
+    const std::size_t max_candidates = 1000 + 1000 * (end - poses.size());
+    for (std::size_t tries = 0; poses.size() < end && tries < max_candidates; ++tries) {
+      const Vec2 p{rng.uniform(x_lo, x_hi), rng.uniform(y_lo, y_hi)};
+      if (inside_obstacle(p, def.obstacles, clearance)) continue;
+      const bool clear = std::all_of(poses.begin(), poses.end(), [&](const Pose& q) {
+        return norm_sq(q.position() - p) >= spacing * spacing;
+      });
+      if (clear) poses.push_back({p.x, p.y, 0.0});
+    }
+    if (poses.size() < end)
+      throw InputError("", "robots.count",
+                       "cannot place " + std::to_string(n) + " robots at least " +
+                           std::to_string(spacing) + " m apart in the arena");
   }
-  if (poses.size() < n)
-    throw InputError("", "robots.count",
-                     "cannot place " + std::to_string(n) + " robots at least " +
-                         std::to_string(spacing) + " m apart in the arena");
   for (auto& pose : poses) pose.theta = rng.uniform(-kPi, kPi);
   return poses;
 }
