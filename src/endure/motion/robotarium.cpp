@@ -142,39 +142,8 @@ void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
   }
 }
 
-Vec2 si_position_controller(Vec2 position, Vec2 goal, const RobotariumProfile& profile) {
-  Vec2 dx{profile.si_gain_x * (goal.x - position.x), profile.si_gain_y * (goal.y - position.y)};
-  // np.linalg.norm(axis=0) is sqrt(x*x + y*y), not hypot.
-  const double n = std::sqrt(dx.x * dx.x + dx.y * dx.y);
-  const double limit = profile.si_velocity_limit_mps;
-  if (n > limit) {
-    if (profile.version == RobotariumVersion::kV1) {
-      // v1: dxi *= limit/norm
-      const double k = limit / n;
-      dx = {dx.x * k, dx.y * k};
-    } else {
-      // V2: limit*dx/norm
-      dx = {(limit * dx.x) / n, (limit * dx.y) / n};
-    }
-  }
-  return dx;
-}
-
 Twist si_to_uni_dynamics(Vec2 si_velocity, double theta, const RobotariumProfile& profile) {
   return si_to_uni_dynamics(si_velocity, heading_of(theta), profile);
-}
-
-Twist si_to_uni_dynamics(Vec2 si_velocity, Heading heading, const RobotariumProfile& profile) {
-  const double c = heading.cos;
-  const double s = heading.sin;
-  const double kv = profile.si_to_uni_linear_gain;
-  const double w_lim = profile.si_to_uni_angular_limit_radps;
-  const double f = c * si_velocity.x + s * si_velocity.y;
-  const double q = (-s) * si_velocity.x + c * si_velocity.y;
-  const double v = kv * f;
-  // v1 passes the scaled v to atan2, V2 the bare projection f.
-  const double along = profile.version == RobotariumVersion::kV1 ? v : f;
-  return {v, w_lim * std::atan2(q, along) / (kPi / 2.0)};
 }
 
 Twist clf_unicycle_position_controller(const Pose& pose, Vec2 goal,

@@ -4,6 +4,7 @@
 // Do not "simplify" an expression here: reordering a product changes the last bit.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -55,13 +56,43 @@ void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
 
 /// SI position controller (§7): `diag(kx, ky)(goal - p)`, norm capped at 0.15 m/s.
 /// v1 gains 1 and scales by `limit/norm`; v2 gains 0.8 and computes `limit*dx/norm`.
-Vec2 si_position_controller(Vec2 position, Vec2 goal, const RobotariumProfile& profile);
+/// Defined here so that the per-robot loop inlines it: called across translation units, its two
+/// Vec2 arguments were packed through the stack and the reload stalled on every call.
+inline Vec2 si_position_controller(Vec2 position, Vec2 goal, const RobotariumProfile& profile) {
+  Vec2 dx{profile.si_gain_x * (goal.x - position.x), profile.si_gain_y * (goal.y - position.y)};
+  // np.linalg.norm(axis=0) is sqrt(x*x + y*y), not hypot.
+  const double n = std::sqrt(dx.x * dx.x + dx.y * dx.y);
+  const double limit = profile.si_velocity_limit_mps;
+  if (n > limit) {
+    if (profile.version == RobotariumVersion::kV1) {
+      // v1: dxi *= limit/norm
+      const double k = limit / n;
+      dx = {dx.x * k, dx.y * k};
+    } else {
+      // V2: limit*dx/norm
+      dx = {(limit * dx.x) / n, (limit * dx.y) / n};
+    }
+  }
+  return dx;
+}
 
 /// `create_si_to_uni_dynamics` with the library defaults (§6): `v = k_v f`,
 /// `w = w_lim atan2(q, .)/(pi/2)` with v1 `atan2(q, k_v f)` and v2 `atan2(q, f)`.
 Twist si_to_uni_dynamics(Vec2 si_velocity, double theta, const RobotariumProfile& profile);
-/// The same with the heading's cos and sin already known.
-Twist si_to_uni_dynamics(Vec2 si_velocity, Heading heading, const RobotariumProfile& profile);
+/// The same with the heading's cos and sin already known (inline, as si_position_controller).
+inline Twist si_to_uni_dynamics(Vec2 si_velocity, Heading heading,
+                                const RobotariumProfile& profile) {
+  const double c = heading.cos;
+  const double s = heading.sin;
+  const double kv = profile.si_to_uni_linear_gain;
+  const double w_lim = profile.si_to_uni_angular_limit_radps;
+  const double f = c * si_velocity.x + s * si_velocity.y;
+  const double q = (-s) * si_velocity.x + c * si_velocity.y;
+  const double v = kv * f;
+  // v1 passes the scaled v to atan2, V2 the bare projection f.
+  const double along = profile.version == RobotariumVersion::kV1 ? v : f;
+  return {v, w_lim * std::atan2(q, along) / (kPi / 2.0)};
+}
 
 /// v1 `create_clf_unicycle_position_controller` (§7): `v = 0.8 rho cos(phi - th)`,
 /// `w = 3 rho sin(phi - th)`, unsaturated.
