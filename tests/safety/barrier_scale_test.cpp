@@ -113,15 +113,19 @@ TEST_P(FastPath, DecentralisedBarrierKeepsEveryPairRowItCovers) {
 // but not always the offsets as well.
 TEST_P(FastPath, NearPairsGiveTheSameAnswerAsTheBarriersOwnGrid) {
   const RobotariumProfile profile = profile_named(GetParam());
+  int rechecked = 0, rebuilt = 0;  // with the 1 m list, which covers every reach here
   for (const bool decentralized : {false, true})
-    for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-      const Crowd c = crowd(40, seed % 2 ? 0.3 : 0.4, seed);
+    for (std::uint64_t seed = 1; seed <= 80; ++seed) {
+      // Ordinary crowds, then slow commands in tight crowds (the speed bound breaks: dropped rows
+      // are re-checked, and some cutoffs widened), as in the test below.
+      const Crowd c =
+          seed <= 20 ? crowd(40, seed % 2 ? 0.3 : 0.4, seed) : crowd(36, 0.18, seed, 0.1);
       const BarrierOptions options{true, decentralized};
       UnicycleBarrier own(profile, {}, options);
       BarrierStats own_stats;
       std::vector<Twist> expected = c.nominal;
       const bool ok = own.filter(c.poses, expected, own_stats, c.fixed);
-      for (const double radius_m : {1.0, 0.6, 0.55, 0.5, 0.45, 0.2}) {
+      for (const double radius_m : {1.0, 0.6, 0.55, 0.5, 0.45, 0.3, 0.2}) {
         SCOPED_TRACE(testing::Message()
                      << "seed " << seed << " radius " << radius_m << " dec " << decentralized);
         NearPairs near;
@@ -138,9 +142,16 @@ TEST_P(FastPath, NearPairsGiveTheSameAnswerAsTheBarriersOwnGrid) {
         EXPECT_EQ(stats.subproblems, own_stats.subproblems);
         EXPECT_EQ(stats.active_rows, own_stats.active_rows);
         EXPECT_EQ(stats.pair_rows, own_stats.pair_rows);
+        EXPECT_EQ(stats.rows_rechecked, own_stats.rows_rechecked);
         EXPECT_EQ(stats.rebuilds, own_stats.rebuilds);
+        if (radius_m == 1.0) {
+          rechecked += stats.rows_rechecked > 0 ? 1 : 0;
+          rebuilt += stats.rebuilds > 0 ? 1 : 0;
+        }
       }
     }
+  EXPECT_GT(rechecked, 10);  // both outcomes of the re-check ran on the list
+  EXPECT_GT(rebuilt, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothProfiles, FastPath, testing::Values("v1", "v2"));

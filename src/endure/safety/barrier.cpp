@@ -323,25 +323,42 @@ bool UnicycleBarrier::dropped_rows_hold(double cutoff_m, double speed_bound_mps,
   // Beyond this reach no row can bind even at the fastest answer (pair_row_cutoff_m()).
   const double reach_m = pair_row_cutoff_m(gain, profile_.barrier_safety_radius_m, speed_mps);
   const double cutoff_sq = cutoff_m * cutoff_m;
-  const auto speed_of = [&](std::size_t i) {
-    return std::sqrt(u_[2 * i] * u_[2 * i] + u_[2 * i + 1] * u_[2 * i + 1]);
-  };
-  for (const std::int32_t k : free_) {
+  const auto fast = [&](std::size_t i) {
     // A dropped row of two robots within the bound is slack by the cutoff's construction.
-    if (speed_of(static_cast<std::size_t>(k)) <= speed_bound_mps) continue;
+    return std::sqrt(u_[2 * i] * u_[2 * i] + u_[2 * i + 1] * u_[2 * i + 1]) > speed_bound_mps;
+  };
+  // Robot k's view of its row with j, at the answer.
+  const auto row_holds = [&](std::size_t k, std::size_t j) {
+    const Vec2 d = point_[k] - point_[j];
+    double lhs = -2.0 * (d.x * u_[2 * k] + d.y * u_[2 * k + 1]);
+    double bound = gain * cube(norm_sq(d) - ds_sq);
+    if (!options_.decentralized) {
+      lhs += 2.0 * (d.x * u_[2 * j] + d.y * u_[2 * j + 1]);
+    } else if (!fixed_[j]) {
+      bound *= 0.5;  // robot k's own half of the row (add_pair_rows())
+    }
+    return lhs <= bound;
+  };
+  // Rows within the cutoff were in the solved QPs (same squared test as collect_pairs()).
+  if (near_ != nullptr && near_->covers(reach_m, profile_.barrier_projection_m)) {
+    // The pairs within reach come from the step's list: no grid to build for a few fast robots.
+    const double reach_sq = reach_m * reach_m;
+    for (const RobotPair& p : near_->pairs) {
+      const auto i = static_cast<std::size_t>(p.i);
+      const auto j = static_cast<std::size_t>(p.j);
+      const Vec2 d = point_[j] - point_[i];
+      const double d2 = d.x * d.x + d.y * d.y;
+      if (d2 <= cutoff_sq || d2 > reach_sq) continue;
+      if ((fast(i) && !row_holds(i, j)) || (fast(j) && !row_holds(j, i))) return false;
+    }
+    return true;
+  }
+  for (const std::int32_t k : free_) {
+    if (!fast(static_cast<std::size_t>(k))) continue;
     bool holds = true;
     points_grid().for_each_neighbor(point_[k], reach_m, [&](std::size_t j, double d2) {
-      // Rows within the cutoff were in the solved QPs (same squared test as collect_pairs()).
       if (static_cast<std::int32_t>(j) == k || d2 <= cutoff_sq || !holds) return;
-      const Vec2 d = point_[k] - point_[j];
-      double lhs = -2.0 * (d.x * u_[2 * k] + d.y * u_[2 * k + 1]);
-      double bound = gain * cube(norm_sq(d) - ds_sq);
-      if (!options_.decentralized) {
-        lhs += 2.0 * (d.x * u_[2 * j] + d.y * u_[2 * j + 1]);
-      } else if (!fixed_[j]) {
-        bound *= 0.5;  // robot k's own half of the row (add_pair_rows())
-      }
-      holds = lhs <= bound;
+      holds = row_holds(static_cast<std::size_t>(k), j);
     });
     if (!holds) return false;
   }

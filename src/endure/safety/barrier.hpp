@@ -109,7 +109,8 @@ class UnicycleBarrier {
   // After a solve whose fastest robot broke `speed_bound_mps`: true if every row dropped beyond
   // `cutoff_m` still holds at the answer, which then is the full QP's optimum (the full QP's
   // feasible set lies inside the reduced one's), so no rebuild is needed. Only rows of robots
-  // faster than the bound can be violated, so only those are checked.
+  // faster than the bound can be violated, so only those are checked: their pairs come from near_
+  // when it covers the reach, else from the grid.
   bool dropped_rows_hold(double cutoff_m, double speed_bound_mps, double speed_mps);
   // True if robot i's nominal velocity satisfies its own (boundary, octagon) rows exactly.
   bool nominal_is_feasible(std::int32_t i) const;
