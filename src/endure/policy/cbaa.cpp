@@ -25,7 +25,9 @@
 // changes. With a record horizon H each entry counts the edges it has crossed since its writer
 // (the bidder, or the winner releasing it) wrote it and is relayed only while that count is below
 // H, and entries unrefreshed for kCbaaForgetIterations are forgotten: what an agent holds and
-// sends is then bounded by the bids written within H hops in the last 10 s.
+// sends is then bounded by the bids written within H hops in the last 2 s. Messages are
+// delivered receiver by receiver (in sender order, so the outcome is the same as sender by
+// sender): a receiver's list is fetched from memory once per round.
 #include "endure/policy/cbaa.hpp"
 
 #include <algorithm>
@@ -243,13 +245,20 @@ void CbaaPolicy::consensus_round(const PolicyView& view) {
     }
   }
   outbox_begin_[n] = outbox_.size();
+  const auto message_of = [&](std::size_t k) {
+    return std::span<const CbaaHeldEntry>(outbox_.data() + outbox_begin_[k],
+                                          outbox_begin_[k + 1] - outbox_begin_[k]);
+  };
+  // Sending, in sender order (each sender's loss stream is drawn in its neighbour order). A
+  // message delivered at once is marked on the receiver's side of the edge.
+  const CommGraph& graph = view.graph;
+  arrives_.assign(graph.neighbors.size(), 0);
   for (std::size_t k = 0; k < n; ++k) {
     if (!sends_[k]) continue;
-    const std::span<const CbaaHeldEntry> message(outbox_.data() + outbox_begin_[k],
-                                                 outbox_begin_[k + 1] - outbox_begin_[k]);
+    const std::span<const CbaaHeldEntry> message = message_of(k);
     const std::int64_t bytes =
         kMessageHeaderBytes + static_cast<std::int64_t>(message.size()) * CbaaHeldEntry::kWireBytes;
-    for (std::int32_t to32 : view.graph.neighbors_of(k)) {
+    for (std::int32_t to32 : graph.neighbors_of(k)) {
       const auto to = static_cast<std::size_t>(to32);
       if (!r.alive[to]) continue;
       ++messages_sent_;
@@ -258,11 +267,26 @@ void CbaaPolicy::consensus_round(const PolicyView& view) {
         ++messages_dropped_;
         continue;
       }
-      if (delay_rounds_ > 0)
+      if (delay_rounds_ > 0) {
         in_flight_.push_back({exchange_rounds_ + 1 + delay_rounds_, to32,
                               std::vector<CbaaHeldEntry>(message.begin(), message.end())});
-      else
-        deliver(view, to, message);
+        continue;
+      }
+      const std::span<const std::int32_t> from = graph.neighbors_of(to);
+      const auto slot = std::lower_bound(from.begin(), from.end(), static_cast<std::int32_t>(k));
+      arrives_[static_cast<std::size_t>(graph.offsets[to]) +
+               static_cast<std::size_t>(slot - from.begin())] = 1;
+    }
+  }
+  // Receiving, receiver by receiver: each takes its messages in ascending sender order, as if
+  // delivered while sending, but its list is fetched from memory once per round, not once per
+  // message (the lists are scattered over the heap and the neighbours' ids over the swarm).
+  if (delay_rounds_ == 0) {
+    for (std::size_t to = 0; to < n; ++to) {
+      const std::span<const std::int32_t> from = graph.neighbors_of(to);
+      const auto first = static_cast<std::size_t>(graph.offsets[to]);
+      for (std::size_t m = 0; m < from.size(); ++m)
+        if (arrives_[first + m]) deliver(view, to, message_of(static_cast<std::size_t>(from[m])));
     }
   }
   ++exchange_rounds_;

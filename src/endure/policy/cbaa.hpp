@@ -26,10 +26,12 @@ namespace endure {
 /// it (dead, or cut off), so others may bid on the treasure again.
 inline constexpr std::int64_t kCbaaStaleIterations = 30;
 
-/// With a record horizon (comms.record_horizon_hops > 0), an entry stamped this many iterations
-/// ago is forgotten, so an agent holds the bids of the last 10 s near it, not of every site it
-/// ever heard of. Much longer than kCbaaStaleIterations: a forgotten bid had long stopped counting.
-inline constexpr std::int64_t kCbaaForgetIterations = 10 * kCbaaStaleIterations;
+/// With a record horizon (comms.record_horizon_hops > 0), an entry stamped more than this many
+/// iterations ago is forgotten, so an agent holds the bids of the last 2 s near it, not of every
+/// site it ever heard of. A forgotten entry had stopped counting as a bid 30 iterations before
+/// (kCbaaStaleIterations); only its epoch is lost, and a neighbour that still holds a newer
+/// epoch overrides a bid made on the older one (docs/architecture.md says why that is safe).
+inline constexpr std::int64_t kCbaaForgetIterations = 2 * kCbaaStaleIterations;
 
 /// A robot with no feasible task tops up only when at least this far (pct) below the charge
 /// target, so a full robot with nothing to do does not shuttle on and off a pad.
@@ -102,8 +104,9 @@ class CbaaPolicy final : public Policy {
   std::int64_t record_horizon_hops_ = 0;
   std::vector<CbaaHeldEntry> outbox_;  ///< scratch: this round's messages, sender by sender
   std::vector<std::size_t>
-      outbox_begin_;                 ///< scratch: sender k's entries start at [k], end at [k+1]
-  std::vector<std::uint8_t> sends_;  ///< scratch: whether robot k sends this round
+      outbox_begin_;                   ///< scratch: sender k's entries start at [k], end at [k+1]
+  std::vector<std::uint8_t> sends_;    ///< scratch: whether robot k sends this round
+  std::vector<std::uint8_t> arrives_;  ///< scratch: per graph edge, receiver side: a message came
   std::vector<CbaaHeldEntry> additions_;  ///< scratch: entries new to a receiver
   std::vector<CbaaHeldEntry> merged_;     ///< scratch: a receiver's list with the additions
   std::vector<std::uint8_t> allowed_;     ///< scratch: the options a bid may take
