@@ -142,7 +142,10 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   std::vector<InputProblem> problems = validate(def, file);
   if (!problems.empty()) throw InputError(std::move(problems));
   Scenario scenario;
-  scenario.robot_params_.assign(static_cast<std::size_t>(def.robots.count), def.robots.params);
+  scenario.robot_count_ = static_cast<std::size_t>(def.robots.count);
+  scenario.heterogeneous_ = !def.robots.overrides.empty();
+  scenario.robot_params_.assign(scenario.heterogeneous_ ? scenario.robot_count_ : 1,
+                                def.robots.params);
   // validate() guarantees each override names an existing robot, at most once.
   for (const RobotOverrideDef& o : def.robots.overrides) {
     auto& params = scenario.robot_params_[static_cast<std::size_t>(o.robot)];

@@ -21,8 +21,8 @@ class Scenario {
  public:
   const ScenarioDef& def() const { return def_; }
   /// Resolved parameters of robot i: defaults with its overrides applied.
-  const RobotParamsDef& robot(std::size_t i) const { return robot_params_[i]; }
-  std::size_t robot_count() const { return robot_params_.size(); }
+  const RobotParamsDef& robot(std::size_t i) const { return robot_params_[heterogeneous_ ? i : 0]; }
+  std::size_t robot_count() const { return robot_count_; }
   /// The bin nearest to treasure site j (where a robot picking up there delivers).
   BinId treasure_bin(std::size_t j) const { return treasure_bin_[j]; }
   /// Straight-line length (m) of treasure site j's carry leg, to treasure_bin(j).
@@ -45,7 +45,12 @@ class Scenario {
   friend Scenario make_scenario(ScenarioDef def, const std::string& file);
   Scenario() = default;
   ScenarioDef def_;
+  // One entry per robot when some robot has overrides, else the team's one entry: the per-robot
+  // loops of a step read a robot's parameters, and N copies of the same 56 bytes cost a cache
+  // miss per robot and step at swarm sizes.
   std::vector<RobotParamsDef> robot_params_;
+  bool heterogeneous_ = false;
+  std::size_t robot_count_ = 0;
   std::vector<BinId> treasure_bin_;
   std::vector<double> treasure_carry_m_;
   std::vector<double> bin_to_station_m_;
