@@ -26,18 +26,20 @@ namespace endure {
 
 struct CommGraph;
 
-/// What a robot broadcasts about itself; relayed unchanged by others.
+/// What a robot broadcasts about itself; relayed unchanged by others. Fields are ordered by
+/// size, so a record takes 72 bytes with no padding between them (agents stream their held
+/// records several times per iteration; at 10000 robots those lists no longer fit the caches).
 struct RobotRecord {
   std::int64_t stamp = -1;   ///< iteration the robot wrote it; -1: never heard of
   std::int64_t version = 0;  ///< publications by its robot so far: orders records of one stamp
   Vec2 position_m;
   double energy_pct = 0.0;
-  RobotState state = RobotState::kIdle;
-  TreasureId claim;          ///< treasure site it is going to (not yet carrying), if any
   double bid_utility = 0.0;  ///< its utility for `claim` (paper eq. 2), for conflict resolution
-  StationId station;         ///< station it heads to, queues at or charges at, if any
   double charge_to_pct = 0.0;
+  TreasureId claim;       ///< treasure site it is going to (not yet carrying), if any
+  StationId station;      ///< station it heads to, queues at or charges at, if any
   std::int32_t hops = 0;  ///< edges it crossed to reach its holder (0: the holder wrote it)
+  RobotState state = RobotState::kIdle;
 
   /// Bytes this record takes on the wire (fixed-size encoding), for the message_bytes metric.
   static constexpr std::int64_t kWireBytes = 48;

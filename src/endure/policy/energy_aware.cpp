@@ -335,9 +335,26 @@ void EnergyAwarePolicy::start_iteration(const PolicyView& view, std::size_t i) {
   }
   a.recharge = recharge_inputs(view, i);
   a.wait_pct = a.recharge.wait_pct;
-  view.scenario.treasures_within(p, reach_m, a.treasures_near);
+  // A loaded robot and one with a charge task neither bid nor plan a charge from the options:
+  // they are scored for them only if needed (give_way_en_route), with the same inputs.
+  a.options.clear();
+  a.options_scored = false;
+  if (!r.carrying[i].valid() && r.task[i].kind != Task::Kind::kCharge) score_options(view, i);
+}
+
+void EnergyAwarePolicy::score_options(const PolicyView& view, std::size_t i) {
+  const RobotColumns& r = view.world.robots;
+  Agent& a = agents_[i];
+  const Vec2 p = r.pose[i].position();
+  view.scenario.treasures_within(p, energy_reach_m(view.scenario, i, r.energy_pct[i]),
+                                 a.treasures_near);
   evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], a.wait_pct,
                          a.treasures_near, a.options);
+  // Only feasible options are kept: an infeasible one is never bid on, and a claim on it is
+  // dropped as one on a site out of reach is (option_slot -1), so the auction is unchanged while
+  // every pass over the options reads a fraction of them.
+  std::erase_if(a.options, [](const TreasureOption& o) { return !o.feasible; });
+  a.options_scored = true;
 }
 
 void EnergyAwarePolicy::maybe_recharge(const PolicyView& view, std::size_t i,
@@ -410,6 +427,7 @@ void EnergyAwarePolicy::give_way_en_route(const PolicyView& view, std::size_t i,
          (rec.energy_pct < r.energy_pct[i] || (rec.energy_pct == r.energy_pct[i] && k < i)));
   });
   if (!lower_bound_there) return;
+  if (!a.options_scored) score_options(view, i);
   RechargeInputs in = a.recharge;
   in.any_feasible_task = best_option(a.options) >= 0;
   if (plan_recharge(in).forced) return;

@@ -49,7 +49,8 @@ class EnergyAwarePolicy final : public Policy {
   /// lists hold only the few robots concerned, so an agent's size does not grow with N.
   struct Agent : EstimateTracker {
     explicit Agent(Rng noise_stream) : noise(noise_stream) {}
-    std::vector<TreasureOption> options;  ///< this iteration's utilities, of sites within reach
+    std::vector<TreasureOption> options;  ///< this iteration's feasible options, by site id
+    bool options_scored = false;          ///< options hold this iteration's (see score_options)
     std::vector<std::int32_t> treasures_near;  ///< scratch: treasure sites within energy reach
     /// Stations it plans with, ascending: empty = all (no record horizon), else those within
     /// energy reach this iteration (or the nearest one).
@@ -70,6 +71,8 @@ class EnergyAwarePolicy final : public Policy {
   };
 
   void start_iteration(const PolicyView& view, std::size_t i);
+  /// Scores the treasure sites within robot i's energy reach into its agent's options.
+  void score_options(const PolicyView& view, std::size_t i);
   void maybe_recharge(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
   bool auction_step(const PolicyView& view, std::size_t i);
   bool is_bidding(const PolicyView& view, std::size_t i) const;
@@ -89,7 +92,7 @@ class EnergyAwarePolicy final : public Policy {
   /// Algorithm 1's inputs for robot i from what it knows (any_feasible_task left true).
   RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
   bool fresh(std::size_t i, std::size_t k, std::int64_t now) const;
-  /// Index into a.options of treasure j's option, -1 if j is out of reach.
+  /// Index into a.options of treasure j's option, -1 if j is out of reach or infeasible.
   static std::int64_t option_slot(const Agent& a, TreasureId j);
   static bool feasible(const Agent& a, TreasureId j);
   /// The stations agent a plans with: how many, the m-th one, and where station s is (-1: not
