@@ -20,14 +20,18 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
     return view.planner.path_length_m(r.pose[i].position(), to);
   };
 
-  std::vector<std::size_t> free_stations;
+  std::vector<std::size_t>& free_stations = free_stations_;
+  free_stations.clear();
   const std::vector<std::uint8_t> station_free = endure::free_stations(view.world);
   for (std::size_t s = 0; s < station_free.size(); ++s)
     if (station_free[s]) free_stations.push_back(s);
 
   // Robots that need a charge: those already waiting in place, and available ones below the
   // threshold (the baseline checks the battery only when a robot becomes available).
-  std::vector<std::size_t> needs_charge, available;
+  std::vector<std::size_t>& needs_charge = needs_charge_;
+  std::vector<std::size_t>& available = available_;
+  needs_charge.clear();
+  available.clear();
   for (std::size_t i = 0; i < r.size(); ++i) {
     const bool waiting = r.state[i] == RobotState::kWaitForCharger && !r.task[i].station.valid();
     const bool idle = r.state[i] == RobotState::kIdle;
@@ -38,12 +42,14 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   }
 
   // Straight-line costs (no obstacles) let a grid find each robot's nearest site.
-  const auto match = [&](const std::vector<std::size_t>& robots,
-                         const std::vector<std::size_t>& sites, auto site_position) {
+  // Returns the scratch's match list: each is read through before the next match.
+  const auto match = [&](std::span<const std::size_t> robots, std::span<const std::size_t> sites,
+                         auto site_position) -> const auto& {
     const auto cost = [&](std::size_t i, std::size_t s) { return path_m(i, site_position(s)); };
-    if (view.planner.has_obstacles()) return greedy_match(robots, sites, cost);
+    if (view.planner.has_obstacles()) return greedy_match(robots, sites, cost, match_scratch_);
     return greedy_match_nearest(
-        robots, sites, cost, [&](std::size_t i) { return r.pose[i].position(); }, site_position);
+        robots, sites, cost, [&](std::size_t i) { return r.pose[i].position(); }, site_position,
+        match_scratch_);
   };
   const auto station_position = [&](std::size_t s) { return def.sites.stations[s].position_m; };
   const auto treasure_position = [&](std::size_t j) { return def.sites.treasures[j].position_m; };
@@ -55,7 +61,8 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
     if (commands[i].kind == Command::Kind::kKeep && r.state[i] == RobotState::kIdle)
       commands[i] = Command::wait_for_station(charge_target_pct_);
 
-  std::vector<std::size_t> free_treasures;
+  std::vector<std::size_t>& free_treasures = free_treasures_;
+  free_treasures.clear();
   const std::vector<std::uint8_t> claimed = claimed_treasures(view.world);
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
     if (view.world.treasures[j].available && !claimed[j]) free_treasures.push_back(j);

@@ -16,46 +16,52 @@ namespace endure {
 // `pick(robot, sites)` returns (index into sites, cost) of the robot's nearest site, ties to the
 // lower site id, with cost infinity when none is reachable.
 template <class Pick>
-std::vector<std::pair<std::size_t, std::size_t>> greedy_rounds(std::vector<std::size_t> robots,
-                                                               std::vector<std::size_t> sites,
-                                                               Pick& pick) {
-  std::vector<std::pair<std::size_t, std::size_t>> matches;
+const std::vector<std::pair<std::size_t, std::size_t>>& greedy_rounds(
+    std::span<const std::size_t> robot_list, std::span<const std::size_t> site_list, Pick& pick,
+    GreedyMatchScratch& s) {
   constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::vector<std::size_t>& robots = s.robots;
+  std::vector<std::size_t>& sites = s.sites;
+  robots.assign(robot_list.begin(), robot_list.end());
+  sites.assign(site_list.begin(), site_list.end());
+  s.matches.clear();
   while (!robots.empty() && !sites.empty()) {
     pick.begin_round(sites);
     // Each robot's nearest site, then per site its closest picker (ties: lower robot index).
-    std::vector<std::size_t> winner(sites.size(), robots.size());
-    std::vector<double> winner_cost(sites.size(), kNone);
+    s.winner.assign(sites.size(), robots.size());
+    s.winner_cost.assign(sites.size(), kNone);
     for (std::size_t a = 0; a < robots.size(); ++a) {
       const auto [b, c] = pick(robots[a], sites);
       if (!(c < kNone)) continue;
-      if (c < winner_cost[b] ||
-          (c == winner_cost[b] && winner[b] < robots.size() && robots[a] < robots[winner[b]]))
-        winner[b] = a, winner_cost[b] = c;
+      if (c < s.winner_cost[b] ||
+          (c == s.winner_cost[b] && s.winner[b] < robots.size() && robots[a] < robots[s.winner[b]]))
+        s.winner[b] = a, s.winner_cost[b] = c;
     }
-    std::vector<std::uint8_t> robot_done(robots.size(), 0), site_done(sites.size(), 0);
+    s.robot_done.assign(robots.size(), 0);
+    s.site_done.assign(sites.size(), 0);
     for (std::size_t b = 0; b < sites.size(); ++b) {
-      if (winner[b] == robots.size()) continue;
-      matches.emplace_back(robots[winner[b]], sites[b]);
-      robot_done[winner[b]] = 1;
-      site_done[b] = 1;
+      if (s.winner[b] == robots.size()) continue;
+      s.matches.emplace_back(robots[s.winner[b]], sites[b]);
+      s.robot_done[s.winner[b]] = 1;
+      s.site_done[b] = 1;
     }
-    std::vector<std::size_t> next_robots, next_sites;
+    s.next_robots.clear();
+    s.next_sites.clear();
     for (std::size_t a = 0; a < robots.size(); ++a)
-      if (!robot_done[a]) next_robots.push_back(robots[a]);
+      if (!s.robot_done[a]) s.next_robots.push_back(robots[a]);
     for (std::size_t b = 0; b < sites.size(); ++b)
-      if (!site_done[b]) next_sites.push_back(sites[b]);
-    if (next_robots.size() == robots.size()) break;  // nothing reachable (all costs infinite)
-    robots = std::move(next_robots);
-    sites = std::move(next_sites);
+      if (!s.site_done[b]) s.next_sites.push_back(sites[b]);
+    if (s.next_robots.size() == robots.size()) break;  // nothing reachable (all costs infinite)
+    robots.swap(s.next_robots);
+    sites.swap(s.next_sites);
   }
-  return matches;
+  return s.matches;
 }
 
 template <class Cost>
-std::vector<std::pair<std::size_t, std::size_t>> greedy_match(std::vector<std::size_t> robots,
-                                                              std::vector<std::size_t> sites,
-                                                              Cost cost) {
+const std::vector<std::pair<std::size_t, std::size_t>>& greedy_match(
+    std::span<const std::size_t> robots, std::span<const std::size_t> sites, Cost cost,
+    GreedyMatchScratch& scratch) {
   struct ScanPick {
     Cost& cost;
     void begin_round(const std::vector<std::size_t>&) {}
@@ -73,19 +79,28 @@ std::vector<std::pair<std::size_t, std::size_t>> greedy_match(std::vector<std::s
       return {pick, pick_cost};
     }
   } pick{cost};
-  return greedy_rounds(std::move(robots), std::move(sites), pick);
+  return greedy_rounds(robots, sites, pick, scratch);
+}
+
+template <class Cost>
+std::vector<std::pair<std::size_t, std::size_t>> greedy_match(std::vector<std::size_t> robots,
+                                                              std::vector<std::size_t> sites,
+                                                              Cost cost) {
+  GreedyMatchScratch scratch;
+  return greedy_match(std::span<const std::size_t>(robots), std::span<const std::size_t>(sites),
+                      cost, scratch);
 }
 
 template <class Cost, class RobotPosition, class SitePosition>
-std::vector<std::pair<std::size_t, std::size_t>> greedy_match_nearest(
-    std::vector<std::size_t> robots, std::vector<std::size_t> sites, Cost cost,
-    RobotPosition robot_position, SitePosition site_position) {
+const std::vector<std::pair<std::size_t, std::size_t>>& greedy_match_nearest(
+    std::span<const std::size_t> robots, std::span<const std::size_t> sites, Cost cost,
+    RobotPosition robot_position, SitePosition site_position, GreedyMatchScratch& scratch) {
   struct GridPick {
     Cost& cost;
     RobotPosition& robot_position;
     SitePosition& site_position;
-    SpatialGrid grid{1.0};
-    std::vector<Vec2> points;
+    SpatialGrid& grid;
+    std::vector<Vec2>& points;
     void begin_round(const std::vector<std::size_t>& sites) {
       points.clear();
       for (const std::size_t s : sites) points.push_back(site_position(s));
@@ -107,8 +122,18 @@ std::vector<std::pair<std::size_t, std::size_t>> greedy_match_nearest(
       });
       return {pick, pick_cost};
     }
-  } pick{cost, robot_position, site_position, SpatialGrid{1.0}, {}};
-  return greedy_rounds(std::move(robots), std::move(sites), pick);
+  } pick{cost, robot_position, site_position, scratch.grid, scratch.points};
+  return greedy_rounds(robots, sites, pick, scratch);
+}
+
+template <class Cost, class RobotPosition, class SitePosition>
+std::vector<std::pair<std::size_t, std::size_t>> greedy_match_nearest(
+    std::vector<std::size_t> robots, std::vector<std::size_t> sites, Cost cost,
+    RobotPosition robot_position, SitePosition site_position) {
+  GreedyMatchScratch scratch;
+  return greedy_match_nearest(std::span<const std::size_t>(robots),
+                              std::span<const std::size_t>(sites), cost, robot_position,
+                              site_position, scratch);
 }
 
 }  // namespace endure
