@@ -343,13 +343,16 @@ bool UnicycleBarrier::dropped_rows_hold(double cutoff_m, double speed_bound_mps,
   if (near_ != nullptr && near_->covers(reach_m, profile_.barrier_projection_m)) {
     // The pairs within reach come from the step's list: no grid to build for a few fast robots.
     const double reach_sq = reach_m * reach_m;
+    fast_.assign(static_cast<std::size_t>(n_robots_), 0);
+    for (const std::int32_t k : free_) fast_[k] = fast(static_cast<std::size_t>(k)) ? 1 : 0;
     for (const RobotPair& p : near_->pairs) {
       const auto i = static_cast<std::size_t>(p.i);
       const auto j = static_cast<std::size_t>(p.j);
+      if (!fast_[i] && !fast_[j]) continue;
       const Vec2 d = point_[j] - point_[i];
       const double d2 = d.x * d.x + d.y * d.y;
       if (d2 <= cutoff_sq || d2 > reach_sq) continue;
-      if ((fast(i) && !row_holds(i, j)) || (fast(j) && !row_holds(j, i))) return false;
+      if ((fast_[i] && !row_holds(i, j)) || (fast_[j] && !row_holds(j, i))) return false;
     }
     return true;
   }
