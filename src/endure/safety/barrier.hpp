@@ -149,7 +149,7 @@ class UnicycleBarrier {
   std::vector<RobotPair> pair_buffer_;
   std::vector<int> var_;  // first QP variable of each robot in the QP being built, -1 otherwise
   std::vector<std::uint8_t> fixed_;
-  std::vector<std::uint8_t> fast_;  // dropped_rows_hold(): robot faster than the speed bound
+  std::vector<std::uint8_t> fast_;       // dropped_rows_hold(): robot faster than the speed bound
   std::vector<Heading> own_headings_;    // computed here when filter() is given no headings
   std::span<const Heading> heading_;     // the headings of this filter() call
   std::vector<Vec2> point_;              // SI look-ahead points (m)
