@@ -64,5 +64,42 @@ TEST(NearPairs, CoversADistanceOnlyWithRoomForBothOffsets) {
   EXPECT_FALSE(near.covers(1.0, 0.0));    // no room for rounding
 }
 
+// Robots drifting a few millimetres per call, as in a simulation, and once one jumping: every call
+// finds exactly the pairs a fresh sweep finds, and the grid is swept again only when some robot
+// has moved half the skin since the last sweep.
+TEST(NearPairFinder, KeepsFindingExactlyTheFreshSweepsPairsWithFewerSweeps) {
+  const std::size_t n = 300;
+  Rng rng(5, RngPurpose::kInitialPoses, n);
+  std::vector<Pose> poses(n);
+  std::vector<Vec2> velocity(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    poses[i] = {rng.uniform(-6.0, 6.0), rng.uniform(-4.0, 4.0), 0.0};
+    velocity[i] = {rng.uniform(-0.0066, 0.0066), rng.uniform(-0.0066, 0.0066)};
+  }
+  NearPairFinder finder(0.1);
+  NearPairs kept, fresh;
+  SpatialGrid grid;
+  const int calls = 60;
+  for (int call = 0; call < calls; ++call) {
+    if (call == 40) poses[7] = {poses[8].x + 0.3, poses[8].y, 0.0};  // a jump: sweep again
+    finder.find(poses, 1.0, kept);
+    find_near_pairs(poses, 1.0, grid, fresh);
+    ASSERT_EQ(sorted_pairs(kept), sorted_pairs(fresh)) << "call " << call;
+    EXPECT_EQ(kept.radius_m, 1.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      poses[i].x += velocity[i].x;
+      poses[i].y += velocity[i].y;
+    }
+  }
+  // At most 9.3 mm per call, so half the 0.1 m skin lasts at least 5 calls.
+  EXPECT_GE(finder.sweeps(), 2);
+  EXPECT_LE(finder.sweeps(), calls / 5 + 2);
+  const std::int64_t before = finder.sweeps();
+  finder.find(poses, 0.5, kept);  // another radius: sweep again
+  EXPECT_EQ(finder.sweeps(), before + 1);
+  find_near_pairs(poses, 0.5, grid, fresh);
+  EXPECT_EQ(sorted_pairs(kept), sorted_pairs(fresh));
+}
+
 }  // namespace
 }  // namespace endure

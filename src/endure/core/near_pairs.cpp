@@ -30,4 +30,34 @@ void find_near_pairs(std::span<const Pose> poses, double radius_m, SpatialGrid& 
   grid.for_each_pair_within(radius_m, push);
 }
 
+bool NearPairFinder::candidates_valid(std::span<const Pose> poses, double radius_m) const {
+  if (radius_m != radius_m_ || anchor_.size() != poses.size()) return false;
+  // Two robots now within the radius were within radius + their two displacements at the sweep;
+  // both displacements below half the skin (with room for rounding) keep them in the list.
+  const double limit_m = 0.5 * skin_m_ * (1.0 - 1e-6);
+  const double limit_sq = limit_m * limit_m;
+  for (std::size_t i = 0; i < poses.size(); ++i)
+    if (norm_sq(poses[i].position() - anchor_[i]) > limit_sq) return false;
+  return true;
+}
+
+void NearPairFinder::find(std::span<const Pose> poses, double radius_m, NearPairs& out) {
+  if (!candidates_valid(poses, radius_m)) {
+    find_near_pairs(poses, radius_m + skin_m_, grid_, candidates_);
+    anchor_.resize(poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) anchor_[i] = poses[i].position();
+    radius_m_ = radius_m;
+    ++sweeps_;
+  }
+  out.radius_m = radius_m;
+  out.pairs.clear();
+  const double r2 = radius_m * radius_m;
+  for (const RobotPair& p : candidates_.pairs) {
+    // The grid's expression, so the pairs kept are exactly find_near_pairs()'s.
+    const Vec2 d = poses[static_cast<std::size_t>(p.j)].position() -
+                   poses[static_cast<std::size_t>(p.i)].position();
+    if (d.x * d.x + d.y * d.y <= r2) out.pairs.push_back(p);
+  }
+}
+
 }  // namespace endure

@@ -43,4 +43,28 @@ inline constexpr std::size_t kNearPairsGridThreshold = 48;
 void find_near_pairs(std::span<const Pose> poses, double radius_m, SpatialGrid& grid,
                      NearPairs& out);
 
+/// find_near_pairs() for poses that move a little each call (a Verlet list): it keeps the pairs
+/// within radius + skin found at some earlier call, and while no robot has moved more than half
+/// the skin since then, every pair now within the radius is among them, so a call only filters
+/// them. Robots move at most about 7 mm per iteration, so with the default 0.1 m skin the grid is
+/// built about once in 7 iterations. The pairs found are exactly find_near_pairs()'s, in another
+/// (deterministic) order.
+class NearPairFinder {
+ public:
+  explicit NearPairFinder(double skin_m = 0.1) : skin_m_(skin_m) {}
+  void find(std::span<const Pose> poses, double radius_m, NearPairs& out);
+  /// Grid sweeps so far (for tests and benchmarks).
+  std::int64_t sweeps() const { return sweeps_; }
+
+ private:
+  bool candidates_valid(std::span<const Pose> poses, double radius_m) const;
+
+  double skin_m_;
+  SpatialGrid grid_;
+  NearPairs candidates_;      // pairs within radius + skin at the last sweep
+  std::vector<Vec2> anchor_;  // robot positions at the last sweep
+  double radius_m_ = -1.0;    // the radius the candidates were found for
+  std::int64_t sweeps_ = 0;
+};
+
 }  // namespace endure

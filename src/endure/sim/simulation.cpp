@@ -43,7 +43,7 @@ Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uin
   previous_poses_.resize(n);
   fixed_.resize(n, 0);
   distance_m_.resize(n, 0.0);
-  find_near_pairs(world_.robots.pose, scenario_.def().comms.comm_range_m, near_grid_, near_pairs_);
+  near_finder_.find(world_.robots.pose, scenario_.def().comms.comm_range_m, near_pairs_);
   build_comm_graph(near_pairs_, world_.robots.alive, graph_);
 }
 
@@ -53,7 +53,7 @@ void Simulation::step() {
   RobotColumns& robots = world_.robots;
   // One sweep for the pairs within the communication range; the barrier and the collision count
   // take their (closer) pairs from it too. Poses do not change until step_unicycles().
-  find_near_pairs(robots.pose, scenario_.def().comms.comm_range_m, near_grid_, near_pairs_);
+  near_finder_.find(robots.pose, scenario_.def().comms.comm_range_m, near_pairs_);
   build_comm_graph(near_pairs_, robots.alive, graph_);
   std::fill(commands_.begin(), commands_.end(), Command{});
   policy_->decide(PolicyView{scenario_, world_, graph_, planner_}, commands_);

@@ -54,7 +54,7 @@ class Simulation {
   FaultSchedule faults_;
   // Per-iteration buffers, kept to avoid allocation in the loop.
   NearPairs near_pairs_;  // robots within the communication range, found once per step
-  SpatialGrid near_grid_;
+  NearPairFinder near_finder_;
   CommGraph graph_;
   std::vector<Command> commands_;
   std::vector<Twist> twists_;
