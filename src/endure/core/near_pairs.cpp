@@ -51,13 +51,10 @@ void NearPairFinder::find(std::span<const Pose> poses, double radius_m, NearPair
   }
   out.radius_m = radius_m;
   out.pairs.clear();
-  const double r2 = radius_m * radius_m;
-  for (const RobotPair& p : candidates_.pairs) {
-    // The grid's expression, so the pairs kept are exactly find_near_pairs()'s.
-    const Vec2 d = poses[static_cast<std::size_t>(p.j)].position() -
-                   poses[static_cast<std::size_t>(p.i)].position();
-    if (d.x * d.x + d.y * d.y <= r2) out.pairs.push_back(p);
-  }
+  // The grid's squared test, so the pairs kept are exactly find_near_pairs()'s.
+  for_each_pair_within(
+      candidates_, [&](std::size_t i) { return poses[i].position(); }, radius_m,
+      [&](const RobotPair& p) { out.pairs.push_back(p); });
 }
 
 }  // namespace endure

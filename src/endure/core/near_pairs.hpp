@@ -35,6 +35,19 @@ struct NearPairs {
   }
 };
 
+/// Calls f(pair) for every pair of `near` whose points point_at(i) and point_at(j) (Vec2, m) are
+/// at most radius_m apart, by the grid's squared test: the pairs a SpatialGrid sweep over those
+/// points would give, when near.covers() that radius.
+template <class PointAt, class F>
+void for_each_pair_within(const NearPairs& near, PointAt point_at, double radius_m, F&& f) {
+  const double r2 = radius_m * radius_m;
+  for (const RobotPair& p : near.pairs) {
+    const Vec2 d =
+        point_at(static_cast<std::size_t>(p.j)) - point_at(static_cast<std::size_t>(p.i));
+    if (d.x * d.x + d.y * d.y <= r2) f(p);
+  }
+}
+
 /// Below this many robots the pairs are found by checking all of them; at or above it, with a
 /// SpatialGrid. Both find the same pairs.
 inline constexpr std::size_t kNearPairsGridThreshold = 48;

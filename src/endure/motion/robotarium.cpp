@@ -52,13 +52,11 @@ std::int64_t count_close_pairs(std::span<const Vec2> centres, double diameter, d
   // A hair wider than the reach, so rounding cannot drop a pair that counts.
   const double wide_reach_m = reach_m * (1.0 + 1e-9) + 1e-12;
   if (near != nullptr && std::isfinite(min_distance) && near->covers(reach_m, offset_m)) {
-    const double wide_reach_sq = wide_reach_m * wide_reach_m;
-    for (const RobotPair& p : near->pairs) {
-      const Vec2 d =
-          centres[static_cast<std::size_t>(p.j)] - centres[static_cast<std::size_t>(p.i)];
-      if (d.x * d.x + d.y * d.y <= wide_reach_sq)
-        visit(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
-    }
+    for_each_pair_within(
+        *near, [&](std::size_t i) { return centres[i]; }, wide_reach_m,
+        [&](const RobotPair& p) {
+          visit(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
+        });
     return pairs;
   }
   if (n < kGridMinRobots) {

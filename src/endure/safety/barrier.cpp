@@ -217,13 +217,11 @@ void UnicycleBarrier::collect_pairs(double cutoff_m) {
   // Look-ahead points are barrier_projection_m from the robot centres, so two of them within the
   // cutoff belong to robots within cutoff + 2 d.
   if (near_ != nullptr && near_->covers(cutoff_m, profile_.barrier_projection_m)) {
-    const double cutoff_sq = cutoff_m * cutoff_m;
-    for (const RobotPair& p : near_->pairs) {
-      // The grid's squared test, so both sources keep the same pairs.
-      const Vec2 d = point_[p.j] - point_[p.i];
-      if (d.x * d.x + d.y * d.y <= cutoff_sq)
-        keep(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
-    }
+    for_each_pair_within(
+        *near_, [&](std::size_t i) { return point_[i]; }, cutoff_m,
+        [&](const RobotPair& p) {
+          keep(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
+        });
     return;
   }
   points_grid().for_each_pair_within(cutoff_m, keep);
