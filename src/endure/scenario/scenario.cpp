@@ -143,8 +143,7 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   if (!problems.empty()) throw InputError(std::move(problems));
   Scenario scenario;
   scenario.robot_count_ = static_cast<std::size_t>(def.robots.count);
-  scenario.heterogeneous_ = !def.robots.overrides.empty();
-  scenario.robot_params_.assign(scenario.heterogeneous_ ? scenario.robot_count_ : 1,
+  scenario.robot_params_.assign(def.robots.overrides.empty() ? 1 : scenario.robot_count_,
                                 def.robots.params);
   // validate() guarantees each override names an existing robot, at most once.
   for (const RobotOverrideDef& o : def.robots.overrides) {

@@ -21,7 +21,9 @@ class Scenario {
  public:
   const ScenarioDef& def() const { return def_; }
   /// Resolved parameters of robot i: defaults with its overrides applied.
-  const RobotParamsDef& robot(std::size_t i) const { return robot_params_[heterogeneous_ ? i : 0]; }
+  const RobotParamsDef& robot(std::size_t i) const {
+    return robot_params_[robot_params_.size() == 1 ? 0 : i];
+  }
   std::size_t robot_count() const { return robot_count_; }
   /// The bin nearest to treasure site j (where a robot picking up there delivers).
   BinId treasure_bin(std::size_t j) const { return treasure_bin_[j]; }
@@ -49,7 +51,6 @@ class Scenario {
   // loops of a step read a robot's parameters, and N copies of the same 56 bytes cost a cache
   // miss per robot and step at swarm sizes.
   std::vector<RobotParamsDef> robot_params_;
-  bool heterogeneous_ = false;
   std::size_t robot_count_ = 0;
   std::vector<BinId> treasure_bin_;
   std::vector<double> treasure_carry_m_;

@@ -68,6 +68,8 @@ std::vector<Pose> random_initial_poses(const Scenario& scenario, std::uint64_t s
         def.arena.x_min_m + tile_w * static_cast<double>(static_cast<std::int64_t>(t) % cols);
     const double y0 =
         def.arena.y_min_m + tile_h * static_cast<double>(static_cast<std::int64_t>(t) / cols);
+    // Untiled, the arena's own upper bounds (not x_min + width, which may round differently), so
+    // the draw is the one from before tiles existed.
     const double x_lo = x0 + margin_x, x_hi = (tiled ? x0 + tile_w : def.arena.x_max_m) - margin_x;
     const double y_lo = y0 + margin_y, y_hi = (tiled ? y0 + tile_h : def.arena.y_max_m) - margin_y;
     const std::size_t max_candidates = 1000 + 1000 * (end - poses.size());
