@@ -13,18 +13,20 @@ namespace {
 
 using Pairs = std::vector<std::pair<std::int32_t, std::int32_t>>;
 
-Pairs sorted_pairs(const NearPairs& near) {
+// The pairs as given, checking i < j in each and the promised ascending (i, j) order.
+Pairs pairs_of(const NearPairs& near) {
   Pairs out;
   for (const RobotPair& p : near.pairs) {
     EXPECT_LT(p.i, p.j);
     out.emplace_back(p.i, p.j);
   }
-  std::sort(out.begin(), out.end());
+  EXPECT_TRUE(std::is_sorted(out.begin(), out.end()));
   return out;
 }
 
 // Both paths (all pairs below kNearPairsGridThreshold, the grid at or above it) find exactly the
-// pairs the squared-distance test accepts, each once, including pairs exactly radius_m apart.
+// pairs the squared-distance test accepts, each once, including pairs exactly radius_m apart, in
+// ascending (i, j) order.
 TEST(NearPairs, FindsExactlyThePairsWithinTheRadius) {
   for (const std::size_t n : {0u, 1u, 10u, 47u, 48u, 400u}) {
     Rng rng(3, RngPurpose::kInitialPoses, n);
@@ -47,7 +49,7 @@ TEST(NearPairs, FindsExactlyThePairsWithinTheRadius) {
       SpatialGrid grid;
       find_near_pairs(poses, radius_m, grid, near);
       EXPECT_EQ(near.radius_m, radius_m);
-      EXPECT_EQ(sorted_pairs(near), expected);
+      EXPECT_EQ(pairs_of(near), expected);
       if (n >= 10) {
         EXPECT_FALSE(expected.empty());
       }
@@ -84,7 +86,7 @@ TEST(NearPairFinder, KeepsFindingExactlyTheFreshSweepsPairsWithFewerSweeps) {
     if (call == 40) poses[7] = {poses[8].x + 0.3, poses[8].y, 0.0};  // a jump: sweep again
     finder.find(poses, 1.0, kept);
     find_near_pairs(poses, 1.0, grid, fresh);
-    ASSERT_EQ(sorted_pairs(kept), sorted_pairs(fresh)) << "call " << call;
+    ASSERT_EQ(pairs_of(kept), pairs_of(fresh)) << "call " << call;
     EXPECT_EQ(kept.radius_m, 1.0);
     for (std::size_t i = 0; i < n; ++i) {
       poses[i].x += velocity[i].x;
@@ -98,7 +100,7 @@ TEST(NearPairFinder, KeepsFindingExactlyTheFreshSweepsPairsWithFewerSweeps) {
   finder.find(poses, 0.5, kept);  // another radius: sweep again
   EXPECT_EQ(finder.sweeps(), before + 1);
   find_near_pairs(poses, 0.5, grid, fresh);
-  EXPECT_EQ(sorted_pairs(kept), sorted_pairs(fresh));
+  EXPECT_EQ(pairs_of(kept), pairs_of(fresh));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "endure/core/assert.hpp"
+#include "endure/core/index_sort.hpp"
 
 namespace endure {
 
@@ -12,7 +13,7 @@ namespace {
 struct Scratch {
   NearPairs near;                    // the pairs within range, when the caller gives none
   std::vector<std::int32_t> cursor;  // write cursor per row
-  std::vector<std::int32_t> stack;   // component flood fill
+  std::vector<std::int32_t> parent;  // component union-find
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -25,34 +26,21 @@ bool in_range(Vec2 a, Vec2 b, double range_sq) {
   return d.x * d.x + d.y * d.y <= range_sq;
 }
 
-// Rows longer than this are sorted with std::sort; shorter ones (nearly all at swarm densities)
-// by insertion, which is faster on a handful of entries.
-constexpr std::ptrdiff_t kInsertionSortMaxRow = 16;
-
-void sort_row(std::int32_t* begin, std::int32_t* end) {
-  if (end - begin > kInsertionSortMaxRow) {
-    std::sort(begin, end);
-    return;
-  }
-  for (std::int32_t* k = begin + 1; k < end; ++k) {
-    const std::int32_t v = *k;
-    std::int32_t* m = k;
-    for (; m > begin && *(m - 1) > v; --m) *m = *(m - 1);
-    *m = v;
-  }
+// Dead robots relay nothing: a pair is an edge only when both robots are alive.
+bool linked(const RobotPair& p, std::span<const std::uint8_t> alive) {
+  return alive[static_cast<std::size_t>(p.i)] != 0 && alive[static_cast<std::size_t>(p.j)] != 0;
 }
 
-// Builds the CSR rows from the pairs whose robots are both alive: count each robot's degree,
-// scatter every pair into the rows of both ends, then sort each (short) row ascending.
+// Builds the CSR rows from the pairs whose robots are both alive: count each robot's degree, then
+// scatter every pair into the rows of both ends. Pairs ascending by (i, j) fill each row k with
+// its lower neighbours (from pairs (a, k)) before its higher ones (pairs (k, b)), each ascending,
+// so the rows need no sort.
 void fill_adjacency(std::size_t n, std::span<const RobotPair> pairs,
                     std::span<const std::uint8_t> alive, std::vector<std::int32_t>& cursor,
                     CommGraph& out) {
-  const auto linked = [&](const RobotPair& p) {
-    return alive[static_cast<std::size_t>(p.i)] != 0 && alive[static_cast<std::size_t>(p.j)] != 0;
-  };
   out.offsets.assign(n + 1, 0);
   for (const RobotPair& p : pairs)
-    if (linked(p)) {
+    if (linked(p, alive)) {
       ++out.offsets[static_cast<std::size_t>(p.i) + 1];
       ++out.offsets[static_cast<std::size_t>(p.j) + 1];
     }
@@ -60,35 +48,27 @@ void fill_adjacency(std::size_t n, std::span<const RobotPair> pairs,
   out.neighbors.resize(static_cast<std::size_t>(out.offsets[n]));
   cursor.assign(out.offsets.begin(), out.offsets.end() - 1);
   for (const RobotPair& p : pairs)
-    if (linked(p)) {
+    if (linked(p, alive)) {
       out.neighbors[static_cast<std::size_t>(cursor[static_cast<std::size_t>(p.i)]++)] = p.j;
       out.neighbors[static_cast<std::size_t>(cursor[static_cast<std::size_t>(p.j)]++)] = p.i;
     }
-  for (std::size_t i = 0; i < n; ++i)
-    sort_row(out.neighbors.data() + out.offsets[i], out.neighbors.data() + out.offsets[i + 1]);
 }
 
-// Labels components by flood fill from each unlabelled robot in index order, so ids are dense
-// and ordered by each component's smallest member; `stack` is reused scratch.
-void label_components(CommGraph& g, std::vector<std::int32_t>& stack) {
-  const std::size_t n = g.offsets.size() - 1;
-  g.component.assign(n, -1);
+// Labels components from the linked pairs by union-find with each set's lowest robot as root, so
+// a robot is labelled after its root and ids are dense and ordered by each component's smallest
+// member. Pairs are read in order, not the rows, which keeps the memory access sequential.
+void label_components(std::span<const RobotPair> pairs, std::span<const std::uint8_t> alive,
+                      std::vector<std::int32_t>& parent, CommGraph& g) {
+  const std::size_t n = alive.size();
+  parent.resize(n);
+  for (std::size_t i = 0; i < n; ++i) parent[i] = static_cast<std::int32_t>(i);
+  for (const RobotPair& p : pairs)
+    if (linked(p, alive)) join_sets(parent, p.i, p.j);
+  g.component.resize(n);
   std::int32_t next_id = 0;
-  for (std::size_t root = 0; root < n; ++root) {
-    if (g.component[root] >= 0) continue;
-    const std::int32_t id = next_id++;
-    g.component[root] = id;
-    stack.clear();
-    stack.push_back(static_cast<std::int32_t>(root));
-    while (!stack.empty()) {
-      const auto u = static_cast<std::size_t>(stack.back());
-      stack.pop_back();
-      for (const std::int32_t v : g.neighbors_of(u)) {
-        if (g.component[static_cast<std::size_t>(v)] >= 0) continue;
-        g.component[static_cast<std::size_t>(v)] = id;
-        stack.push_back(v);
-      }
-    }
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto root = static_cast<std::size_t>(find_root(parent, static_cast<std::int32_t>(i)));
+    g.component[i] = root == i ? next_id++ : g.component[root];
   }
   g.component_count = next_id;
 }
@@ -120,8 +100,13 @@ void build_comm_graph_brute_force(std::span<const Pose> poses, std::span<const s
 }
 
 void build_comm_graph(const NearPairs& near, std::span<const std::uint8_t> alive, CommGraph& out) {
+  ENDURE_ASSERT(std::is_sorted(near.pairs.begin(), near.pairs.end(),
+                               [](const RobotPair& a, const RobotPair& b) {
+                                 return a.i != b.i ? a.i < b.i : a.j < b.j;
+                               }),
+                "near pairs ascending by (i, j)");
   fill_adjacency(alive.size(), near.pairs, alive, scratch().cursor, out);
-  label_components(out, scratch().stack);
+  label_components(near.pairs, alive, scratch().parent, out);
 }
 
 void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "endure/core/assert.hpp"
+#include "endure/core/index_sort.hpp"
 
 namespace endure {
 
@@ -28,6 +29,10 @@ void find_near_pairs(std::span<const Pose> poses, double radius_m, SpatialGrid& 
   grid.set_cell_size(std::max(radius_m, 1e-6));
   grid.build(poses);
   grid.for_each_pair_within(radius_m, push);
+  // Cell-major to (i, j) order, which the consumers' rows and QPs use.
+  thread_local std::vector<std::int32_t> counts;
+  thread_local std::vector<RobotPair> buffer;
+  sort_pairs_by_robots(out.pairs, poses.size(), counts, buffer);
 }
 
 bool NearPairFinder::candidates_valid(std::span<const Pose> poses, double radius_m) const {

@@ -22,8 +22,8 @@ struct RobotPair {
 };
 
 /// Every pair i < j of robot centres at most radius_m apart (squared distance compared against
-/// radius_m * radius_m), dead robots included. The order is the grid's (deterministic); the
-/// consumers sort what they keep.
+/// radius_m * radius_m), dead robots included, ascending by (i, j), so what a consumer keeps of
+/// them in order is sorted too.
 struct NearPairs {
   double radius_m = 0.0;
   std::vector<RobotPair> pairs;
@@ -60,8 +60,8 @@ void find_near_pairs(std::span<const Pose> poses, double radius_m, SpatialGrid& 
 /// within radius + skin found at some earlier call, and while no robot has moved more than half
 /// the skin since then, every pair now within the radius is among them, so a call only filters
 /// them. Robots move at most about 7 mm per iteration, so with the default 0.1 m skin the grid is
-/// built about once in 7 iterations. The pairs found are exactly find_near_pairs()'s, in another
-/// (deterministic) order.
+/// built about once in 7 iterations. The pairs found are exactly find_near_pairs()'s, in the same
+/// order.
 class NearPairFinder {
  public:
   explicit NearPairFinder(double skin_m = 0.1) : skin_m_(skin_m) {}

@@ -6,6 +6,7 @@
 
 #include "endure/core/assert.hpp"
 #include "endure/core/geometry.hpp"
+#include "endure/core/index_sort.hpp"
 
 namespace endure {
 
@@ -44,27 +45,6 @@ constexpr double kSpeedBoundGrowth = 1.25;
 // A relaxation that keeps finding faster answers is not converging; it cannot happen for a
 // feasible QP (each widening keeps more rows), so this only bounds the work on failing ones.
 constexpr int kMaxRelaxations = 16;
-
-// Stable counting sort of `items` by key(item) in [0, key_count): O(items + keys), no compares.
-template <class T, class Key>
-void counting_sort(std::vector<T>& items, std::size_t key_count, Key key,
-                   std::vector<std::int32_t>& counts, std::vector<T>& out) {
-  counts.assign(key_count + 1, 0);
-  for (const T& item : items) ++counts[static_cast<std::size_t>(key(item)) + 1];
-  for (std::size_t k = 0; k < key_count; ++k) counts[k + 1] += counts[k];
-  out.resize(items.size());
-  for (const T& item : items) out[static_cast<std::size_t>(counts[key(item)]++)] = item;
-  items.swap(out);
-}
-
-// Union-find root with path halving; roots are the lowest robot of their set (see the caller).
-std::int32_t find_root(std::vector<std::int32_t>& parent, std::int32_t i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
-}
 
 }  // namespace
 
@@ -222,19 +202,11 @@ void UnicycleBarrier::collect_pairs(double cutoff_m) {
         [&](const RobotPair& p) {
           keep(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
         });
-    return;
+    return;  // near pairs come ascending by (i, j), and so do these
   }
   points_grid().for_each_pair_within(cutoff_m, keep);
-}
-
-void UnicycleBarrier::sort_pairs_by_robots() {
-  // Grid order is deterministic but cell-major; the reference's row order is by (i, j): two
-  // stable counting-sort passes (by j, then by i) give it in linear time.
-  const auto n = static_cast<std::size_t>(n_robots_);
-  counting_sort(
-      pairs_, n, [](const RobotPair& p) { return p.j; }, counts_, pair_buffer_);
-  counting_sort(
-      pairs_, n, [](const RobotPair& p) { return p.i; }, counts_, pair_buffer_);
+  // Grid order is cell-major; the reference's row order is by (i, j).
+  sort_pairs_by_robots(pairs_, static_cast<std::size_t>(n_robots_), counts_, pair_buffer_);
 }
 
 double UnicycleBarrier::largest_speed() const {
@@ -257,31 +229,17 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
     // Clusters: robots linked by a pair row. A fixed robot links nobody (its velocity is 0).
     for (const std::int32_t i : free_) cluster_[i] = i;
     for (const RobotPair& p : pairs_)
-      if (!fixed_[p.i] && !fixed_[p.j]) {
-        const std::int32_t a = find_root(cluster_, p.i);
-        const std::int32_t b = find_root(cluster_, p.j);
-        cluster_[std::max(a, b)] = std::min(a, b);  // the root is the cluster's lowest robot
-      }
+      if (!fixed_[p.i] && !fixed_[p.j]) join_sets(cluster_, p.i, p.j);  // root: lowest robot
     for (const std::int32_t i : free_) cluster_[i] = find_root(cluster_, i);
     // Each pair belongs to the cluster of its free robot(s). A stable sort by cluster root
-    // keeps robots in ascending order inside a cluster; each cluster's pairs (a few) are then
-    // put in the reference's (i, j) row order.
+    // keeps robots in ascending order inside a cluster, and each cluster's pairs in the
+    // reference's (i, j) row order that collect_pairs() gives.
     const auto n = static_cast<std::size_t>(n_robots_);
     order_ = free_;
     counting_sort(
         order_, n, [&](std::int32_t i) { return cluster_[i]; }, counts_, index_buffer_);
     const auto pair_root = [&](const RobotPair& p) { return cluster_[fixed_[p.i] ? p.j : p.i]; };
     counting_sort(pairs_, n, pair_root, counts_, pair_buffer_);
-    for (std::size_t begin = 0; begin < pairs_.size();) {
-      std::size_t end = begin + 1;
-      while (end < pairs_.size() && pair_root(pairs_[end]) == pair_root(pairs_[begin])) ++end;
-      std::sort(pairs_.begin() + static_cast<std::ptrdiff_t>(begin),
-                pairs_.begin() + static_cast<std::ptrdiff_t>(end),
-                [](const RobotPair& a, const RobotPair& b) {
-                  return a.i != b.i ? a.i < b.i : a.j < b.j;
-                });
-      begin = end;
-    }
     ok = true;
     std::size_t next_pair = 0;
     for (std::size_t begin = 0; begin < order_.size();) {
@@ -386,7 +344,6 @@ bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
   bool ok = true;
   for (int relaxation = 0;; ++relaxation) {
     collect_pairs(pair_row_cutoff_m(gain, ds, speed_bound));
-    sort_pairs_by_robots();
     // Each robot's own pairs, ascending in the other robot (pairs_ is sorted by (i, j)).
     pair_offsets_.assign(static_cast<size_t>(n_robots_) + 1, 0);
     for (const RobotPair& p : pairs_) {

@@ -98,13 +98,11 @@ class UnicycleBarrier {
   bool solve_dense(BarrierStats& stats);
   bool solve_clustered(BarrierStats& stats);
   bool solve_decentralized(BarrierStats& stats);
-  // Candidate pairs within `cutoff_m` into pairs_, from near_ when it covers the cutoff, else from
-  // the grid; the callers sort them, so the two orders give the same QPs.
+  // Candidate pairs within `cutoff_m` into pairs_, ascending by (i, j) (the reference's row
+  // order): from near_ when it covers the cutoff, else from the grid, with the same result.
   void collect_pairs(double cutoff_m);
   // The grid over the look-ahead points, built on first use in a filter() call.
   const SpatialGrid& points_grid();
-  // Sorts pairs_ by (i, j), the reference's row order.
-  void sort_pairs_by_robots();
   double largest_speed() const;
   // After a solve whose fastest robot broke `speed_bound_mps`: true if every row dropped beyond
   // `cutoff_m` still holds at the answer, which then is the full QP's optimum (the full QP's
