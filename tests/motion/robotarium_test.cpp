@@ -64,6 +64,27 @@ TEST(StepUnicycles, ForwardEulerUsesTheOldHeading) {
   EXPECT_NEAR(poses[1].y, 1.0033, kTight);
 }
 
+// Given the old poses' headings, the step moves with them and leaves the new poses' in their
+// place, bit for bit what heading_of() gives, and the same poses as computing them itself.
+TEST(StepUnicycles, GivenHeadingsAreUpdatedToTheNewPoses) {
+  std::vector<Pose> poses{{0.0, 0.0, 0.3}, {1.0, 1.0, kPi - 0.01}, {-0.5, 0.2, -2.0}};
+  std::vector<Pose> reference = poses;
+  const std::vector<Twist> cmds{{0.1, 1.0}, {0.05, 2.0}, {0.0, -3.0}};
+  std::vector<Heading> headings;
+  compute_headings(poses, headings);
+  for (int step = 0; step < 3; ++step) {
+    step_unicycles(poses, cmds, kV2, headings);
+    step_unicycles(reference, cmds, kV2);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      EXPECT_EQ(poses[i].x, reference[i].x);
+      EXPECT_EQ(poses[i].y, reference[i].y);
+      EXPECT_EQ(poses[i].theta, reference[i].theta);
+      EXPECT_EQ(headings[i].cos, std::cos(poses[i].theta));
+      EXPECT_EQ(headings[i].sin, std::sin(poses[i].theta));
+    }
+  }
+}
+
 TEST(StepUnicycles, HeadingWrapsAcrossPi) {
   std::vector<Pose> poses{{0, 0, kPi - 0.01}, {0, 0, -kPi + 0.01}};
   const std::vector<Twist> cmds{{0.0, 1.0}, {0.0, -1.0}};

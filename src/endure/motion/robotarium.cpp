@@ -115,7 +115,7 @@ void compute_headings(std::span<const Pose> poses, std::vector<Heading>& heading
 }
 
 void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
-                    const RobotariumProfile& profile, std::span<const Heading> headings) {
+                    const RobotariumProfile& profile, std::span<Heading> headings) {
   ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
   ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per robot");
   const double dt = profile.dt_s;
@@ -137,6 +137,7 @@ void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
       p.y = p.y + t * s;
     }
     p.theta = wrap_angle(p.theta + dt * u.omega);
+    if (!headings.empty()) headings[i] = heading_of(p.theta);
   }
 }
 

@@ -50,9 +50,10 @@ void compute_headings(std::span<const Pose> poses, std::vector<Heading>& heading
 /// One simulator `step()` for every robot (§3): threshold, forward Euler with the old heading
 /// (v1 `x += (dt cos th) v`, v2 `t = dt v; x += t cos th`), then `th = atan2(sin th, cos th)`.
 /// `commands` are the unthresholded velocities; sizes must match. `headings`, if given, are
-/// heading_of() the poses (else they are computed here).
+/// heading_of() the poses (else they are computed here) and are updated to the new poses', so a
+/// simulation computes each heading once, in the same pass that moves the robot.
 void step_unicycles(std::span<Pose> poses, std::span<const Twist> commands,
-                    const RobotariumProfile& profile, std::span<const Heading> headings = {});
+                    const RobotariumProfile& profile, std::span<Heading> headings = {});
 
 /// SI position controller (§7): `diag(kx, ky)(goal - p)`, norm capped at 0.15 m/s.
 /// v1 gains 1 and scales by `limit/norm`; v2 gains 0.8 and computes `limit*dx/norm`.

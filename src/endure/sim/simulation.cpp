@@ -43,6 +43,7 @@ Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uin
   previous_poses_.resize(n);
   fixed_.resize(n, 0);
   distance_m_.resize(n, 0.0);
+  compute_headings(world_.robots.pose, headings_);  // then kept up to date by step_unicycles()
   near_finder_.find(world_.robots.pose, scenario_.def().comms.comm_range_m, near_pairs_);
   build_comm_graph(near_pairs_, world_.robots.alive, graph_);
 }
@@ -58,7 +59,6 @@ void Simulation::step() {
   std::fill(commands_.begin(), commands_.end(), Command{});
   policy_->decide(PolicyView{scenario_, world_, graph_, planner_}, commands_);
   apply_commands(scenario_, world_, commands_);
-  compute_headings(robots.pose, headings_);
   track_goals(scenario_, world_, planner_, profile_, headings_, twists_);
   if (scenario_.def().safety.barrier) {
     for (std::size_t i = 0; i < robots.size(); ++i) fixed_[i] = robots.alive[i] ? 0 : 1;

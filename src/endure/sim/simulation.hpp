@@ -58,7 +58,7 @@ class Simulation {
   CommGraph graph_;
   std::vector<Command> commands_;
   std::vector<Twist> twists_;
-  std::vector<Heading> headings_;  // of the pre-step poses, shared by every stage of a step
+  std::vector<Heading> headings_;  // of the poses, shared by every stage of a step
   std::vector<Pose> previous_poses_;
   std::vector<std::uint8_t> fixed_;
   std::vector<double> distance_m_;
