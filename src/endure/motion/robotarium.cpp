@@ -207,19 +207,19 @@ void count_violations(std::span<const Pose> poses, std::span<const Twist> comman
   ENDURE_ASSERT(ignore.empty() || ignore.size() == poses.size(), "one ignore flag per robot");
   ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per robot");
 
+  // One pass over the poses for the boundary count and the collision circles' centres.
   std::int64_t outside = 0;
-  for (const Pose& p : poses) outside += outside_arena(p, profile) ? 1 : 0;
-  counts.boundary_robot_steps += outside;
-  if (outside > 0) ++counts.boundary_steps;
-
   std::vector<Vec2>& centres = scratch.centres;
   centres.clear();
   const double off = profile.collision_offset_m;
   for (std::size_t i = 0; i < poses.size(); ++i) {
     const Pose& p = poses[i];
+    outside += outside_arena(p, profile) ? 1 : 0;
     const Heading h = headings.empty() ? heading_of(p.theta) : headings[i];
     centres.push_back({p.x + off * h.cos, p.y + off * h.sin});
   }
+  counts.boundary_robot_steps += outside;
+  if (outside > 0) ++counts.boundary_steps;
   const std::int64_t pairs = count_close_pairs(centres, profile.collision_diameter_m, off,
                                                counts.min_distance_m, scratch.grid, near);
   counts.collision_pairs += pairs;
