@@ -40,6 +40,13 @@ TEST(MakeScenario, ResolvesPerRobotParametersFromOverrides) {
   EXPECT_EQ(s.def().robots.overrides.size(), 1u);
 }
 
+TEST(MakeScenario, KnowsWhetherAnySiteHasARespawnDelay) {
+  ScenarioDef def = paper_scenario_def();
+  EXPECT_FALSE(make_scenario(def).has_respawn_delays());
+  def.sites.treasures.back().respawn_s = 0.5;
+  EXPECT_TRUE(make_scenario(def).has_respawn_delays());
+}
+
 TEST(ScenarioHash, IsStableAcrossRunsAndBuilds) {
   // A literal: if this changes, every stored result's scenario identity changes with it. Update
   // it only on purpose (a new field, or a changed paper default), and say so in the commit.

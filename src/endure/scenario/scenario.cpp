@@ -162,6 +162,7 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   for (const TreasureDef& t : def.sites.treasures) points.push_back(t.position_m);
   scenario.treasure_grid_.build(points);
   for (const TreasureDef& t : def.sites.treasures) {
+    scenario.has_respawn_delays_ = scenario.has_respawn_delays_ || t.respawn_s > 0.0;
     const BinId bin = scenario.nearest_bin(t.position_m);
     scenario.treasure_bin_.push_back(bin);
     scenario.treasure_carry_m_.push_back(

@@ -31,6 +31,9 @@ class Scenario {
   double treasure_carry_m(std::size_t j) const { return treasure_carry_m_[j]; }
   /// Straight-line distance (m) from bin b to its nearest station.
   double bin_to_station_m(std::size_t b) const { return bin_to_station_m_[b]; }
+  /// True if some treasure site has a respawn delay: only then can a site be unavailable, so
+  /// without any the step need not check every site for its respawn.
+  bool has_respawn_delays() const { return has_respawn_delays_; }
   /// The bin / station nearest to p (ties: lower index), from a grid built once.
   BinId nearest_bin(Vec2 p) const { return BinId{bin_grid_.nearest(p)}; }
   StationId nearest_station(Vec2 p) const { return StationId{station_grid_.nearest(p)}; }
@@ -55,6 +58,7 @@ class Scenario {
   std::vector<BinId> treasure_bin_;
   std::vector<double> treasure_carry_m_;
   std::vector<double> bin_to_station_m_;
+  bool has_respawn_delays_ = false;
   SpatialGrid bin_grid_{1.0};
   SpatialGrid station_grid_{1.0};
   SpatialGrid treasure_grid_{1.0};

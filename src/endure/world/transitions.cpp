@@ -209,10 +209,10 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
   RobotColumns& r = world.robots;
   const std::int64_t next_iteration = world.iteration + 1;
 
-  for (std::size_t j = 0; j < world.treasures.size(); ++j) {
-    TreasureSiteState& site = world.treasures[j];
-    if (!site.available && next_iteration >= site.respawn_at_iteration) site.available = true;
-  }
+  // A site goes unavailable only at a pick-up with a respawn delay: with none, none is pending.
+  if (scenario.has_respawn_delays())
+    for (TreasureSiteState& site : world.treasures)
+      if (!site.available && next_iteration >= site.respawn_at_iteration) site.available = true;
 
   for (std::size_t i = 0; i < r.size(); ++i) {
     if (!r.alive[i]) continue;
