@@ -131,11 +131,14 @@ std::vector<std::uint8_t> free_stations(const WorldState& world) {
 
 std::vector<std::uint8_t> claimed_treasures(const WorldState& world) {
   std::vector<std::uint8_t> claimed(world.treasures.size(), 0);
-  const RobotColumns& r = world.robots;
-  for (std::size_t i = 0; i < r.size(); ++i)
-    if (r.task[i].kind == Task::Kind::kTreasure && r.task[i].treasure.valid() &&
-        !r.carrying[i].valid())
-      claimed[r.task[i].treasure.index()] = 1;
+  // Local spans: a byte store may alias anything, so through `world` every column would be
+  // reloaded after each one.
+  const std::span<const Task> task = world.robots.task;
+  const std::span<const TreasureId> carrying = world.robots.carrying;
+  std::uint8_t* const out = claimed.data();
+  for (std::size_t i = 0; i < task.size(); ++i)
+    if (task[i].kind == Task::Kind::kTreasure && task[i].treasure.valid() && !carrying[i].valid())
+      out[task[i].treasure.index()] = 1;
   return claimed;
 }
 
