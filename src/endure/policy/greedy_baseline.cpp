@@ -61,11 +61,17 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
     if (commands[i].kind == Command::Kind::kKeep && r.state[i] == RobotState::kIdle)
       commands[i] = Command::wait_for_station(charge_target_pct_);
 
+  // The free sites, compacted without a branch on which are free (random in index order, so
+  // mispredicted at swarm sizes): every site is written, the count advances for free ones.
   std::vector<std::size_t>& free_treasures = free_treasures_;
-  free_treasures.clear();
   const std::vector<std::uint8_t> claimed = claimed_treasures(view.world);
-  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
-    if (view.world.treasures[j].available && !claimed[j]) free_treasures.push_back(j);
+  free_treasures.resize(def.sites.treasures.size());
+  std::size_t free_count = 0;
+  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
+    free_treasures[free_count] = j;
+    free_count += view.world.treasures[j].available & (claimed[j] == 0) ? 1 : 0;
+  }
+  free_treasures.resize(free_count);
   for (const auto& [i, j] : match(available, free_treasures, treasure_position)) {
     commands[i] = Command::fetch(TreasureId{j});
   }

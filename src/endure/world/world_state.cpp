@@ -132,13 +132,17 @@ std::vector<std::uint8_t> free_stations(const WorldState& world) {
 std::vector<std::uint8_t> claimed_treasures(const WorldState& world) {
   std::vector<std::uint8_t> claimed(world.treasures.size(), 0);
   // Local spans: a byte store may alias anything, so through `world` every column would be
-  // reloaded after each one.
+  // reloaded after each one. Every robot stores (a 0 to site 0 when it claims nothing): which
+  // robots claim is random in index order, and a branch on it mispredicts at swarm sizes.
   const std::span<const Task> task = world.robots.task;
   const std::span<const TreasureId> carrying = world.robots.carrying;
   std::uint8_t* const out = claimed.data();
-  for (std::size_t i = 0; i < task.size(); ++i)
-    if (task[i].kind == Task::Kind::kTreasure && task[i].treasure.valid() && !carrying[i].valid())
-      out[task[i].treasure.index()] = 1;
+  if (claimed.empty()) return claimed;
+  for (std::size_t i = 0; i < task.size(); ++i) {
+    const bool claims = (task[i].kind == Task::Kind::kTreasure) & task[i].treasure.valid() &
+                        !carrying[i].valid();
+    out[claims ? task[i].treasure.index() : 0] |= static_cast<std::uint8_t>(claims);
+  }
   return claimed;
 }
 
