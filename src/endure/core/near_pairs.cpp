@@ -57,9 +57,9 @@ void NearPairFinder::find(std::span<const Pose> poses, double radius_m, NearPair
   out.radius_m = radius_m;
   out.pairs.clear();
   // The grid's squared test, so the pairs kept are exactly find_near_pairs()'s.
-  for_each_pair_within(
+  append_pairs_within(
       candidates_, [&](std::size_t i) { return poses[i].position(); }, radius_m,
-      [&](const RobotPair& p) { out.pairs.push_back(p); });
+      [](const RobotPair&) { return true; }, out.pairs);
 }
 
 }  // namespace endure

@@ -48,6 +48,25 @@ void for_each_pair_within(const NearPairs& near, PointAt point_at, double radius
   }
 }
 
+/// Appends to `out` the pairs p of `near` whose points are at most radius_m apart (the test of
+/// for_each_pair_within()) and for which keep(p) holds, in order. Branch-free: every pair is
+/// written and the end advances for those kept, since which pairs are kept is random in index
+/// order and a branch on it mispredicts at swarm sizes. keep(p) must be cheap and always safe.
+template <class PointAt, class Keep>
+void append_pairs_within(const NearPairs& near, PointAt point_at, double radius_m, Keep keep,
+                         std::vector<RobotPair>& out) {
+  const double r2 = radius_m * radius_m;
+  std::size_t end = out.size();
+  out.resize(end + near.pairs.size());
+  for (const RobotPair& p : near.pairs) {
+    const Vec2 d =
+        point_at(static_cast<std::size_t>(p.j)) - point_at(static_cast<std::size_t>(p.i));
+    out[end] = p;
+    end += static_cast<std::size_t>((d.x * d.x + d.y * d.y <= r2) & keep(p));
+  }
+  out.resize(end);
+}
+
 /// Below this many robots the pairs are found by checking all of them; at or above it, with a
 /// SpatialGrid. Both find the same pairs.
 inline constexpr std::size_t kNearPairsGridThreshold = 48;

@@ -197,11 +197,9 @@ void UnicycleBarrier::collect_pairs(double cutoff_m) {
   // Look-ahead points are barrier_projection_m from the robot centres, so two of them within the
   // cutoff belong to robots within cutoff + 2 d.
   if (near_ != nullptr && near_->covers(cutoff_m, profile_.barrier_projection_m)) {
-    for_each_pair_within(
+    append_pairs_within(
         *near_, [&](std::size_t i) { return point_[i]; }, cutoff_m,
-        [&](const RobotPair& p) {
-          keep(static_cast<std::size_t>(p.i), static_cast<std::size_t>(p.j));
-        });
+        [&](const RobotPair& p) { return (fixed_[p.i] & fixed_[p.j]) == 0; }, pairs_);
     return;  // near pairs come ascending by (i, j), and so do these
   }
   points_grid().for_each_pair_within(cutoff_m, keep);

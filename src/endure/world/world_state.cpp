@@ -139,8 +139,8 @@ std::vector<std::uint8_t> claimed_treasures(const WorldState& world) {
   std::uint8_t* const out = claimed.data();
   if (claimed.empty()) return claimed;
   for (std::size_t i = 0; i < task.size(); ++i) {
-    const bool claims = (task[i].kind == Task::Kind::kTreasure) & task[i].treasure.valid() &
-                        !carrying[i].valid();
+    const bool claims =
+        (task[i].kind == Task::Kind::kTreasure) & task[i].treasure.valid() & !carrying[i].valid();
     out[claims ? task[i].treasure.index() : 0] |= static_cast<std::uint8_t>(claims);
   }
   return claimed;
