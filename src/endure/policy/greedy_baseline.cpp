@@ -20,12 +20,6 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
     return view.planner.path_length_m(r.pose[i].position(), to);
   };
 
-  std::vector<std::size_t>& free_stations = free_stations_;
-  free_stations.clear();
-  const std::vector<std::uint8_t> station_free = endure::free_stations(view.world);
-  for (std::size_t s = 0; s < station_free.size(); ++s)
-    if (station_free[s]) free_stations.push_back(s);
-
   // Robots that need a charge: those already waiting in place, and available ones below the
   // threshold (the baseline checks the battery only when a robot becomes available).
   std::vector<std::size_t>& needs_charge = needs_charge_;
@@ -54,6 +48,14 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   const auto station_position = [&](std::size_t s) { return def.sites.stations[s].position_m; };
   const auto treasure_position = [&](std::size_t j) { return def.sites.treasures[j].position_m; };
 
+  // The free stations only when someone needs one: finding them reads every robot's task.
+  std::vector<std::size_t>& free_stations = free_stations_;
+  free_stations.clear();
+  if (!needs_charge.empty()) {
+    const std::vector<std::uint8_t> station_free = endure::free_stations(view.world);
+    for (std::size_t s = 0; s < station_free.size(); ++s)
+      if (station_free[s]) free_stations.push_back(s);
+  }
   for (const auto& [i, s] : match(needs_charge, free_stations, station_position)) {
     commands[i] = Command::charge(StationId{s}, charge_target_pct_);
   }
@@ -61,6 +63,7 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
     if (commands[i].kind == Command::Kind::kKeep && r.state[i] == RobotState::kIdle)
       commands[i] = Command::wait_for_station(charge_target_pct_);
 
+  if (available.empty()) return;
   // The free sites, compacted without a branch on which are free (random in index order, so
   // mispredicted at swarm sizes): every site is written, the count advances for free ones.
   std::vector<std::size_t>& free_treasures = free_treasures_;
