@@ -221,7 +221,8 @@ void resolve_arrivals(const Scenario& scenario, WorldState& world, StepEvents& e
     if (task.kind == Task::Kind::kTreasure && !r.carrying[i].valid()) {
       const TreasureDef& treasure = def.sites.treasures[task.treasure.index()];
       TreasureSiteState& site = world.treasures[task.treasure.index()];
-      if (site.available && norm_sq(p - treasure.position_m) <= radius_sq) {
+      // Distance first: the site's state is read only by a robot that has arrived.
+      if (norm_sq(p - treasure.position_m) <= radius_sq && site.available) {
         r.carrying[i] = task.treasure;
         r.carried_value[i] = treasure.value;
         r.bin[i] = nearest_bin(scenario, p);
