@@ -25,6 +25,7 @@ struct BenchOptions {
   std::string policy = "greedy";
   std::vector<std::string> set;
   double seconds = 1.0;
+  std::int64_t repeat = 1;
   std::uint64_t seed = 1;
   bool json = false;
   bool in_process = false;
@@ -63,21 +64,34 @@ BenchResult measure_in_child(const BenchRequest& request) {
   return r;
 }
 
-void print_table(const BenchOptions& o, const std::vector<BenchResult>& rows, std::ostream& out) {
+void print_table(const BenchOptions& o, const std::vector<BenchSummary>& rows, std::ostream& out) {
   out << fmt::format("endure bench: policy {}, scaled paper scene (paper density), barrier on",
                      o.policy);
   for (const std::string& s : o.set) out << ", " << s;
   out << "\n";
-  out << "(CPU time of one thread; each row a fresh process)\n";
-  out << fmt::format("{:>7} {:>10} {:>14} {:>15} {:>12} {:>9}\n", "robots", "iterations",
+  if (o.repeat > 1)
+    out << fmt::format(
+        "(CPU time of one thread; each run a fresh process; median of {} interleaved runs)\n",
+        o.repeat);
+  else
+    out << "(CPU time of one thread; each row a fresh process)\n";
+  out << fmt::format("{:>7} {:>10} {:>14} {:>15} {:>12} {:>9}", "robots", "iterations",
                      "us/iteration", "robot-steps/s", "x real time", "peak MB");
-  for (const BenchResult& r : rows)
-    out << fmt::format("{:>7} {:>10} {:>14.1f} {:>15.0f} {:>12.1f} {:>9.1f}\n", r.robots,
+  out << (o.repeat > 1 ? fmt::format(" {:>21}\n", "us/iteration range") : "\n");
+  std::vector<BenchResult> medians;
+  for (const BenchSummary& s : rows) {
+    const BenchResult& r = s.median;
+    out << fmt::format("{:>7} {:>10} {:>14.1f} {:>15.0f} {:>12.1f} {:>9.1f}", r.robots,
                        r.iterations, r.us_per_iteration, r.robot_steps_per_s, r.real_time_factor,
                        r.peak_memory_mb);
-  if (rows.size() >= 2 && rows.back().robots >= 1000)
+    out << (o.repeat > 1 ? fmt::format(" {:>10.1f} - {:<8.1f}\n", s.us_per_iteration_min,
+                                       s.us_per_iteration_max)
+                         : "\n");
+    medians.push_back(r);
+  }
+  if (medians.size() >= 2 && medians.back().robots >= 1000)
     out << fmt::format("scaling exponent (us/iteration ~ N^k, N >= 100): k = {:.3f}\n",
-                       scaling_exponent(rows, 100, rows.back().robots));
+                       scaling_exponent(medians, 100, medians.back().robots));
 }
 
 int run(const BenchOptions& o) {
@@ -93,20 +107,29 @@ int run(const BenchOptions& o) {
     bench_scenario(request, "--set");
     requests.push_back(request);
   }
-  std::vector<BenchResult> rows;
-  for (const BenchRequest& request : requests) {
-    rows.push_back(o.in_process ? run_bench(request) : measure_in_child(request));
-    if (isatty(STDERR_FILENO)) std::cerr << fmt::format("  {} robots done\n", request.robots);
-  }
+  // Round by round over the robot counts, so that repeats of every count share the drift.
+  std::vector<std::vector<BenchResult>> runs(requests.size());
+  for (std::int64_t round = 0; round < o.repeat; ++round)
+    for (std::size_t k = 0; k < requests.size(); ++k) {
+      runs[k].push_back(o.in_process ? run_bench(requests[k]) : measure_in_child(requests[k]));
+      if (isatty(STDERR_FILENO)) std::cerr << fmt::format("  {} robots done\n", requests[k].robots);
+    }
+  std::vector<BenchSummary> rows;
+  for (std::vector<BenchResult>& r : runs) rows.push_back(summarize_repeats(std::move(r)));
   if (o.json) {
     nlohmann::json list = nlohmann::json::array();
-    for (const BenchResult& r : rows)
+    for (const BenchSummary& s : rows) {
+      const BenchResult& r = s.median;
       list.push_back({{"robots", r.robots},
                       {"iterations", r.iterations},
                       {"us_per_iteration", r.us_per_iteration},
                       {"robot_steps_per_s", r.robot_steps_per_s},
                       {"real_time_factor", r.real_time_factor},
-                      {"peak_memory_mb", r.peak_memory_mb}});
+                      {"peak_memory_mb", r.peak_memory_mb},
+                      {"repeats", s.repeats},
+                      {"us_per_iteration_min", s.us_per_iteration_min},
+                      {"us_per_iteration_max", s.us_per_iteration_max}});
+    }
     std::cout << list.dump(2) << "\n";
   } else {
     print_table(o, rows, std::cout);
@@ -127,6 +150,10 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--set", options->set, "Override a scenario key on the scene: key=value");
   cmd->add_option("--seconds", options->seconds, "Minimum timed seconds per robot count")
       ->check(CLI::Range(0.0, 3600.0))
+      ->capture_default_str();
+  cmd->add_option("--repeat", options->repeat,
+                  "Runs per robot count, interleaved; reports the median run and the range")
+      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000}))
       ->capture_default_str();
   cmd->add_option("--seed", options->seed, "Seed of the scene's initial poses")
       ->check(whole_number_at_most(std::numeric_limits<std::uint64_t>::max()))

@@ -51,6 +51,25 @@ TEST(Bench, ScalingExponentFitsAPowerLaw) {
   EXPECT_EQ(scaling_exponent(rows, 100, 100), 0.0);  // one point fits nothing
 }
 
+TEST(Bench, RepeatsAreSummarisedByTheMedianRunAndTheRange) {
+  std::vector<BenchResult> runs;
+  for (const double us : {30.0, 10.0, 20.0, 25.0}) {
+    BenchResult r;
+    r.robots = 100;
+    r.us_per_iteration = us;
+    r.peak_memory_mb = us;  // to tell the runs apart
+    runs.push_back(r);
+  }
+  BenchSummary s = summarize_repeats(runs);
+  EXPECT_EQ(s.repeats, 4);
+  EXPECT_EQ(s.median.us_per_iteration, 20.0);  // the lower middle of 10, 20, 25, 30
+  EXPECT_EQ(s.median.peak_memory_mb, 20.0);    // the whole run, not a mix of runs
+  EXPECT_EQ(s.us_per_iteration_min, 10.0);
+  EXPECT_EQ(s.us_per_iteration_max, 30.0);
+  runs.pop_back();
+  EXPECT_EQ(summarize_repeats(runs).median.us_per_iteration, 20.0);  // 10, 20, 30
+}
+
 using test::run_cli;
 using Cli = test::CliResult;
 
@@ -70,6 +89,23 @@ TEST(BenchCli, JsonIsOneObjectPerRobotCountWithTheDocumentedKeys) {
     }
 }
 
+TEST(BenchCli, RepeatReportsTheMedianRunAndTheRange) {
+  const Cli r = run_cli("bench --robots 5,20 --seconds 0 --repeat 3 --json");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto list = nlohmann::json::parse(r.out);
+  ASSERT_EQ(list.size(), 2u);
+  for (const auto& row : list) {
+    EXPECT_EQ(row["repeats"], 3);
+    const double us = row["us_per_iteration"].get<double>();
+    EXPECT_LE(row["us_per_iteration_min"].get<double>(), us);
+    EXPECT_GE(row["us_per_iteration_max"].get<double>(), us);
+  }
+  const Cli table = run_cli("bench --robots 5 --seconds 0 --repeat 2");
+  ASSERT_EQ(table.exit_code, 0);
+  EXPECT_NE(table.out.find("median of 2 interleaved runs"), std::string::npos);
+  EXPECT_NE(table.out.find("us/iteration range"), std::string::npos);
+}
+
 TEST(BenchCli, TableNamesTheColumns) {
   const Cli r =
       run_cli("bench --robots 5 --seconds 0 --set safety.barrier_mode=\\\"decentralized\\\"");
@@ -82,6 +118,7 @@ TEST(BenchCli, BadInputExitsTwo) {
   EXPECT_EQ(run_cli("bench --robots 1").exit_code, 2);
   EXPECT_EQ(run_cli("bench --robots 5 --set safety.barrier_mode=\\\"sideways\\\"").exit_code, 2);
   EXPECT_EQ(run_cli("bench --robots 5 --policy nobody").exit_code, 2);
+  EXPECT_EQ(run_cli("bench --robots 5 --repeat 0").exit_code, 2);
 }
 
 }  // namespace

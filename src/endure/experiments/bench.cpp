@@ -6,6 +6,7 @@
 #include <fstream>
 #include <string>
 
+#include "endure/core/assert.hpp"
 #include "endure/experiments/runner.hpp"
 #include "endure/sim/simulation.hpp"
 
@@ -58,6 +59,19 @@ BenchResult run_bench(const BenchRequest& request) {
   r.real_time_factor = scenario.def().dt_s * static_cast<double>(iterations) / seconds;
   r.peak_memory_mb = peak_memory_mb();
   return r;
+}
+
+BenchSummary summarize_repeats(std::vector<BenchResult> runs) {
+  ENDURE_ASSERT(!runs.empty(), "at least one run to summarise");
+  std::sort(runs.begin(), runs.end(), [](const BenchResult& a, const BenchResult& b) {
+    return a.us_per_iteration < b.us_per_iteration;
+  });
+  BenchSummary s;
+  s.median = runs[(runs.size() - 1) / 2];
+  s.us_per_iteration_min = runs.front().us_per_iteration;
+  s.us_per_iteration_max = runs.back().us_per_iteration;
+  s.repeats = static_cast<std::int64_t>(runs.size());
+  return s;
 }
 
 double peak_memory_mb() {

@@ -37,11 +37,25 @@ struct BenchRequest {
 struct BenchResult {
   std::int64_t robots = 0;
   std::int64_t iterations = 0;     ///< timed iterations
-  double us_per_iteration = 0.0;   ///< wall-clock microseconds per Simulation::step()
-  double robot_steps_per_s = 0.0;  ///< robots * iterations / wall seconds
-  double real_time_factor = 0.0;   ///< simulated seconds (iterations * dt) / wall seconds
+  double us_per_iteration = 0.0;   ///< CPU microseconds per Simulation::step()
+  double robot_steps_per_s = 0.0;  ///< robots * iterations / CPU seconds
+  double real_time_factor = 0.0;   ///< simulated seconds (iterations * dt) / CPU seconds
   double peak_memory_mb = 0.0;     ///< peak resident set of the measuring process (MiB)
 };
+
+/// Repeated measurements of one N: the run with the median time (the lower middle one for an
+/// even count) and the range of the times. On a shared or virtual machine a run's speed drifts
+/// by tens of percent from one minute to the next, and at 10 000 robots more with the state of
+/// the caches other tenants share; `endure bench --repeat` interleaves the robot counts' runs so
+/// that each count sees the same drift, and reports these.
+struct BenchSummary {
+  BenchResult median;
+  double us_per_iteration_min = 0.0;
+  double us_per_iteration_max = 0.0;
+  std::int64_t repeats = 0;
+};
+/// Summarises one N's runs (at least one, all of the same robot count).
+BenchSummary summarize_repeats(std::vector<BenchResult> runs);
 
 /// The robot counts `endure bench` runs by default (issue 6).
 std::vector<std::int64_t> default_bench_robot_counts();
