@@ -46,8 +46,9 @@ void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t>
 /// As above with a grid scratch owned by the calling thread.
 void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
                       double range_m, CommGraph& out);
-/// Builds the graph from the pairs within the range (near.radius_m = comm_range_m), keeping
-/// those whose robots are both alive; alive.size() is the robot count.
+/// Builds the graph from the pairs within the range (near.radius_m = comm_range_m, pairs
+/// ascending by (i, j) as NearPairs promise), keeping those whose robots are both alive;
+/// alive.size() is the robot count.
 void build_comm_graph(const NearPairs& near, std::span<const std::uint8_t> alive, CommGraph& out);
 /// As above, returning a fresh graph.
 CommGraph build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
