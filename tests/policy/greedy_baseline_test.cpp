@@ -86,6 +86,39 @@ TEST(GreedyBaseline, ARobotWithATaskDoesNotCheckItsBattery) {
   EXPECT_EQ(commands[0].kind, Command::Kind::kKeep);
 }
 
+// With few available robots per free site the baseline matches from the scenario's grid over
+// all sites instead of a grid over the free ones each round; its choices are still the scanning
+// greedy_match()'s, ties included (robots 0 and 1 each halfway between four sites, both as close
+// to site 46, which robot 0 keeps).
+TEST(GreedyBaseline, FewRobotsAmongManySitesGetTheScanningMatchesChoices) {
+  const std::vector<Pose> poses{{0.125, 0.125, 0.0},
+                                {0.125, 0.375, 0.0},
+                                {-0.625, -0.5, 0.0},
+                                {1.125, 0.625, 0.0},
+                                {-1.2, 0.55, 0.0}};
+  ScenarioDef def = paper_with_robots(poses);
+  def.sites.treasures.clear();
+  for (int x = -6; x <= 6; ++x)
+    for (int y = -3; y <= 3; ++y) def.sites.treasures.push_back({{0.25 * x, 0.25 * y}, 1.0});
+  Situation s(def);
+  s.world.treasures[45].available = false;  // one site taken: skipped by both
+  GreedyBaseline policy(s.scenario);
+  const auto commands = s.decide_and_apply(policy);
+
+  std::vector<std::size_t> robots, sites;
+  for (std::size_t i = 0; i < poses.size(); ++i) robots.push_back(i);
+  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j)
+    if (j != 45) sites.push_back(j);
+  const auto reference = greedy_match(robots, sites, [&](std::size_t i, std::size_t j) {
+    return distance(poses[i].position(), def.sites.treasures[j].position_m);
+  });
+  ASSERT_EQ(reference.size(), poses.size());
+  for (const auto& [i, j] : reference) {
+    EXPECT_EQ(commands[i].kind, Command::Kind::kFetch) << "robot " << i;
+    EXPECT_EQ(commands[i].treasure, TreasureId{j}) << "robot " << i;
+  }
+}
+
 TEST(GreedyMatch, StopsWhenSitesRunOut) {
   const auto matches = greedy_match(
       {0, 1, 2}, {0}, [](std::size_t r, std::size_t) { return static_cast<double>(3 - r); });

@@ -35,10 +35,27 @@ class GreedyBaseline final : public Policy {
   void decide(const PolicyView& view, std::vector<Command>& commands) override;
 
  private:
+  // With at most one available robot per this many free sites (no obstacles), the sites are
+  // matched by match_few_to_nearest_sites(); otherwise by greedy_match_nearest().
+  static constexpr std::size_t kFewRobotsPerFreeSite = 16;
+  // Gives the few available robots their nearest free sites (`free`: one flag per site, cleared
+  // when a site is taken), in O(robots) per round.
+  void match_few_to_nearest_sites(const PolicyView& view, std::span<const std::size_t> available,
+                                  std::vector<std::uint8_t>& free, std::size_t free_count,
+                                  std::vector<Command>& commands);
+
+  struct Pick {
+    std::size_t site;
+    double cost;
+    std::size_t robot;
+  };
   double low_battery_pct_;
   double charge_target_pct_;
   // Per-iteration buffers, kept to avoid allocation in decide().
-  std::vector<std::size_t> free_stations_, needs_charge_, available_, free_treasures_;
+  std::vector<std::size_t> free_stations_, needs_charge_, available_, free_treasures_, robots_left_;
+  std::vector<std::uint8_t> free_sites_;
+  std::vector<std::int32_t> near_sites_;
+  std::vector<Pick> picks_;
   GreedyMatchScratch match_scratch_;
 };
 
