@@ -131,13 +131,13 @@ std::vector<std::uint8_t> free_stations(const WorldState& world) {
 
 std::vector<std::uint8_t> claimed_treasures(const WorldState& world) {
   std::vector<std::uint8_t> claimed(world.treasures.size(), 0);
+  if (claimed.empty()) return claimed;  // no site: nobody claims, and there is no site 0
   // Local spans: a byte store may alias anything, so through `world` every column would be
   // reloaded after each one. Every robot stores (a 0 to site 0 when it claims nothing): which
   // robots claim is random in index order, and a branch on it mispredicts at swarm sizes.
   const std::span<const Task> task = world.robots.task;
   const std::span<const TreasureId> carrying = world.robots.carrying;
   std::uint8_t* const out = claimed.data();
-  if (claimed.empty()) return claimed;
   for (std::size_t i = 0; i < task.size(); ++i) {
     const bool claims =
         (task[i].kind == Task::Kind::kTreasure) & task[i].treasure.valid() & !carrying[i].valid();
