@@ -21,8 +21,8 @@ TEST(Energy, DrainIsAlphaPlusBetaDistancePlusGammaWhileCarrying) {
   std::vector<double> distance_m(2, 0.0);
   StepEvents events;
   apply_energy(s.scenario, s.world, before, distance_m, events);
-  EXPECT_NEAR(s.world.robots.energy_pct[0], 100.0 - (0.1 + 2.0 * 0.005), 1e-12);
-  EXPECT_NEAR(s.world.robots.energy_pct[1], 100.0 - (0.1 + 2.0 * 0.003 + 0.1), 1e-12);
+  EXPECT_NEAR(s.world.robots.energy_pct[0], 100.0 - (0.01 + 0.2 * 0.005), 1e-12);
+  EXPECT_NEAR(s.world.robots.energy_pct[1], 100.0 - (0.01 + 0.2 * 0.003 + 0.01), 1e-12);
   EXPECT_NEAR(distance_m[0], 0.005, 1e-15);
   EXPECT_NEAR(distance_m[1], 0.003, 1e-15);
 }
@@ -34,15 +34,15 @@ TEST(Energy, ChargingGainsDeltaWhileTheDrainStillApplies) {
   std::vector<double> distance_m(1, 0.0);
   StepEvents events;
   apply_energy(s.scenario, s.world, s.world.robots.pose, distance_m, events);
-  EXPECT_NEAR(s.world.robots.energy_pct[0], 50.0 + 0.5 - 0.1, 1e-12);
-  s.world.robots.energy_pct[0] = 99.9;
+  EXPECT_NEAR(s.world.robots.energy_pct[0], 50.0 + 0.05 - 0.01, 1e-12);
+  s.world.robots.energy_pct[0] = 99.99;
   apply_energy(s.scenario, s.world, s.world.robots.pose, distance_m, events);
   EXPECT_EQ(s.world.robots.energy_pct[0], 100.0);  // clamped to E_max
 }
 
 TEST(Energy, ARobotAtZeroIsDeadForGood) {
   Situation s(paper_with_robots({{0.0, 0.5, 0.0}}));
-  s.world.robots.energy_pct[0] = 0.05;
+  s.world.robots.energy_pct[0] = 0.005;
   std::vector<double> distance_m(1, 0.0);
   StepEvents events;
   apply_energy(s.scenario, s.world, s.world.robots.pose, distance_m, events);
@@ -67,7 +67,7 @@ TEST(Energy, HeterogeneousRobotsUseTheirOwnCoefficients) {
   std::vector<double> distance_m(2, 0.0);
   StepEvents events;
   apply_energy(s.scenario, s.world, s.world.robots.pose, distance_m, events);
-  EXPECT_NEAR(s.world.robots.energy_pct[0], 99.9, 1e-12);
+  EXPECT_NEAR(s.world.robots.energy_pct[0], 99.99, 1e-12);
   EXPECT_NEAR(s.world.robots.energy_pct[1], 49.7, 1e-12);
 }
 
@@ -91,8 +91,8 @@ TEST(Energy, AccountingOverARunAddsUp) {
       if (state_before[i] == RobotState::kDead) continue;
       const double d = sim.distance_m()[i] - last_distance[i];
       last_distance[i] = sim.distance_m()[i];
-      expected[i] -= 0.1 + 2.0 * d + (carrying_before[i] ? 0.1 : 0.0);
-      if (state_before[i] == RobotState::kCharging) expected[i] += 0.5;
+      expected[i] -= 0.01 + 0.2 * d + (carrying_before[i] ? 0.01 : 0.0);
+      if (state_before[i] == RobotState::kCharging) expected[i] += 0.05;
       if (expected[i] > 100.0) expected[i] = 100.0;
       if (expected[i] < 0.0) expected[i] = 0.0;
       ASSERT_NEAR(sim.world().robots.energy_pct[i], expected[i], 1e-9)

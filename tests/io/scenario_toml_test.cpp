@@ -127,9 +127,9 @@ TEST(ScenarioFiles, HeterogeneousScenarioGivesRobotsTheirOwnParameters) {
   EXPECT_DOUBLE_EQ(s.robot(0).battery_capacity_pct, 100.0);
   EXPECT_DOUBLE_EQ(s.robot(1).max_speed_mps, 0.15);
   EXPECT_DOUBLE_EQ(s.robot(2).battery_capacity_pct, 60.0);
-  EXPECT_DOUBLE_EQ(s.robot(2).move_drain_pct_per_m, 2.5);
-  EXPECT_DOUBLE_EQ(s.robot(2).static_drain_pct, 0.1);  // not overridden
-  EXPECT_DOUBLE_EQ(s.robot(4).charge_pct, 1.0);
+  EXPECT_DOUBLE_EQ(s.robot(2).move_drain_pct_per_m, 0.25);
+  EXPECT_DOUBLE_EQ(s.robot(2).static_drain_pct, 0.01);  // not overridden
+  EXPECT_DOUBLE_EQ(s.robot(4).charge_pct, 0.1);
   EXPECT_EQ(s.def().sites.treasures.size(), 5u);  // from base = "paper"
 }
 

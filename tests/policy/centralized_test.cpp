@@ -27,7 +27,8 @@ double total_utility(const Situation& s, const std::vector<Command>& commands) {
 // Treasures (0,0) worth 5 and (-0.8,0) worth 1. Robot 0 is nearest to (0,0), robot 1 a little
 // farther from it but far from (-0.8,0): taking the best pair first sends robot 1 the long way.
 ScenarioDef crafted_2x2() {
-  ScenarioDef def = paper_with_robots({{-0.1, 0.15, 0.0}, {0.3, 0.15, 0.0}});
+  ScenarioDef def =
+      test::with_literal_rates(paper_with_robots({{-0.1, 0.15, 0.0}, {0.3, 0.15, 0.0}}));
   def.sites.treasures = {def.sites.treasures[0], def.sites.treasures[4]};
   return def;
 }

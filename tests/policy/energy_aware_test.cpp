@@ -86,8 +86,8 @@ TEST(EnergyAware, WithSeveralRoundsPerIterationTwoBiddersSettleWithinTheIteratio
 // treasure, robot 3 is closer. The middle robots cannot afford it (a heavy drain), and the ends
 // have the least energy so the planner keeps no station wait in their reserve.
 ScenarioDef three_hop_chain(std::int64_t rounds_per_iteration) {
-  ScenarioDef def =
-      one_treasure({{-0.3, 0.0, 0.0}, {-0.15, 0.3, 0.0}, {0.15, 0.3, 0.0}, {0.28, 0.0, 0.0}});
+  ScenarioDef def = test::with_literal_rates(
+      one_treasure({{-0.3, 0.0, 0.0}, {-0.15, 0.3, 0.0}, {0.15, 0.3, 0.0}, {0.28, 0.0, 0.0}}));
   def.comms.comm_range_m = 0.34;
   def.comms.rounds_per_iteration = rounds_per_iteration;
   for (std::int64_t middle : {1, 2}) {
@@ -232,10 +232,11 @@ TEST(EnergyAware, AnIsolatedIdleRobotDrivesBackTowardTheRobotItLastHeard) {
   EXPECT_EQ(last[0].goal_m.y, -0.1);
 }
 
-// The paper scenario with one station (-1.3, 0.8) and three robots near it, at paper-slow
-// rates, all at or below E_min (15, 12 and 18%), so none may take a task: each must charge.
+// The paper scenario with one station (-1.3, 0.8) and three robots near it, all at or below
+// E_min (15, 12 and 18%), so none may take a task: each must charge.
 //
-// Why paper-slow rates and not the per-iteration `paper` ones: there the three cannot all
+// Why the paper scenario's rates and not the literal per-iteration ones (paper-literal.toml),
+// ten times larger: there the three cannot all
 // reach the pad. A waiting slot is 0.45 m from the pad, 90 iterations at cruise (0.005 m per
 // iteration), so every swap costs the called robot about 9.5% (alpha 0.1%/it plus beta 2%/m)
 // and every other waiting robot 9%. Robot 0 reaches the pad at iteration ~115 with 33%;
@@ -248,10 +249,6 @@ TEST(EnergyAware, AnIsolatedIdleRobotDrivesBackTowardTheRobotItLastHeard) {
 ScenarioDef one_station_queue() {
   ScenarioDef def = paper_with_robots({{-0.9, 0.4, 0.0}, {-0.7, 0.2, 0.0}, {-1.0, 0.1, 0.0}});
   def.sites.stations = {def.sites.stations[0]};
-  def.robots.params.static_drain_pct = 0.01;  // paper-slow rates (scenarios/paper-slow.toml)
-  def.robots.params.move_drain_pct_per_m = 0.2;
-  def.robots.params.carry_drain_pct = 0.01;
-  def.robots.params.charge_pct = 0.05;
   const double energies[] = {15.0, 12.0, 18.0};
   for (std::int64_t i = 0; i < 3; ++i) {
     RobotOverrideDef o;
@@ -267,7 +264,7 @@ ScenarioDef one_station_queue() {
 // when the pad frees, the one with the least energy goes next: robot 1 (12%) before robot 2
 // (18%). Robot 0, leaving the pad to park while robot 1 is called to it, must keep off robot
 // 1's way in (park_spot()). At these rates the crossing costs robot 1 about 1% and is not
-// fatal; at the paper's rates (see above) it was: robot 1 died 0.2 m from the pad.
+// fatal; at the literal rates (see above) it was: robot 1 died 0.2 m from the pad.
 TEST(EnergyAware, AnIdlePadGoesToTheFirstArrivalThenTheLowestEnergyWaiterAndNobodyDies) {
   Simulation sim(make_scenario(one_station_queue()), "energy-aware", 1);
   std::vector<std::size_t> order;
@@ -295,9 +292,6 @@ ScenarioDef head_on(bool deadlock_avoidance) {
   ScenarioDef def = one_treasure({{0.0, 0.02, -2.19}, {-0.64, -0.9, 0.95}});
   def.sites.bins = {def.sites.bins[4]};
   def.policy.deadlock_avoidance = deadlock_avoidance;
-  def.robots.params.static_drain_pct = 0.01;  // paper-slow rates: every trip is affordable
-  def.robots.params.move_drain_pct_per_m = 0.2;
-  def.robots.params.carry_drain_pct = 0.01;
   return def;
 }
 

@@ -9,6 +9,7 @@
 #include "endure/energy/energy.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/scenario/scenario.hpp"
+#include "support/scenes.hpp"
 
 namespace endure {
 namespace {
@@ -124,7 +125,8 @@ TEST(PlanRecharge, ChargesOnlyAsMuchAsLastsUntilItsNextTurn) {
   EXPECT_DOUBLE_EQ(d.charge_to_pct, 58.0);
 }
 
-// Hand computation of the paper's energy model at the v1 cruise speed (0.15 m/s, dt 0.033 s).
+// Hand computation of the paper's literal energy model at the v1 cruise speed (0.15 m/s, dt 0.033
+// s).
 struct PaperRates {
   double iterations_per_m = 1.0 / (0.15 * 0.033);
   double alpha = 0.1, beta = 2.0, gamma = 0.1;
@@ -133,7 +135,7 @@ struct PaperRates {
 };
 
 TEST(EvaluateTreasures, UtilityIsValueWeightTimesValueMinusReachAndCarryEnergy) {
-  const Scenario scenario = make_scenario(paper_scenario_def());
+  const Scenario scenario = make_scenario(test::with_literal_rates(paper_scenario_def()));
   const PathPlanner planner(scenario.def().arena, scenario.def().obstacles);
   ASSERT_DOUBLE_EQ(cruise_speed_mps(scenario, 0), 0.15);
   const PaperRates k;
@@ -157,7 +159,7 @@ TEST(EvaluateTreasures, UtilityIsValueWeightTimesValueMinusReachAndCarryEnergy) 
 }
 
 TEST(EvaluateTreasures, FeasibleExactlyWhenTheTripLeavesTheWayToAStationAndTheReserve) {
-  const Scenario scenario = make_scenario(paper_scenario_def());
+  const Scenario scenario = make_scenario(test::with_literal_rates(paper_scenario_def()));
   const PathPlanner planner(scenario.def().arena, scenario.def().obstacles);
   std::vector<TreasureOption> options;
   evaluate_treasures(scenario, planner, 0, Vec2{0.0, 0.5}, 100.0, 0.0, options);
@@ -175,10 +177,7 @@ TEST(EvaluateTreasures, FeasibleExactlyWhenTheTripLeavesTheWayToAStationAndTheRe
 }
 
 TEST(EvaluateTreasures, AtEMinNoTaskIsFeasibleHoweverCheap) {
-  ScenarioDef def = paper_scenario_def();
-  def.robots.params.static_drain_pct = 0.01;  // paper-slow rates: the trip costs under 10%
-  def.robots.params.move_drain_pct_per_m = 0.2;
-  def.robots.params.carry_drain_pct = 0.01;
+  ScenarioDef def = paper_scenario_def();  // at the paper's rates the trip costs under 10%
   const Scenario scenario = make_scenario(def);
   const PathPlanner planner(def.arena, def.obstacles);
   std::vector<TreasureOption> options;

@@ -7,16 +7,12 @@
 #include <set>
 #include <string>
 
-#include "endure/io/scenario_toml.hpp"
+#include "endure/scenario/scenario_def.hpp"
 #include "endure/sim/simulation.hpp"
 #include "endure/world/invariants.hpp"
 
 namespace endure {
 namespace {
-
-ScenarioDef paper_slow() {
-  return load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/paper-slow.toml");
-}
 
 std::string dump(const std::vector<BrokenInvariant>& broken) {
   std::string out;
@@ -38,7 +34,7 @@ void run_checked(Simulation& sim, std::int64_t iterations, OnStep on_step) {
 TEST(EnergyAwareUnderFaults, AFailedRobotsTreasureIsDeliveredByAnotherRobot) {
   // One treasure site, two robots: robot 0 starts next to it and wins it, robot 1 has nothing
   // to do. Robot 0 fails on its way; robot 1 must take the treasure over and deliver it.
-  ScenarioDef def = paper_slow();
+  ScenarioDef def = paper_scenario_def();
   def.robots.count = 2;
   def.robots.initial_poses = {{0.5, 0.1, 3.14}, {1.2, -0.6, 0.0}};
   def.sites.treasures = {{{0.0, 0.0}, 5.0, 0.0}};
@@ -66,7 +62,7 @@ TEST(EnergyAwareUnderFaults, NobodyKeepsLookingForAFailedRobot) {
   // silent. A failed robot still stands there and the barrier keeps the searcher away from the
   // spot, so the search must end on its own (it did not: 573 robot-seconds of reconnecting
   // and 67 value units instead of 199 on this run).
-  ScenarioDef def = paper_slow();
+  ScenarioDef def = paper_scenario_def();
   def.faults.robot_failures = {{2, 30.0}};
   def.policy.value_weight = 10.0;  // the value bound below was measured with this weight
   Simulation sim(make_scenario(def), "energy-aware", 1);
@@ -82,7 +78,7 @@ TEST(EnergyAwareUnderFaults, NobodyKeepsLookingForAFailedRobot) {
   EXPECT_GT(sim.world().treasure_value_delivered, 150.0);
 }
 
-// Robots dead at the end of a paper-slow run, and charges started at each station.
+// Robots dead at the end of a paper run, and charges started at each station.
 struct Outcome {
   std::set<std::size_t> dead;
   std::int64_t charges_at[2] = {0, 0};
@@ -90,7 +86,7 @@ struct Outcome {
   double value = 0.0;
 };
 
-Outcome run_paper_slow(const ScenarioDef& def, std::uint64_t seed, std::int64_t iterations) {
+Outcome run_paper(const ScenarioDef& def, std::uint64_t seed, std::int64_t iterations) {
   Simulation sim(make_scenario(def), "energy-aware", seed);
   Outcome out;
   run_checked(sim, iterations, [&](const Simulation& s) {
@@ -107,12 +103,12 @@ Outcome run_paper_slow(const ScenarioDef& def, std::uint64_t seed, std::int64_t 
 }
 
 TEST(EnergyAwareUnderFaults, WithOneStationOutRobotsChargeAtTheOtherAndNobodyElseDies) {
-  // paper-slow, 10000 iterations (330 s): station 0 out of service from 30 s to 300 s.
+  // The paper scenario, 10000 iterations (330 s): station 0 out of service from 30 s to 300 s.
   for (std::uint64_t seed : {1, 2, 3}) {
-    ScenarioDef def = paper_slow();
-    const Outcome nominal = run_paper_slow(def, seed, 10000);
+    ScenarioDef def = paper_scenario_def();
+    const Outcome nominal = run_paper(def, seed, 10000);
     def.faults.station_outages = {{0, 30.0, 300.0}};
-    const Outcome outage = run_paper_slow(def, seed, 10000);
+    const Outcome outage = run_paper(def, seed, 10000);
     EXPECT_EQ(outage.charges_at_0_while_out, 0) << "seed " << seed;
     EXPECT_GT(outage.charges_at[1], nominal.charges_at[1]) << "seed " << seed;
     for (std::size_t i : outage.dead)

@@ -1,6 +1,6 @@
-// The paper's claim (issue 3): under energy-aware no robot dies. Checked over 100 seeds of
-// paper-slow at 10000 iterations; on the per-iteration `paper` scenario, where no policy can
-// keep every robot alive (docs/paper-map.md), what does hold is checked instead.
+// The paper's claim: under energy-aware no robot dies. Checked over 100 seeds of the paper
+// scenario at 10000 iterations; on the per-iteration reading (scenarios/paper-literal.toml),
+// where no policy can keep every robot alive (docs/paper-map.md), what does hold is checked.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -34,12 +34,9 @@ std::vector<RunSummary> run_seeds(const Scenario& scenario, const std::string& p
   return out;
 }
 
-// The paper's claim; the assertion must not be loosened. Seed 26 used to lose a robot at a pad
-// (a robot leaving the pad and the one called to it, head-on in the corner, backing away and
-// meeting again until the caller ran dry); the yielding robot now steps aside (paper-map.md).
-TEST(NoDeath, EnergyAwareKeepsEveryRobotAliveOnPaperSlowOver100Seeds) {
-  const Scenario scenario = make_scenario(
-      load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/paper-slow.toml"));
+// The paper's claim; the assertion must not be loosened.
+TEST(NoDeath, EnergyAwareKeepsEveryRobotAliveOnThePaperScenarioOver100Seeds) {
+  const Scenario scenario = make_scenario(paper_scenario_def());
   const auto runs = run_seeds(scenario, "energy-aware", 100, 10000);
   for (const RunSummary& r : runs) {
     EXPECT_TRUE(r.death_times_s.empty()) << "seed " << r.seed << ": " << r.death_times_s.size()
@@ -47,11 +44,12 @@ TEST(NoDeath, EnergyAwareKeepsEveryRobotAliveOnPaperSlowOver100Seeds) {
   }
 }
 
-TEST(NoDeath, OnThePerIterationPaperScenarioEnergyAwareKeepsMoreRobotsAliveThanGreedy) {
+TEST(NoDeath, OnThePaperLiteralScenarioEnergyAwareKeepsMoreRobotsAliveThanGreedy) {
   // Read per iteration, a full battery lasts 1000 iterations and no trip and return fits in one
   // charge from either station, so robots die under every policy (docs/paper-map.md). What the
   // planner still buys: more robots alive on average over the run, over 20 seeds.
-  const Scenario scenario = make_scenario(paper_scenario_def());
+  const Scenario scenario = make_scenario(
+      load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/paper-literal.toml"));
   const auto aware = run_seeds(scenario, "energy-aware", 20, 10000);
   const auto greedy = run_seeds(scenario, "greedy", 20, 10000);
   double aware_alive = 0.0, greedy_alive = 0.0;

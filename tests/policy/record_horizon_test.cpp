@@ -102,8 +102,9 @@ TEST(RecordHorizon, CbaaForgetsABidNobodyRefreshesOnlyWithAHorizon) {
 }
 
 TEST(RecordHorizon, TheSitesWithinEnergyReachAreAllTheFeasibleOnes) {
-  // Restricting scoring to sites within energy_reach_m() loses no feasible option.
-  const Scenario scenario = make_scenario(scaled_paper_scenario_def(200));
+  // Restricting scoring to sites within energy_reach_m() loses no feasible option. At the
+  // literal rates the reach (4.5 m on a full battery) is a small part of the tiled arena.
+  const Scenario scenario = make_scenario(test::with_literal_rates(scaled_paper_scenario_def(200)));
   const PathPlanner planner(scenario.def().arena, scenario.def().obstacles);
   const ArenaDef& arena = scenario.def().arena;
   std::vector<TreasureOption> all, near;

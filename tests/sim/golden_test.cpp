@@ -10,7 +10,7 @@
 namespace endure {
 namespace {
 
-constexpr const char* kGoldenGreedyHash = "d3b91adff731c941";
+constexpr const char* kGoldenGreedyHash = "af6e01869636c2cb";
 
 std::uint64_t hash_after(const Scenario& scenario, const char* policy, std::uint64_t seed,
                          int steps) {

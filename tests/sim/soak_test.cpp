@@ -47,15 +47,12 @@ std::vector<std::string> env_overrides() {
 }
 
 // The paper scenario tiled to 50 robots (scaled_paper_scenario_def: ten copies of the paper
-// arena, so density and distances are the paper's) with paper-slow's energy coefficients, under
-// which the paper team is sustainable; the centralized barrier with its exact fast paths. Message
+// arena, so density and distances are the paper's), under which the paper team is sustainable;
+// the centralized barrier with its exact fast paths. Message
 // loss and a station outage keep the fault paths in the loop.
 ScenarioDef soak_def() {
-  const ScenarioDef slow =
-      load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/paper-slow.toml");
   ScenarioDef def = scaled_paper_scenario_def(50);
   def.name = "soak-50";
-  def.robots.params = slow.robots.params;
   def.comms.drop_probability = 0.05;
   def.faults.station_outages = {{0, 100.0, 200.0}};
   apply_overrides(def, env_overrides());

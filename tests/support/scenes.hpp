@@ -21,6 +21,17 @@ inline ScenarioDef paper_with_robots(std::vector<Pose> poses) {
   return def;
 }
 
+/// The paper's energy coefficients applied every iteration (scenarios/paper-literal.toml), ten
+/// times the default's: for tests whose hand arithmetic or tight budgets need them.
+inline ScenarioDef with_literal_rates(ScenarioDef def) {
+  def.robots.params.static_drain_pct = 0.1;
+  def.robots.params.move_drain_pct_per_m = 2.0;
+  def.robots.params.carry_drain_pct = 0.1;
+  def.robots.params.charge_pct = 0.5;
+  def.policy.value_weight = 10.0;
+  return def;
+}
+
 /// A world and everything a policy needs to decide on it.
 struct Situation {
   Scenario scenario;

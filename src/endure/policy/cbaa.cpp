@@ -238,6 +238,7 @@ void CbaaPolicy::consensus_round(const PolicyView& view) {
     if (!r.alive[k] || !agents_[k].changed) continue;
     sends_[k] = 1;
     agents_[k].changed = false;
+    agents_[k].sent_claim = agents_[k].claim;
     for (const CbaaHeldEntry& e : agents_[k].list) {
       if (record_horizon_hops_ > 0 && e.entry.hops >= record_horizon_hops_) continue;
       outbox_.push_back(e);
@@ -350,14 +351,17 @@ void CbaaPolicy::decide(const PolicyView& view, std::vector<Command>& commands) 
       if (r.alive[i]) changed |= bundle_phase(i, now);
     if (changed) ++auction_rounds_;
   }
+  // A robot acts on a claim only once its neighbours have been sent it: a bid made after the
+  // last round would otherwise take a site its previous winner still drives to.
   for (std::size_t i = 0; i < n; ++i) {
     const Agent& a = agents_[i];
     if (!r.alive[i] || !a.bidding || commands[i].kind != Command::Kind::kKeep) continue;
     const Task& task = r.task[i];
     const bool holds_world_claim = task.kind == Task::Kind::kTreasure;
-    if (a.claim.valid() && !(holds_world_claim && task.treasure == a.claim))
-      commands[i] = Command::fetch(a.claim);
-    else if (!a.claim.valid() && holds_world_claim)
+    const TreasureId claim = a.claim == a.sent_claim ? a.claim : TreasureId{};
+    if (claim.valid() && !(holds_world_claim && task.treasure == claim))
+      commands[i] = Command::fetch(claim);
+    else if (!claim.valid() && holds_world_claim)
       commands[i] = Command::release();
   }
 }

@@ -81,6 +81,7 @@ class CbaaPolicy final : public Policy {
     std::vector<std::int32_t> near;       ///< sites within energy reach this iteration, ascending
     std::vector<TreasureOption> options;  ///< this iteration's bids c_ij and feasibility, as near
     TreasureId claim;                     ///< the treasure this agent believes it won
+    TreasureId sent_claim;                ///< its claim when it last sent its list
     bool bidding = false;                 ///< idle (or heading to its claim) and not charging
     bool changed = true;                  ///< list changed since it last sent it
     Rng drop;                             ///< message loss stream (comms.drop_probability)

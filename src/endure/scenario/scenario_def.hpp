@@ -23,14 +23,16 @@ struct ArenaDef {
 
 /// Per-robot physical and energy parameters (paper eqs. 3-4; units: percent of battery).
 /// `robots` gives the defaults for every robot, `robots.overrides` changes single robots.
+/// The drain and charge defaults are the paper's coefficients applied once per 10 iterations
+/// (paper-spec.md, "Which time step the coefficients belong to"): alpha, beta, gamma, delta / 10.
 struct RobotParamsDef {
   double battery_capacity_pct = 100.0;  ///< E_max
   double initial_energy_pct = 100.0;    ///< E_0
   double max_speed_mps = 0.2;           ///< linear speed cap, on top of the wheel limits
-  double static_drain_pct = 0.1;        ///< alpha: drain every iteration while alive
-  double move_drain_pct_per_m = 2.0;    ///< beta: drain per metre travelled
-  double carry_drain_pct = 0.1;         ///< gamma: drain every iteration while carrying
-  double charge_pct = 0.5;              ///< delta: gain every iteration while charging
+  double static_drain_pct = 0.01;       ///< alpha: drain every iteration while alive
+  double move_drain_pct_per_m = 0.2;    ///< beta: drain per metre travelled
+  double carry_drain_pct = 0.01;        ///< gamma: drain every iteration while carrying
+  double charge_pct = 0.05;             ///< delta: gain every iteration while charging
   bool operator==(const RobotParamsDef&) const = default;
 };
 
@@ -131,7 +133,7 @@ struct SafetyDef {
 /// Policy parameters. One table shared by all policies; each reads the keys it needs.
 struct PolicyDef {
   std::string name = "energy-aware";
-  double value_weight = 10.0;    ///< energy-% per value unit, multiplies v_j in U_ij (eq. 2)
+  double value_weight = 0.2;     ///< energy-% per value unit, multiplies v_j in U_ij (eq. 2)
   double min_energy_pct = 20.0;  ///< E_min: at or below it a robot heads to a station
   /// Energy a task must leave on arrival at a station, on top of the expected wait there
   /// (docs/paper-map.md explains why this is not E_min).
