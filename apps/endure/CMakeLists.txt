@@ -2,6 +2,7 @@
 # Each subcommand lives in its own cmd_<name>.cpp, listed here explicitly.
 add_executable(endure_cli
   cli_common.cpp
+  cmd_analyze.cpp
   cmd_bench.cpp
   cmd_render.cpp
   cmd_reproduce.cpp

@@ -58,6 +58,12 @@ int run(const RunOptions& o) {
     observer = [&recorder](const Simulation& sim) { recorder->observe(sim); };
   }
   const RunSummary summary = run_simulation(scenario, request, observer);
+  const double sustainable = summary.at("sustainable_robots");
+  if (sustainable < static_cast<double>(scenario.robot_count()))
+    std::cerr << fmt::format(
+        "endure: warning: this scenario can keep at most {} of its {} robots alive while they "
+        "work (endure analyze)\n",
+        sustainable, scenario.robot_count());
   if (recorder) recorder->write(o.record);
   if (!o.out_dir.empty()) write_run_outputs(o.out_dir, summary, to_toml(scenario.def()));
   if (o.json)

@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
+#include "cmd_analyze.hpp"
 #include "cmd_bench.hpp"
 #include "cmd_render.hpp"
 #include "cmd_reproduce.hpp"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   endure::cli::add_run_command(app, exit_code);
+  endure::cli::add_analyze_command(app, exit_code);
   endure::add_trace_command(app, exit_code);
   endure::cli::add_view_command(app, exit_code);
   endure::cli::add_render_command(app, exit_code);

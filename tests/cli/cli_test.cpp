@@ -178,3 +178,51 @@ TEST(Cli, OverflowingOrMalformedSeedsAreRefusedNotClamped) {
 }
 
 }  // namespace
+
+namespace endure {
+namespace {
+
+TEST(CliAnalyze, JsonGivesFeasibilityAndBoundsAndRunReportsTheFraction) {
+  const endure::test::CliResult a = endure::test::run_cli("analyze --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto budget = nlohmann::json::parse(a.out);
+  EXPECT_EQ(budget["feasible"], true);
+  EXPECT_EQ(budget["sustainable_robots"], 5);
+  EXPECT_EQ(budget["per_robot"].size(), 5u);
+  const double bound = budget["value_bound"]["bound"];
+  EXPECT_GT(bound, 0.0);
+
+  const endure::test::CliResult r = endure::test::run_cli("run --iterations 600 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto run = nlohmann::json::parse(r.out);
+  const double value = run["treasure_value_delivered"];
+  // The run's bound is for its own 600 iterations, below the 10000-iteration one.
+  EXPECT_LT(run["value_bound"].get<double>(), bound);
+  EXPECT_DOUBLE_EQ(run["value_fraction_of_bound"].get<double>(),
+                   value / run["value_bound"].get<double>());
+  EXPECT_LE(value, run["value_bound"].get<double>());
+  EXPECT_EQ(r.err.find("warning"), std::string::npos);
+}
+
+TEST(CliAnalyze, AnUnsustainableTeamIsReportedAndRunWarns) {
+  const std::string literal = std::string(ENDURE_SOURCE_DIR) + "/scenarios/paper-literal.toml";
+  const endure::test::CliResult a = endure::test::run_cli("analyze " + literal);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("feasible           no"), std::string::npos) << a.out;
+  const endure::test::CliResult r =
+      endure::test::run_cli("run " + std::string(ENDURE_SOURCE_DIR) +
+                            "/scenarios/suite/crowd-50.toml --iterations 1 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: this scenario can keep at most 9 of its 50 robots"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(CliAnalyze, BadInputExitsTwo) {
+  const endure::test::CliResult r = endure::test::run_cli("analyze --set robots.count=-3");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("robots.count"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace endure

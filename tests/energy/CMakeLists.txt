@@ -1,3 +1,4 @@
 endure_add_test(energy
+  budget_test.cpp
   energy_test.cpp
 )

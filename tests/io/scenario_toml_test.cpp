@@ -121,6 +121,19 @@ TEST(ScenarioFiles, ObstacleScenarioIsValidWithSitesClearOfObstacles) {
   }
 }
 
+TEST(ScenarioFiles, EveryShippedScenarioLoadsAndValidates) {
+  std::size_t files = 0, suite = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(kScenarios)) {
+    if (e.path().extension() != ".toml") continue;
+    ++files;
+    if (e.path().parent_path().filename() == "suite") ++suite;
+    EXPECT_NO_THROW(make_scenario(load_scenario_file(e.path().string()), e.path().string()))
+        << e.path();
+  }
+  EXPECT_GE(files, 4u + 10u);
+  EXPECT_GE(suite, 10u);  // the public scenario suite (scenarios/suite/)
+}
+
 TEST(ScenarioFiles, HeterogeneousScenarioGivesRobotsTheirOwnParameters) {
   const Scenario s = make_scenario(load_scenario_file(kScenarios + "heterogeneous.toml"));
   ASSERT_EQ(s.robot_count(), 5u);

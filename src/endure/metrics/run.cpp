@@ -4,9 +4,24 @@
 
 #include <fmt/format.h>
 
+#include "endure/energy/budget.hpp"
 #include "endure/sim/simulation.hpp"
 
 namespace endure {
+
+namespace {
+
+// The scenario's ceiling beside the run's result (energy/budget.hpp).
+void add_budget_metrics(const EnergyBudget& budget, RunSummary& summary) {
+  const double bound = budget.value_bound.bound;
+  summary.metrics.emplace_back("sustainable_robots",
+                               static_cast<double>(budget.sustainable_robots));
+  summary.metrics.emplace_back("value_bound", bound);
+  summary.metrics.emplace_back("value_fraction_of_bound",
+                               bound > 0.0 ? summary.at("treasure_value_delivered") / bound : 0.0);
+}
+
+}  // namespace
 
 RunSummary run_simulation(const Scenario& scenario, const RunRequest& request,
                           const StepObserver& observer) {
@@ -22,6 +37,7 @@ RunSummary run_simulation(const Scenario& scenario, const RunRequest& request,
   }
   RunSummary summary = metrics.summary(sim);
   summary.world_hash = fmt::format("{:016x}", world_hash(sim.world()));
+  add_budget_metrics(analyze_energy_budget(scenario, sim.planner(), iterations), summary);
   return summary;
 }
 

@@ -34,6 +34,7 @@ class Simulation {
   const WorldState& world() const { return world_; }
   const StepEvents& events() const { return events_; }
   const CommGraph& graph() const { return graph_; }
+  const PathPlanner& planner() const { return planner_; }
   const Policy& policy() const { return *policy_; }
   const ViolationCounts& violations() const { return violations_; }
   const BarrierStats& barrier_stats() const { return barrier_stats_; }
