@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <iostream>
 #include <limits>
@@ -11,18 +12,20 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "cli_common.hpp"
 #include "endure/experiments/bench.hpp"
+#include "endure/policy/policy.hpp"
 
 namespace endure::cli {
 
 namespace {
 
 struct BenchOptions {
-  std::vector<std::int64_t> robots = default_bench_robot_counts();
-  std::string policy = "greedy";
+  std::vector<std::int64_t> robots;  ///< empty: default_bench_robot_counts()
+  std::vector<std::string> policies{"greedy"};
   std::vector<std::string> set;
   double seconds = 1.0;
   std::int64_t repeat = 1;
@@ -64,9 +67,10 @@ BenchResult measure_in_child(const BenchRequest& request) {
   return r;
 }
 
-void print_table(const BenchOptions& o, const std::vector<BenchSummary>& rows, std::ostream& out) {
+void print_table(const BenchOptions& o, const std::string& policy,
+                 const std::vector<BenchSummary>& rows, std::ostream& out) {
   out << fmt::format("endure bench: policy {}, scaled paper scene (paper density), barrier on",
-                     o.policy);
+                     policy);
   for (const std::string& s : o.set) out << ", " << s;
   out << "\n";
   if (o.repeat > 1)
@@ -94,45 +98,99 @@ void print_table(const BenchOptions& o, const std::vector<BenchSummary>& rows, s
                        scaling_exponent(medians, 100, medians.back().robots));
 }
 
-int run(const BenchOptions& o) {
-  std::vector<BenchRequest> requests;
-  for (const std::int64_t n : o.robots) {
-    BenchRequest request;
-    request.robots = n;
-    request.policy = o.policy;
-    request.overrides = o.set;
-    request.seed = o.seed;
-    request.min_seconds = o.seconds;
-    // Bad --set keys or values are reported here, before anything runs (exit code 2).
-    bench_scenario(request, "--set");
-    requests.push_back(request);
-  }
-  // Round by round over the robot counts, so that repeats of every count share the drift.
-  std::vector<std::vector<BenchResult>> runs(requests.size());
-  for (std::int64_t round = 0; round < o.repeat; ++round)
-    for (std::size_t k = 0; k < requests.size(); ++k) {
-      runs[k].push_back(o.in_process ? run_bench(requests[k]) : measure_in_child(requests[k]));
-      if (isatty(STDERR_FILENO)) std::cerr << fmt::format("  {} robots done\n", requests[k].robots);
+// Several policies side by side: us per iteration per robot count, and each policy's ratio to
+// the first (greedy when `--policy all`).
+void print_side_by_side(const BenchOptions& o, const std::vector<std::vector<BenchSummary>>& rows,
+                        std::ostream& out) {
+  out << "endure bench: scaled paper scene (paper density), barrier on";
+  for (const std::string& s : o.set) out << ", " << s;
+  out << fmt::format("\n(CPU us per iteration, {}; ratio to {})\n",
+                     o.repeat > 1 ? fmt::format("median of {} interleaved runs", o.repeat)
+                                  : std::string("one run each"),
+                     o.policies.front());
+  out << fmt::format("{:>7}", "robots");
+  for (const std::string& p : o.policies) out << fmt::format(" {:>22}", p);
+  out << "\n";
+  for (std::size_t n = 0; n < rows.front().size(); ++n) {
+    out << fmt::format("{:>7}", rows.front()[n].median.robots);
+    const double base = rows.front()[n].median.us_per_iteration;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      const double us = rows[k][n].median.us_per_iteration;
+      out << (k == 0 ? fmt::format(" {:>22.1f}", us)
+                     : fmt::format(" {:>13.1f} (x {:>5.2f})", us, base > 0.0 ? us / base : 0.0));
     }
-  std::vector<BenchSummary> rows;
-  for (std::vector<BenchResult>& r : runs) rows.push_back(summarize_repeats(std::move(r)));
+    out << "\n";
+  }
+}
+
+nlohmann::json summary_json(const std::string& policy, const BenchSummary& s) {
+  const BenchResult& r = s.median;
+  return {{"policy", policy},
+          {"robots", r.robots},
+          {"iterations", r.iterations},
+          {"us_per_iteration", r.us_per_iteration},
+          {"robot_steps_per_s", r.robot_steps_per_s},
+          {"real_time_factor", r.real_time_factor},
+          {"peak_memory_mb", r.peak_memory_mb},
+          {"repeats", s.repeats},
+          {"us_per_iteration_min", s.us_per_iteration_min},
+          {"us_per_iteration_max", s.us_per_iteration_max}};
+}
+
+int run(BenchOptions o) {
+  if (o.policies.size() == 1 && o.policies.front() == "all") {
+    // The baseline first: every other policy's ratio is to greedy.
+    o.policies = {"greedy"};
+    for (const std::string& name : policy_names())
+      if (name != "greedy") o.policies.push_back(name);
+  }
+  const std::vector<std::string>& known = policy_names();
+  for (const std::string& name : o.policies)
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw InputError("", "--policy",
+                       fmt::format("unknown policy \"{}\"; expected all or one of {}", name,
+                                   fmt::join(known, ", ")));
+  if (o.robots.empty())
+    o.robots = o.policies.size() > 1 ? std::vector<std::int64_t>{5, 100, 1000}
+                                     : default_bench_robot_counts();
+  // requests[k][n]: policy k at robot count n.
+  std::vector<std::vector<BenchRequest>> requests(o.policies.size());
+  for (std::size_t k = 0; k < o.policies.size(); ++k)
+    for (const std::int64_t n : o.robots) {
+      BenchRequest request;
+      request.robots = n;
+      request.policy = o.policies[k];
+      request.overrides = o.set;
+      request.seed = o.seed;
+      request.min_seconds = o.seconds;
+      // Bad policies, --set keys or values are reported here, before anything runs (exit 2).
+      bench_scenario(request, "--set");
+      requests[k].push_back(request);
+    }
+  // Round by round over the policies and robot counts, so that the repeats of every cell see
+  // the same drift of a shared machine.
+  std::vector<std::vector<std::vector<BenchResult>>> runs(
+      requests.size(), std::vector<std::vector<BenchResult>>(o.robots.size()));
+  for (std::int64_t round = 0; round < o.repeat; ++round)
+    for (std::size_t n = 0; n < o.robots.size(); ++n)
+      for (std::size_t k = 0; k < requests.size(); ++k) {
+        const BenchRequest& request = requests[k][n];
+        runs[k][n].push_back(o.in_process ? run_bench(request) : measure_in_child(request));
+        if (isatty(STDERR_FILENO))
+          std::cerr << fmt::format("  {} at {} robots done\n", request.policy, request.robots);
+      }
+  std::vector<std::vector<BenchSummary>> rows(requests.size());
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    for (std::vector<BenchResult>& r : runs[k]) rows[k].push_back(summarize_repeats(std::move(r)));
   if (o.json) {
     nlohmann::json list = nlohmann::json::array();
-    for (const BenchSummary& s : rows) {
-      const BenchResult& r = s.median;
-      list.push_back({{"robots", r.robots},
-                      {"iterations", r.iterations},
-                      {"us_per_iteration", r.us_per_iteration},
-                      {"robot_steps_per_s", r.robot_steps_per_s},
-                      {"real_time_factor", r.real_time_factor},
-                      {"peak_memory_mb", r.peak_memory_mb},
-                      {"repeats", s.repeats},
-                      {"us_per_iteration_min", s.us_per_iteration_min},
-                      {"us_per_iteration_max", s.us_per_iteration_max}});
-    }
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      for (const BenchSummary& s : rows[k]) list.push_back(summary_json(o.policies[k], s));
     std::cout << list.dump(2) << "\n";
+  } else if (rows.size() == 1) {
+    print_table(o, o.policies.front(), rows.front(), std::cout);
   } else {
-    print_table(o, rows, std::cout);
+    print_side_by_side(o, rows, std::cout);
   }
   return 0;
 }
@@ -143,10 +201,16 @@ void add_bench_command(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<BenchOptions>();
   CLI::App* cmd = app.add_subcommand(
       "bench", "Time the simulator on the paper scene scaled to N robots (barrier on)");
-  cmd->add_option("--robots", options->robots, "Robot counts to measure")
+  cmd->add_option("--robots", options->robots,
+                  "Robot counts to measure (default 5 ... 10000; 5, 100, 1000 for several "
+                  "policies)")
       ->delimiter(',')
       ->check(CLI::Range(std::int64_t{2}, std::int64_t{100000}));
-  cmd->add_option("--policy", options->policy, "Policy to run")->capture_default_str();
+  cmd->add_option("--policy", options->policies,
+                  "Policy to run, a comma-separated list, or all (side by side, ratios to the "
+                  "first)")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--set", options->set, "Override a scenario key on the scene: key=value");
   cmd->add_option("--seconds", options->seconds, "Minimum timed seconds per robot count")
       ->check(CLI::Range(0.0, 3600.0))

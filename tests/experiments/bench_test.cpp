@@ -114,6 +114,26 @@ TEST(BenchCli, TableNamesTheColumns) {
   EXPECT_NE(r.out.find("decentralized"), std::string::npos);
 }
 
+TEST(BenchCli, AllPoliciesSideBySideWithTheirRatiosToGreedy) {
+  const Cli r = run_cli("bench --policy all --robots 5 --seconds 0 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto list = nlohmann::json::parse(r.out);
+  std::vector<std::string> policies;
+  for (const auto& row : list) policies.push_back(row["policy"]);
+  EXPECT_EQ(policies, (std::vector<std::string>{"greedy", "energy-aware", "cbaa", "centralized"}));
+  const Cli table = run_cli("bench --policy greedy,cbaa --robots 5 --seconds 0 --repeat 2");
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  EXPECT_NE(table.out.find("ratio to greedy"), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("(x "), std::string::npos) << table.out;
+  EXPECT_NE(table.out.find("median of 2"), std::string::npos) << table.out;
+}
+
+TEST(BenchCli, AnUnknownPolicyIsReportedAgainstPolicy) {
+  const Cli r = run_cli("bench --robots 5 --policy nope");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--policy: unknown policy \"nope\""), std::string::npos) << r.err;
+}
+
 TEST(BenchCli, BadInputExitsTwo) {
   EXPECT_EQ(run_cli("bench --robots 1").exit_code, 2);
   EXPECT_EQ(run_cli("bench --robots 5 --set safety.barrier_mode=\\\"sideways\\\"").exit_code, 2);
