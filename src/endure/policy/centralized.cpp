@@ -23,7 +23,16 @@
 namespace endure {
 
 CentralizedPolicy::CentralizedPolicy(const Scenario& scenario)
-    : tracks_(scenario.robot_count()), options_(scenario.robot_count()) {}
+    : tracks_(scenario.robot_count()),
+      near_(scenario.robot_count()),
+      options_(scenario.robot_count()) {}
+
+bool CentralizedPolicy::feasible(std::size_t i, TreasureId j) const {
+  const std::vector<std::int32_t>& near = near_[i];
+  const auto it = std::lower_bound(near.begin(), near.end(), static_cast<std::int32_t>(j.index()));
+  return it != near.end() && *it == static_cast<std::int32_t>(j.index()) &&
+         options_[i][static_cast<std::size_t>(it - near.begin())].feasible;
+}
 
 void CentralizedPolicy::update_estimates(const PolicyView& view, std::size_t i) {
   // Running estimates from each robot's completed tasks and charges, as each energy-aware agent
@@ -32,22 +41,68 @@ void CentralizedPolicy::update_estimates(const PolicyView& view, std::size_t i) 
   tracks_[i].observe(r.task[i].kind, r.state[i], r.energy_pct[i], view.world.iteration);
 }
 
-StationChoice CentralizedPolicy::best_station(const PolicyView& view, std::size_t i) const {
-  // By the true queues: the charging still owed to every robot bound for the station.
+void CentralizedPolicy::gather_team_state(const PolicyView& view) {
   const RobotColumns& r = view.world.robots;
-  const auto wait = [&](StationId s) {
-    double owed = 0.0;
-    for (std::size_t k = 0; k < r.size(); ++k) {
-      if (k == i || !r.alive[k] || r.task[k].kind != Task::Kind::kCharge || r.task[k].station != s)
-        continue;
-      const RobotParamsDef& pk = view.scenario.robot(k);
-      const double net = pk.charge_pct - pk.static_drain_pct;
-      if (net > 0.0) owed += std::max(0.0, r.task[k].charge_to_pct - r.energy_pct[k]) / net;
+  TeamState& t = team_;
+  t.alive_robots = 0;
+  t.by_energy.clear();
+  t.bound.assign(view.world.stations.size(), {});
+  t.owed_iterations.assign(view.world.stations.size(), 0.0);
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    if (!r.alive[k]) continue;
+    ++t.alive_robots;
+    if (r.task[k].kind != Task::Kind::kCharge) {
+      t.by_energy.emplace_back(r.energy_pct[k], k);
+      continue;
     }
-    return owed;
-  };
-  return cheapest_station(view.scenario, view.planner, i, r.pose[i].position(), wait,
-                          [&](StationId s) { return view.world.stations[s.index()].in_service; });
+    if (!r.task[k].station.valid()) continue;
+    const RobotParamsDef& pk = view.scenario.robot(k);
+    const double net = pk.charge_pct - pk.static_drain_pct;
+    if (!(net > 0.0)) continue;
+    const std::size_t s = r.task[k].station.index();
+    const double owed = std::max(0.0, r.task[k].charge_to_pct - r.energy_pct[k]) / net;
+    t.bound[s].emplace_back(k, owed);
+    t.owed_iterations[s] += owed;
+  }
+  std::sort(t.by_energy.begin(), t.by_energy.end());
+  t.stations = 0;
+  t.free_stations = 0;
+  const std::vector<std::uint8_t> free = free_stations(view.world);
+  for (std::size_t s = 0; s < view.world.stations.size(); ++s) {
+    if (!view.world.stations[s].in_service) continue;
+    ++t.stations;
+    t.free_stations += free[s];
+  }
+}
+
+double CentralizedPolicy::owed_wait(std::size_t i, StationId s) const {
+  // By the true queues: the charging still owed to every other robot bound for the station,
+  // summed in robot order.
+  const std::vector<std::pair<std::size_t, double>>& bound = team_.bound[s.index()];
+  const bool mine =
+      std::any_of(bound.begin(), bound.end(), [&](const auto& b) { return b.first == i; });
+  if (!mine) return team_.owed_iterations[s.index()];
+  double owed = 0.0;
+  for (const auto& [k, iterations] : bound)
+    if (k != i) owed += iterations;
+  return owed;
+}
+
+StationChoice CentralizedPolicy::best_station(const PolicyView& view, std::size_t i) const {
+  const Vec2 p = view.world.robots.pose[i].position();
+  const auto wait = [&](StationId s) { return owed_wait(i, s); };
+  const auto usable = [&](StationId s) { return view.world.stations[s.index()].in_service; };
+  // A station costs at least the energy to drive to it in a straight line, so only those within
+  // reach of the nearest station's cost can beat it; they are tried in index order, as all are.
+  const StationId nearest = view.scenario.nearest_station(p);
+  if (!usable(nearest)) return cheapest_station(view.scenario, view.planner, i, p, wait, usable);
+  const std::int32_t only = nearest.value;
+  const StationChoice first = cheapest_station(view.scenario, view.planner, i, p, wait, usable,
+                                               std::span<const std::int32_t>(&only, 1));
+  const double bound_pct =
+      first.travel_pct + first.wait_iterations * view.scenario.robot(i).static_drain_pct;
+  view.scenario.stations_within(p, energy_reach_m(view.scenario, i, bound_pct), near_stations_);
+  return cheapest_station(view.scenario, view.planner, i, p, wait, usable, near_stations_);
 }
 
 RechargeInputs CentralizedPolicy::recharge_inputs(const PolicyView& view, std::size_t i) const {
@@ -59,23 +114,13 @@ RechargeInputs CentralizedPolicy::recharge_inputs(const PolicyView& view, std::s
   in.capacity_pct = params.battery_capacity_pct;
   in.min_energy_pct = def.policy.min_energy_pct;
   in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
-  in.alive_robots = 0;
-  in.rank = 0;
-  for (std::size_t k = 0; k < r.size(); ++k) {
-    if (!r.alive[k]) continue;
-    ++in.alive_robots;
-    if (k != i && r.task[k].kind != Task::Kind::kCharge &&
-        (r.energy_pct[k] < in.energy_pct || (r.energy_pct[k] == in.energy_pct && k < i)))
-      ++in.rank;
-  }
-  in.stations = 0;
-  in.free_stations = 0;
-  const std::vector<std::uint8_t> free = free_stations(view.world);
-  for (std::size_t s = 0; s < view.world.stations.size(); ++s) {
-    if (!view.world.stations[s].in_service) continue;
-    ++in.stations;
-    in.free_stations += free[s];
-  }
+  in.alive_robots = team_.alive_robots;
+  // Robots without a charge task below i by (energy, index).
+  const auto& by_energy = team_.by_energy;
+  in.rank = std::lower_bound(by_energy.begin(), by_energy.end(), std::pair{in.energy_pct, i}) -
+            by_energy.begin();
+  in.stations = team_.stations;
+  in.free_stations = team_.free_stations;
   const StationChoice station = best_station(view, i);
   in.to_station_pct = station.travel_pct;
   in.estimates = tracks_[i].estimates;
@@ -96,11 +141,10 @@ void CentralizedPolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   if (r.carrying[i].valid() || r.task[i].kind == Task::Kind::kCharge ||
       r.state[i] == RobotState::kEscapingDeadlock)
     return;
-  const std::vector<TreasureOption>& options = options_[i];
   RechargeInputs in = base;
   const bool heading_to_treasure = r.task[i].kind == Task::Kind::kTreasure;
-  in.any_feasible_task = heading_to_treasure ? options[r.task[i].treasure.index()].feasible
-                                             : best_option(options) >= 0;
+  in.any_feasible_task =
+      heading_to_treasure ? feasible(i, r.task[i].treasure) : best_option(options_[i]) >= 0;
   RechargeDecision d;
   if (def.policy.recharge_planner) {
     d = plan_recharge(in);
@@ -137,20 +181,24 @@ void CentralizedPolicy::assign_treasures(const PolicyView& view,
   // Free treasures: on offer and claimed by no robot outside the pool.
   std::vector<std::uint8_t> in_pool(r.size(), 0);
   for (std::size_t i : pool) in_pool[i] = 1;
+  std::vector<std::uint8_t> claimed(sites, 0);
+  for (std::size_t k = 0; k < r.size(); ++k)
+    if (!in_pool[k] && r.task[k].kind == Task::Kind::kTreasure && !r.carrying[k].valid())
+      claimed[r.task[k].treasure.index()] = 1;
   std::vector<std::size_t> free;
+  std::vector<std::int64_t> column(sites, -1);
   for (std::size_t j = 0; j < sites; ++j) {
-    if (!view.world.treasures[j].available) continue;
-    bool claimed = false;
-    for (RobotId k : claimants_of(view.world, TreasureId{j})) claimed |= !in_pool[k.index()];
-    if (!claimed) free.push_back(j);
+    if (!view.world.treasures[j].available || claimed[j]) continue;
+    column[j] = static_cast<std::int64_t>(free.size());
+    free.push_back(j);
   }
   std::vector<double> weights(pool.size() * free.size(), kForbiddenPair);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t a = 0; a < pool.size(); ++a) {
-    for (std::size_t b = 0; b < free.size(); ++b) {
-      const TreasureOption& o = options_[pool[a]][free[b]];
-      if (!o.feasible) continue;
-      weights[a * free.size() + b] = o.utility;
+    for (const TreasureOption& o : options_[pool[a]]) {
+      const std::int64_t b = column[o.treasure.index()];
+      if (!o.feasible || b < 0) continue;
+      weights[a * free.size() + static_cast<std::size_t>(b)] = o.utility;
       lo = std::min(lo, o.utility);
       hi = std::max(hi, o.utility);
     }
@@ -183,21 +231,25 @@ void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& com
     for (std::size_t i = 0; i < n; ++i) tracks_[i].estimates = seeds[i];
     initialized_ = true;
   }
+  gather_team_state(view);
   std::vector<std::size_t> pool;
   for (std::size_t i = 0; i < n; ++i) {
     if (!r.alive[i]) continue;
     update_estimates(view, i);
     const RechargeInputs in = recharge_inputs(view, i);
-    evaluate_treasures(view.scenario, view.planner, i, r.pose[i].position(), r.energy_pct[i],
-                       in.wait_pct, options_[i]);
+    // Only the sites within energy reach can be feasible (energy_reach_m), so only those are
+    // scored.
+    const Vec2 p = r.pose[i].position();
+    view.scenario.treasures_within(p, energy_reach_m(view.scenario, i, r.energy_pct[i]), near_[i]);
+    evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], in.wait_pct,
+                           near_[i], options_[i]);
     maybe_recharge(view, i, in, commands);
     if (commands[i].kind == Command::Kind::kCharge || r.carrying[i].valid() ||
         r.state[i] == RobotState::kEscapingDeadlock)
       continue;
     const Task& task = r.task[i];
     const bool idle = task.kind == Task::Kind::kNone;
-    const bool unaffordable =
-        task.kind == Task::Kind::kTreasure && !options_[i][task.treasure.index()].feasible;
+    const bool unaffordable = task.kind == Task::Kind::kTreasure && !feasible(i, task.treasure);
     if (idle || unaffordable) pool.push_back(i);
   }
   if (!pool.empty()) assign_treasures(view, pool, commands);
