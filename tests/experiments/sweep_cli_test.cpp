@@ -106,6 +106,38 @@ TEST_F(SweepCliTest, ResumeAfterKillNineLosesAndDuplicatesNothing) {
   EXPECT_EQ(read(out / "summary.csv"), read(dir_ / "reference" / "summary.csv"));
 }
 
+TEST_F(SweepCliTest, ASecondSweepIntoTheSameFolderIsRefusedAndLosesNothing) {
+  const fs::path sweep = write(
+      "s.toml", "seeds = 10\niterations = 1500\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n");
+  const fs::path out = dir_ / "shared";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    ::dup2(devnull, 1);
+    ::execl(ENDURE_CLI, ENDURE_CLI, "sweep", sweep.c_str(), "--jobs", "1", "--out", out.c_str(),
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Once the first sweep has written a row it holds the folder.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(fs::exists(out / "runs.csv") && lines(out / "runs.csv") >= 2))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  std::string err;
+  const int second = cli("sweep " + sweep.string() + " --jobs 1 --out " + out.string(), &err);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the first sweep failed";
+  EXPECT_EQ(second, 2) << err;
+  EXPECT_NE(err.find("pid " + std::to_string(pid) + " on host"), std::string::npos) << err;
+  // The first sweep's results are whole: every row once, readable, as a resume sees them.
+  const endure::RunsCsvFile file = endure::read_runs_csv((out / "runs.csv").string(), false);
+  EXPECT_EQ(file.table.rows.size(), 20u);
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --jobs 1 --out " + out.string(), &err), 0) << err;
+  EXPECT_NE(read(dir_ / "stdout.txt").find("20 already done, 0 run now"), std::string::npos);
+}
+
 TEST_F(SweepCliTest, SweepOutputIsTheSameForOneOrTwoJobs) {
   const fs::path sweep = write(
       "s.toml", "seeds = 4\niterations = 200\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n");

@@ -1,11 +1,15 @@
 #include "endure/experiments/sweep.hpp"
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "endure/core/errors.hpp"
+#include "endure/io/folder_lock.hpp"
 #include "endure/io/sweep_toml.hpp"
 #include "support/input_problems.hpp"
 #include "support/temp_dir.hpp"
@@ -157,6 +161,62 @@ TEST_F(SweepTest, ResumeRefusesAnotherSweepsResults) {
         (dir_ / "x").string(), 2, {});
   });
   EXPECT_NE(other.find("not run 0 of this sweep"), std::string::npos) << other;
+}
+
+TEST_F(SweepTest, ResumeKeepsEveryCompleteRowWhereverTheLastLineIsTorn) {
+  const SweepPlan p = plan(kGridSweep);
+  run_sweep(p, (dir_ / "full").string(), 2, {});
+  const std::string full = read(dir_ / "full" / "runs.csv");
+  const std::size_t last_start = full.rfind('\n', full.size() - 2) + 1;
+  // Torn after one byte, in the middle, and just before the final line end (all fields there).
+  for (const std::size_t keep : {last_start + 1, (last_start + full.size()) / 2, full.size() - 1}) {
+    const fs::path dir = dir_ / ("torn" + std::to_string(keep));
+    fs::create_directories(dir);
+    std::ofstream(dir / "runs.csv") << full.substr(0, keep);
+    const SweepOutcome o = run_sweep(p, dir.string(), 2, {});
+    EXPECT_TRUE(o.dropped_torn_line) << keep;
+    EXPECT_EQ(o.already_done, 11u) << keep;
+    EXPECT_EQ(o.ran, 1u) << keep;
+    EXPECT_EQ(read(dir / "runs.csv"), full) << keep;
+  }
+}
+
+TEST_F(SweepTest, AFolderLockedByAnotherWriterIsRefusedNamingIt) {
+  const SweepPlan p = plan(kGridSweep);
+  fs::create_directories(dir_ / "x");
+  {
+    const FolderLock held((dir_ / "x").string());
+    const std::string refused = problems_of([&] { run_sweep(p, (dir_ / "x").string(), 2, {}); });
+    EXPECT_NE(refused.find("pid " + std::to_string(::getpid()) + " on host"), std::string::npos)
+        << refused;
+    EXPECT_FALSE(fs::exists(dir_ / "x" / "runs.csv"));
+    const std::string collating = problems_of([&] { collate({}, (dir_ / "x").string()); });
+    EXPECT_NE(collating.find("another endure process"), std::string::npos) << collating;
+  }
+  // Released when its holder goes: the sweep then runs.
+  EXPECT_EQ(run_sweep(p, (dir_ / "x").string(), 2, {}).ran, 12u);
+}
+
+TEST_F(SweepTest, AShortWriteLeavesOnlyWholeRows) {
+  const fs::path csv = dir_ / "runs.csv";
+  const std::vector<std::string> header = runs_csv_header({"m"});
+  RunsCsvAppender appender(csv.string(), header, 0);
+  std::vector<std::string> row(header.size(), "1");
+  appender.append(row);
+  const std::string before = read(csv);
+  // A file-size limit stands in for a full disk: the next row can only be half written.
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = ::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit small = old;
+  small.rlim_cur = before.size() + csv_line(row).size() / 2;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  EXPECT_THROW(appender.append(row), std::runtime_error);
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  ::signal(SIGXFSZ, old_handler);
+  EXPECT_EQ(read(csv), before);
+  appender.append(row);
+  EXPECT_EQ(read(csv), before + csv_line(row));
 }
 
 TEST(Shard, Parses) {

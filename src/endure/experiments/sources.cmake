@@ -10,4 +10,5 @@ list(APPEND ENDURE_SOURCES
   experiments/plots.cpp
   io/sweep_toml.cpp
   io/results_csv.cpp
+  io/folder_lock.cpp
 )

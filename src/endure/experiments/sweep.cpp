@@ -11,6 +11,7 @@
 #include "endure/core/errors.hpp"
 #include "endure/experiments/stats.hpp"
 #include "endure/io/atomic_file.hpp"
+#include "endure/io/folder_lock.hpp"
 #include "endure/io/run_output.hpp"
 #include "endure/io/scenario_toml.hpp"
 #include "endure/metrics/run.hpp"
@@ -199,6 +200,9 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsign
   const std::vector<std::string> header = sweep_header(plan.base, plan.runs);
   const std::string csv_path = (std::filesystem::path(out_dir) / "runs.csv").string();
   std::filesystem::create_directories(out_dir);
+  // Held until the sorted runs.csv and the summaries are written: a second sweep into this
+  // folder is refused instead of interleaving rows with ours.
+  const FolderLock lock(out_dir);
 
   // Resume: keep every complete row that matches this sweep; refuse rows of another sweep.
   CsvTable table{header, {}};
@@ -285,6 +289,7 @@ CsvTable collate(const std::vector<std::string>& dirs, const std::string& out_di
   if (!problems.empty()) throw InputError(std::move(problems));
   for (auto& [i, row] : by_index) merged.rows.push_back(std::move(row.first));
   std::filesystem::create_directories(out_dir);
+  const FolderLock lock(out_dir);
   write_file_atomically((std::filesystem::path(out_dir) / "runs.csv").string(), csv_text(merged));
   write_summaries(out_dir, merged);
   return merged;

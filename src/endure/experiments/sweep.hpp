@@ -50,7 +50,8 @@ using SweepProgress = std::function<void(std::size_t, std::size_t)>;
 
 /// Runs the shard's runs missing from DIR/runs.csv on `jobs` threads, appending each row
 /// (fsynced) as it finishes; then rewrites runs.csv sorted by index and writes summary.md and
-/// summary.csv. Throws InputError if DIR/runs.csv belongs to a different sweep.
+/// summary.csv, all under a FolderLock on DIR. Throws InputError if DIR/runs.csv belongs to a
+/// different sweep or another process holds the folder's lock.
 SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsigned jobs,
                        Shard shard, const SweepProgress& progress = {});
 

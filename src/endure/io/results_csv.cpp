@@ -183,12 +183,11 @@ RunsCsvAppender::RunsCsvAppender(const std::string& path, const std::vector<std:
   // A new file starts with its header written atomically, so no crash can leave a torn header.
   const bool exists = std::filesystem::exists(path);
   if (!exists) write_file_atomically(path, csv_line(header));
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd_ < 0) fail(path, "cannot open", errno);
   // Drop a torn last line so the next row starts on a line of its own.
   if (exists && ::ftruncate(fd_, static_cast<off_t>(keep_bytes)) != 0)
     fail(path, "cannot truncate", errno);
-  if (::lseek(fd_, 0, SEEK_END) < 0) fail(path, "cannot seek", errno);
 }
 
 RunsCsvAppender::~RunsCsvAppender() {
@@ -197,14 +196,19 @@ RunsCsvAppender::~RunsCsvAppender() {
 
 void RunsCsvAppender::append(const std::vector<std::string>& fields) {
   const std::string line = csv_line(fields);
-  std::string_view data = line;
-  while (!data.empty()) {
-    const ssize_t n = ::write(fd_, data.data(), data.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(path_, "write failed", errno);
-    }
-    data.remove_prefix(static_cast<std::size_t>(n));
+  struct stat before {};
+  if (::fstat(fd_, &before) != 0) fail(path_, "cannot stat", errno);
+  // One write(2) per row with O_APPEND: the row lands whole at the end or, on a short write
+  // (disk full), is cut off again, so the file only ever holds whole rows.
+  ssize_t n = -1;
+  do {
+    n = ::write(fd_, line.data(), line.size());
+  } while (n < 0 && errno == EINTR);
+  if (n != static_cast<ssize_t>(line.size())) {
+    const int err = n < 0 ? errno : ENOSPC;
+    if (n > 0 && ::ftruncate(fd_, before.st_size) != 0)
+      fail(path_, "cannot undo a short write", errno);
+    fail(path_, "write failed", err);
   }
   if (::fsync(fd_) != 0) fail(path_, "fsync failed", errno);
 }

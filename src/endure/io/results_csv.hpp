@@ -63,8 +63,9 @@ struct RunsCsvFile {
 /// does not start with kRunIdentityColumns, throws InputError naming the file and line.
 RunsCsvFile read_runs_csv(const std::string& path, bool allow_torn_tail);
 
-/// Appends rows to a runs.csv durably: each append() writes one whole line, then fsyncs, so a
-/// kill -9 or power loss leaves at most one torn last line (which read_runs_csv ignores).
+/// Appends rows to a runs.csv durably: each append() is one write(2) of one whole line on an
+/// O_APPEND descriptor, then an fsync, so a kill -9 or power loss leaves at most one torn last
+/// line (which read_runs_csv ignores). One process writes a folder at a time (FolderLock).
 class RunsCsvAppender {
  public:
   /// Opens `path` for appending after truncating it to `keep_bytes` (dropping a torn tail);
