@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -19,6 +20,9 @@ inline constexpr int kExitBadInput = 2;
 struct ScenarioOptions {
   std::string file;              ///< empty: the embedded paper scenario
   std::vector<std::string> set;  ///< "key=value" overrides, applied in order
+  /// Overrides a flag stands for ({"--policy greedy", "policy.name=\"greedy\""}), applied after
+  /// `set`; a problem they cause names the flag.
+  std::vector<std::pair<std::string, std::string>> flags;
 };
 
 /// A CLI11 check on the text of an integer option: decimal digits that fit in [0, max]. It runs

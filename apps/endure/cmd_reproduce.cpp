@@ -14,6 +14,7 @@
 #include "endure/experiments/plots.hpp"
 #include "endure/experiments/reproduce.hpp"
 #include "endure/io/atomic_file.hpp"
+#include "endure/io/folder_lock.hpp"
 #include "endure/io/scenario_toml.hpp"
 
 namespace endure::cli {
@@ -70,6 +71,7 @@ void write_reproduce_plots(const ScenarioDef& base, const ReproduceReport& repor
 
 int reproduce(const ReproduceCliOptions& o) {
   // Load and validate everything before any run or any file, so bad input writes nothing.
+  if (!o.out_dir.empty()) require_output_folder(o.out_dir);
   const Scenario base = load_scenario(o.scenario);
   ReproduceOptions options;
   options.seeds = o.seeds;
@@ -79,6 +81,11 @@ int reproduce(const ReproduceCliOptions& o) {
     make_run_scenario(base.def(), {0, c.name, c.overrides, 1, o.iterations.front()},
                       o.scenario.file);
 
+  if (o.seeds < kFewValues)
+    std::cerr << fmt::format(
+        "endure reproduce: warning: {} seed{} per configuration; with fewer than {} the "
+        "intervals are wide and rough\n",
+        o.seeds, o.seeds == 1 ? "" : "s", kFewValues);
   std::vector<RunRecord> records;
   {
     ProgressBar bar("reproduce");

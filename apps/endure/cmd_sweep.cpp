@@ -9,7 +9,9 @@
 #include "cli_common.hpp"
 #include "cmd_reproduce.hpp"
 #include "endure/experiments/plots.hpp"
+#include "endure/experiments/stats.hpp"
 #include "endure/experiments/sweep.hpp"
+#include "endure/io/folder_lock.hpp"
 #include "endure/io/results_csv.hpp"
 
 namespace endure::cli {
@@ -20,6 +22,8 @@ struct SweepCliOptions {
   std::string out_dir;
   unsigned jobs = 0;
   std::string shard = "0/1";
+  std::string seeds;             ///< empty: the sweep file's seeds
+  std::vector<std::string> set;  ///< applied to every run, after the file's `set`
 };
 
 struct CollateCliOptions {
@@ -30,7 +34,15 @@ struct CollateCliOptions {
 int sweep(const SweepCliOptions& o) {
   // Parse and check everything first: a bad sweep file must leave no output folder behind.
   const Shard shard = parse_shard(o.shard);
-  const SweepPlan plan = plan_sweep(load_sweep_file(o.file));
+  require_output_folder(o.out_dir);
+  SweepDef def = load_sweep_file(o.file);
+  if (!o.seeds.empty()) def.seeds = parse_seeds(o.seeds);
+  const SweepPlan plan = plan_sweep(def, o.set);
+  if (def.seeds.size() < kFewValues)
+    std::cerr << fmt::format(
+        "endure sweep: warning: {} seed{} per point; with fewer than {} the intervals are wide "
+        "and rough\n",
+        def.seeds.size(), def.seeds.size() == 1 ? "" : "s", kFewValues);
   SweepOutcome outcome;
   {
     ProgressBar bar("sweep");
@@ -51,6 +63,7 @@ int sweep(const SweepCliOptions& o) {
 }
 
 int collate_dirs(const CollateCliOptions& o) {
+  require_output_folder(o.out_dir);
   const CsvTable merged = collate(o.dirs, o.out_dir);
   write_metric_plots(merged, sweep_plot_metrics(),
                      (std::filesystem::path(o.out_dir) / "plots").string());
@@ -82,6 +95,10 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
   s->add_option("--jobs", so->jobs, "Parallel runs (default: all cores)");
   s->add_option("--shard", so->shard, "Run only indices i with i % N == K (default 0/1)")
       ->type_name("K/N");
+  s->add_option("--seeds", so->seeds, "Seeds 1..N, or a list 3,7,11 (replaces the file's seeds)")
+      ->type_name("N|LIST");
+  s->add_option("--set", so->set, "Override a scenario key in every run, e.g. --set robots.count=6")
+      ->type_name("KEY=VALUE");
   s->callback([so, &exit_code] { exit_code = guarded([&] { return sweep(*so); }); });
 
   auto co = std::make_shared<CollateCliOptions>();

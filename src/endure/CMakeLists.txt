@@ -11,6 +11,9 @@ target_link_libraries(endure PUBLIC endure_options fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_definitions(endure PRIVATE ENDURE_VERSION="${PROJECT_VERSION}"
   ENDURE_GIT_DESCRIBE="${ENDURE_GIT_DESCRIBE}")
+# Boost.Math (header-only) gives the Student-t distribution of experiments/stats.cpp.
+find_package(Boost 1.74 REQUIRED)
+target_link_libraries(endure PRIVATE Boost::headers)
 # cairo draws frames and plots (io/render.cpp); only the library links it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)

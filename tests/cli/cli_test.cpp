@@ -3,7 +3,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -38,11 +40,46 @@ TEST(Cli, RunJsonHasTheDocumentedKeys) {
   EXPECT_EQ(j["policy"], "greedy");
 }
 
+TEST(Cli, TimeseriesHasEveryRobotEveryKIterations) {
+  const std::string dir = temp_dir("cli_timeseries");
+  std::filesystem::create_directories(dir);
+  const Result r = run("run --iterations 30 --set robots.count=3 --timeseries " + dir +
+                       "/ts.csv --timeseries-every 10");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(dir + "/ts.csv");
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  ASSERT_EQ(lines.size(), 1u + 3u * 3u);
+  EXPECT_EQ(lines[0], "iteration,time_s,robot,x_m,y_m,theta_rad,energy_pct,state,task,task_site");
+  EXPECT_EQ(lines[1].rfind("10,0.33,0,", 0), 0u) << lines[1];
+  EXPECT_EQ(lines[9].rfind("30,", 0), 0u) << lines[9];
+  EXPECT_NE(lines[9].find(",2,"), std::string::npos) << lines[9];
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, RunPrintsATableByDefault) {
   const Result r = run("run --iterations 100");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("treasures_delivered"), std::string::npos);
   EXPECT_NE(r.out.find("policy energy-aware"), std::string::npos);
+}
+
+TEST(Cli, RunOpensWithAHeadlineThenRoundedDetails) {
+  const Result r = run(
+      "run --iterations 1000 --set robots.initial_energy_pct=2 --set robots.static_drain_pct=0.1");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The headline block comes before the table, in this order.
+  std::size_t at = 0;
+  for (const char* line : {"\n  alive ", "\n  deaths ", "\n  treasures ", "\n  value ",
+                           "\n  value per minute ", "\nmetric "}) {
+    const std::size_t found = r.out.find(line, at);
+    ASSERT_NE(found, std::string::npos) << line << " in\n" << r.out;
+    at = found;
+  }
+  EXPECT_NE(r.out.find("(first at "), std::string::npos) << r.out;
+  // No float noise (102.26700000000001) and no exponents anywhere.
+  EXPECT_FALSE(std::regex_search(r.out, std::regex("[0-9]\\.[0-9]{5,}"))) << r.out;
+  EXPECT_FALSE(std::regex_search(r.out, std::regex("[0-9]e[+-][0-9]"))) << r.out;
 }
 
 TEST(Cli, SameSeedSameOutput) {

@@ -6,6 +6,7 @@
 
 #include "endure/core/errors.hpp"
 #include "endure/experiments/reproduce.hpp"
+#include "endure/io/run_output.hpp"
 #include "endure/io/scenario_toml.hpp"
 #include "endure/metrics/run.hpp"
 
@@ -30,7 +31,8 @@ TEST(Runner, ResultsAreIdenticalForAnyJobCount) {
     EXPECT_EQ(two[i].spec.index, i);
     EXPECT_EQ(one[i].summary.world_hash, two[i].summary.world_hash) << "run " << i;
     EXPECT_EQ(one[i].summary.world_hash, four[i].summary.world_hash) << "run " << i;
-    EXPECT_EQ(one[i].summary.metrics, two[i].summary.metrics) << "run " << i;
+    // As JSON: a metric that does not apply is NaN, which never equals itself.
+    EXPECT_EQ(summary_to_json(one[i].summary), summary_to_json(two[i].summary)) << "run " << i;
   }
 }
 

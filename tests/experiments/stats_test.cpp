@@ -33,15 +33,6 @@ TEST(StudentT, QuantileIsSymmetricAndInvertsTheCdf) {
   EXPECT_THROW(student_t_quantile(0.9, 0), std::invalid_argument);
 }
 
-TEST(IncompleteBeta, KnownValues) {
-  EXPECT_NEAR(regularized_incomplete_beta(2, 2, 0.5), 0.5, 1e-14);
-  // I_x(1, 1) = x and I_x(a, 1) = x^a.
-  EXPECT_NEAR(regularized_incomplete_beta(1, 1, 0.3), 0.3, 1e-14);
-  EXPECT_NEAR(regularized_incomplete_beta(3, 1, 0.6), 0.216, 1e-14);
-  EXPECT_EQ(regularized_incomplete_beta(2, 3, 0.0), 0.0);
-  EXPECT_EQ(regularized_incomplete_beta(2, 3, 1.0), 1.0);
-}
-
 TEST(Estimate, MeanSdAndConfidenceInterval) {
   const std::vector<double> xs{1, 2, 3, 4, 5};
   const Estimate e = estimate(xs);
@@ -51,6 +42,48 @@ TEST(Estimate, MeanSdAndConfidenceInterval) {
   // t(0.975, 4) = 2.77644511; half width = t * sd / sqrt(5).
   EXPECT_NEAR(e.ci_high - e.mean, 2.77644511 * 1.58113883 / std::sqrt(5.0), 1e-7);
   EXPECT_NEAR(e.mean - e.ci_low, e.ci_high - e.mean, 1e-12);
+}
+
+TEST(Estimate, NullsAreLeftOutAndCounted) {
+  const std::vector<double> xs{1, std::nan(""), 3};
+  const Estimate e = estimate(xs);
+  EXPECT_EQ(e.n, 2u);
+  EXPECT_DOUBLE_EQ(e.mean, 2.0);
+  const std::vector<double> a{1, 2, std::nan(""), 4};
+  const std::vector<double> b{0, std::nan(""), 1, 1};
+  EXPECT_EQ(paired_compare(a, b).n, 2u);  // only the seeds where both have a value
+}
+
+TEST(Estimate, IntervalsAreClippedToTheMetricsRange) {
+  // Two seeds, 0 and 5 alive robots: the t interval is [-29.3, 34.3].
+  const std::vector<double> alive{0, 5};
+  const Estimate raw = estimate(alive);
+  ASSERT_LT(raw.ci_low, 0.0);
+  const Estimate e = clipped_to(raw, metric_range("alive_robots_end", 5));
+  EXPECT_TRUE(e.clipped);
+  EXPECT_EQ(e.ci_low, 0.0);
+  EXPECT_EQ(e.ci_high, 5.0);
+  EXPECT_EQ(e.mean, raw.mean);
+  EXPECT_EQ(format_estimate(e, 1), "2.5 ± 3.5 [0.0, 5.0]*");
+  const Estimate inside =
+      clipped_to(estimate(std::vector<double>{2, 3, 3, 2}), metric_range("alive_robots_end", 5));
+  EXPECT_FALSE(inside.clipped);
+  EXPECT_EQ(metric_range("connected_fraction", 5).hi, 1.0);
+  EXPECT_EQ(metric_range("distance_m", 5).lo, 0.0);
+}
+
+TEST(Estimate, TablesUseOneFixedNotation) {
+  EXPECT_EQ(format_fixed(10330.4, 1), "10330.4");  // never 1.033e+04
+  EXPECT_EQ(format_fixed(102.26700000000001, 1), "102.3");
+  EXPECT_EQ(format_fixed(-0.01, 1), "0.0");
+  EXPECT_EQ(format_fixed(std::nan(""), 1), "n/a");
+  EXPECT_EQ(format_estimate(Estimate{}, 1), "n/a");
+  Estimate one;
+  one.n = 1;
+  one.mean = 4;
+  EXPECT_EQ(format_estimate(one, 1), "4.0 (n = 1)");
+  EXPECT_EQ(metric_decimals("connected_fraction"), 3);
+  EXPECT_EQ(metric_decimals("go_to_charger_s"), 1);
 }
 
 TEST(Estimate, OneValueHasNoInterval) {

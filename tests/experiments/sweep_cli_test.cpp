@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -136,6 +137,99 @@ TEST_F(SweepCliTest, ASecondSweepIntoTheSameFolderIsRefusedAndLosesNothing) {
   EXPECT_EQ(file.table.rows.size(), 20u);
   ASSERT_EQ(cli("sweep " + sweep.string() + " --jobs 1 --out " + out.string(), &err), 0) << err;
   EXPECT_NE(read(dir_ / "stdout.txt").find("20 already done, 0 run now"), std::string::npos);
+}
+
+TEST_F(SweepCliTest, GrowingASweepWithSeedsOrValuesRecomputesNothing) {
+  const fs::path two = write(
+      "two.toml", "seeds = 2\niterations = 100\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n");
+  const fs::path three = write(
+      "three.toml",
+      "seeds = 2\niterations = 100\n[grid]\npolicy = [\"greedy\", \"energy-aware\", \"cbaa\"]\n");
+  std::string err;
+  ASSERT_EQ(cli("sweep " + two.string() + " --out " + (dir_ / "grown").string(), &err), 0) << err;
+  // More seeds: the 4 rows there are kept (re-indexed), only the 4 new runs run.
+  ASSERT_EQ(cli("sweep " + two.string() + " --seeds 4 --out " + (dir_ / "grown").string(), &err), 0)
+      << err;
+  EXPECT_NE(read(dir_ / "stdout.txt").find("4 already done, 4 run now"), std::string::npos)
+      << read(dir_ / "stdout.txt");
+  ASSERT_EQ(cli("sweep " + two.string() + " --seeds 4 --out " + (dir_ / "fresh").string()), 0);
+  EXPECT_EQ(read(dir_ / "grown" / "runs.csv"), read(dir_ / "fresh" / "runs.csv"));
+  // More values of a swept key.
+  ASSERT_EQ(cli("sweep " + three.string() + " --seeds 4 --out " + (dir_ / "grown").string(), &err),
+            0)
+      << err;
+  EXPECT_NE(read(dir_ / "stdout.txt").find("8 already done, 4 run now"), std::string::npos)
+      << read(dir_ / "stdout.txt");
+  ASSERT_EQ(cli("sweep " + three.string() + " --seeds 1,2,3,4 --out " + (dir_ / "fresh3").string()),
+            0);
+  EXPECT_EQ(read(dir_ / "grown" / "runs.csv"), read(dir_ / "fresh3" / "runs.csv"));
+}
+
+TEST_F(SweepCliTest, SetAppliesToEveryRunAndABadSetIsNamed) {
+  const fs::path sweep = write("s.toml", "seeds = 2\niterations = 50\n");
+  std::string err;
+  ASSERT_EQ(
+      cli("sweep " + sweep.string() + " --set robots.count=3 --out " + (dir_ / "three").string(),
+          &err),
+      0)
+      << err;
+  const endure::CsvTable t =
+      endure::read_runs_csv((dir_ / "three" / "runs.csv").string(), false).table;
+  ASSERT_EQ(t.rows.size(), 2u);
+  for (const auto& row : t.rows) {
+    EXPECT_EQ(row[t.column("overrides")], "robots.count=3");
+    EXPECT_EQ(row[t.column("robots")], "3");
+  }
+  EXPECT_EQ(
+      cli("sweep " + sweep.string() + " --set robots.count=-3 --out " + (dir_ / "bad").string(),
+          &err),
+      2);
+  EXPECT_NE(err.find("--set robots.count=-3"), std::string::npos) << err;
+  EXPECT_EQ(err.find("embedded"), std::string::npos) << err;
+  EXPECT_EQ(cli("sweep " + sweep.string() + " --set robots.nope=1 --out " + (dir_ / "bad").string(),
+                &err),
+            2);
+  EXPECT_NE(err.find("--set robots.nope=1"), std::string::npos) << err;
+  EXPECT_EQ(cli("sweep " + sweep.string() + " --seeds 2,2 --out " + (dir_ / "bad").string(), &err),
+            2);
+  EXPECT_NE(err.find("--seeds"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "bad"));
+  // The same for endure run: the problem is the --set's, not the embedded scenario's.
+  EXPECT_EQ(cli("run --set robots.count=-3", &err), 2);
+  EXPECT_NE(err.find("--set robots.count=-3"), std::string::npos) << err;
+}
+
+TEST_F(SweepCliTest, OutputAtAFileAndSpecialInputsAreClearErrors) {
+  const fs::path sweep = write("s.toml", "seeds = 1\niterations = 10\n");
+  const fs::path file = write("a_file", "not a folder\n");
+  std::string err;
+  for (const std::string& args : {"sweep " + sweep.string() + " --out " + file.string(),
+                                  "reproduce --seeds 1 --iterations 10 --out " + file.string(),
+                                  "collate " + dir_.string() + " --out " + file.string()}) {
+    EXPECT_EQ(cli(args, &err), 2) << args;
+    EXPECT_NE(err.find("exists and is not a folder"), std::string::npos) << args << ": " << err;
+    EXPECT_EQ(err.find("filesystem error"), std::string::npos) << err;
+  }
+  EXPECT_EQ(read(file), "not a folder\n");
+  // A sweep "file" that is a folder or a FIFO (no device nodes in tests).
+  EXPECT_EQ(cli("sweep " + dir_.string() + " --out " + (dir_ / "o").string(), &err), 2);
+  EXPECT_NE(err.find("is a folder"), std::string::npos) << err;
+  const fs::path fifo = dir_ / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(cli("sweep " + fifo.string() + " --out " + (dir_ / "o").string(), &err), 2);
+  EXPECT_NE(err.find("not a regular file"), std::string::npos) << err;
+  // A runs.csv that is a folder, or a FIFO (which would block a read forever).
+  fs::create_directories(dir_ / "shard" / "runs.csv");
+  EXPECT_EQ(cli("collate " + (dir_ / "shard").string() + " --out " + (dir_ / "m").string(), &err),
+            2);
+  EXPECT_NE(err.find("is a folder, not a runs.csv"), std::string::npos) << err;
+  fs::create_directories(dir_ / "shard2");
+  ASSERT_EQ(::mkfifo((dir_ / "shard2" / "runs.csv").c_str(), 0600), 0);
+  EXPECT_EQ(cli("collate " + (dir_ / "shard2").string() + " --out " + (dir_ / "m").string(), &err),
+            2);
+  EXPECT_NE(err.find("not a regular file"), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(dir_ / "o"));
+  EXPECT_FALSE(fs::exists(dir_ / "m"));
 }
 
 TEST_F(SweepCliTest, SweepOutputIsTheSameForOneOrTwoJobs) {

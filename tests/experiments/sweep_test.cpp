@@ -156,11 +156,18 @@ TEST_F(SweepTest, ResumeDropsATornLineAndRunsOnlyWhatIsMissing) {
 TEST_F(SweepTest, ResumeRefusesAnotherSweepsResults) {
   run_sweep(plan(kGridSweep), (dir_ / "x").string(), 2, {0, 4});
   const std::string other = problems_of([&] {
+    run_sweep(plan("seeds = 3\niterations = 130\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n"
+                   "comms.comm_range_m = [0.6, 2.0]\n"),
+              (dir_ / "x").string(), 2, {});
+  });
+  EXPECT_NE(other.find("is not a run of this sweep"), std::string::npos) << other;
+  // Other swept keys are other columns.
+  const std::string columns = problems_of([&] {
     run_sweep(
-        plan("seeds = 3\niterations = 130\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n"),
+        plan("seeds = 3\niterations = 120\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n"),
         (dir_ / "x").string(), 2, {});
   });
-  EXPECT_NE(other.find("not run 0 of this sweep"), std::string::npos) << other;
+  EXPECT_NE(columns.find("other columns"), std::string::npos) << columns;
 }
 
 TEST_F(SweepTest, ResumeKeepsEveryCompleteRowWhereverTheLastLineIsTorn) {
@@ -199,7 +206,7 @@ TEST_F(SweepTest, AFolderLockedByAnotherWriterIsRefusedNamingIt) {
 
 TEST_F(SweepTest, AShortWriteLeavesOnlyWholeRows) {
   const fs::path csv = dir_ / "runs.csv";
-  const std::vector<std::string> header = runs_csv_header({"m"});
+  const std::vector<std::string> header = runs_csv_header({}, {"m"});
   RunsCsvAppender appender(csv.string(), header, 0);
   std::vector<std::string> row(header.size(), "1");
   appender.append(row);
@@ -217,6 +224,73 @@ TEST_F(SweepTest, AShortWriteLeavesOnlyWholeRows) {
   EXPECT_EQ(read(csv), before);
   appender.append(row);
   EXPECT_EQ(read(csv), before + csv_line(row));
+}
+
+TEST_F(SweepTest, RunsCsvHasOneColumnPerSweptKeyWithItsPlainValue) {
+  const SweepPlan p = plan(kGridSweep);
+  EXPECT_EQ(p.parameters, (std::vector<std::string>{"comms.comm_range_m", "policy.name"}));
+  run_sweep(p, (dir_ / "x").string(), 2, {});
+  const CsvTable t = read_runs_csv((dir_ / "x" / "runs.csv").string(), false).table;
+  // Right after the identity columns, before the metrics.
+  ASSERT_GT(t.header.size(), kRunIdentityColumns.size() + 2);
+  EXPECT_EQ(t.header[kRunIdentityColumns.size()], "comms.comm_range_m");
+  EXPECT_EQ(t.header[kRunIdentityColumns.size() + 1], "policy.name");
+  const std::size_t range = t.column("comms.comm_range_m");
+  const std::size_t policy = t.column("policy.name");
+  EXPECT_EQ(t.rows.front()[range], "0.6");
+  EXPECT_EQ(t.rows.front()[policy], "greedy");  // no TOML quotes
+  EXPECT_EQ(t.rows.back()[range], "2");
+  EXPECT_EQ(t.rows.back()[policy], "energy-aware");
+  // The label stays as it was.
+  EXPECT_EQ(t.rows.front()[t.column("configuration")],
+            "comms.comm_range_m=0.6 policy.name=\"greedy\"");
+  // summary.csv summarises metrics only, not the parameter columns.
+  const std::string summary = read(dir_ / "x" / "summary.csv");
+  EXPECT_EQ(summary.find(",comms.comm_range_m,"), std::string::npos) << summary;
+  EXPECT_NE(summary.find(",treasures_delivered,"), std::string::npos);
+  // The Markdown table: fixed notation, no exponents, and a warning for 3 seeds.
+  const std::string md = read(dir_ / "x" / "summary.md");
+  EXPECT_EQ(md.find("e+"), std::string::npos) << md;
+  EXPECT_NE(md.find("Warning: only 3 seeds"), std::string::npos) << md;
+}
+
+TEST_F(SweepTest, ListedRunsAndUnsetKeysGetTheirEffectiveValue) {
+  const SweepPlan p = plan(R"(
+seeds = 1
+iterations = 10
+[[runs]]
+name = "a"
+"comms.comm_range_m" = 0.5
+[[runs]]
+name = "b"
+policy = "greedy"
+)");
+  EXPECT_EQ(p.parameters, (std::vector<std::string>{"comms.comm_range_m", "policy.name"}));
+  const auto a = parameter_values(p.base, p.runs[0], p.parameters);
+  const auto b = parameter_values(p.base, p.runs[1], p.parameters);
+  EXPECT_EQ(a[0].second, "0.5");
+  EXPECT_EQ(a[1].second, plain_value(p.base, "policy.name"));  // the base's, not empty
+  EXPECT_EQ(b[0].second, plain_value(p.base, "comms.comm_range_m"));
+  EXPECT_EQ(b[1].second, "greedy");
+  EXPECT_EQ(plain_value(p.base, "safety.barrier"), "true");
+}
+
+TEST_F(SweepTest, SummariesSkipEmptyCellsAndCountWhatIsLeft) {
+  CsvTable runs{runs_csv_header({}, {"first_death_s"}), {}};
+  for (const char* value : {"10", "", "20", ""}) {
+    std::vector<std::string> row(runs.header.size(), "x");
+    row[0] = "0";
+    row[runs.column("configuration")] = "c";
+    row[runs.column("iterations")] = "100";
+    row.back() = value;
+    runs.rows.push_back(row);
+  }
+  const std::string csv = summary_csv(runs);
+  EXPECT_NE(csv.find("c,100,2,first_death_s,15,"), std::string::npos) << csv;
+  runs.rows.resize(1);
+  runs.rows[0].back() = "";
+  EXPECT_NE(summary_csv(runs).find("c,100,0,first_death_s,,,,"), std::string::npos)
+      << summary_csv(runs);
 }
 
 TEST(Shard, Parses) {

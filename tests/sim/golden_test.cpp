@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "endure/io/run_output.hpp"
 #include "endure/metrics/run.hpp"
 #include "endure/sim/simulation.hpp"
 
@@ -37,7 +38,8 @@ TEST(Determinism, RunSummaryCarriesTheWorldHash) {
   request.iterations = 500;
   const RunSummary a = run_simulation(scenario, request);
   EXPECT_EQ(a.world_hash, fmt::format("{:016x}", hash_after(scenario, "greedy", 3, 500)));
-  EXPECT_EQ(a.metrics, run_simulation(scenario, request).metrics);
+  // Compared as JSON: a metric that does not apply is NaN, which never equals itself.
+  EXPECT_EQ(summary_to_json(a), summary_to_json(run_simulation(scenario, request)));
 }
 
 // Golden values: the greedy baseline's first 2000 iterations of the paper scenario, seed 1.

@@ -1,5 +1,6 @@
 #include "endure/experiments/reproduce.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -8,6 +9,7 @@
 
 #include "endure/experiments/sweep.hpp"
 #include "endure/io/run_output.hpp"
+#include "endure/metrics/metric_info.hpp"
 
 namespace endure {
 
@@ -47,27 +49,30 @@ const std::vector<PaperIndex>& paper_indices() {
         {"deadlock-avoidance", 170.39},
         {"no-connectivity", 213},
         {"connectivity", 166}}},
-      {"go-to-recharging time (robot-iterations)",
-       "go_to_charger_iterations",
+      {"go-to-recharging time (robot-s)",
+       "go_to_charger_s",
        {{"baseline", 3057.6},
         {"no-deadlock-avoidance", 3523.4},
         {"deadlock-avoidance", 4539.3},
         {"no-connectivity", 3214.2},
-        {"connectivity", 4512.4}}},
-      {"recharging time (robot-iterations)",
-       "charging_iterations",
+        {"connectivity", 4512.4}},
+       true},
+      {"recharging time (robot-s)",
+       "charging_s",
        {{"baseline", 4060.7},
         {"no-deadlock-avoidance", 6213.7},
         {"deadlock-avoidance", 5226.16},
         {"no-connectivity", 4162.2},
-        {"connectivity", 5213.5}}},
-      {"wait-for-recharging time (robot-iterations)",
-       "wait_for_charger_iterations",
+        {"connectivity", 5213.5}},
+       true},
+      {"wait-for-recharging time (robot-s)",
+       "wait_for_charger_s",
        {{"baseline", 67.98},
         {"no-deadlock-avoidance", 66.2},
         {"deadlock-avoidance", 52.12},
         {"no-connectivity", 57.28},
-        {"connectivity", 64.7}}},
+        {"connectivity", 64.7}},
+       true},
       {"treasures delivered",
        "treasures_delivered",
        {{"baseline", 51.6},
@@ -96,7 +101,7 @@ const std::vector<PaperClaim>& paper_claims() {
       {"energy-aware keeps more robots alive than greedy", "deadlock-avoidance", "baseline",
        "alive_robots_end", D::kGreater},
       {"energy-aware waits less for a charger than greedy", "deadlock-avoidance", "baseline",
-       "wait_for_charger_iterations", D::kLess},
+       "wait_for_charger_s", D::kLess},
       {"energy-aware without deadlock avoidance still collects more treasures than greedy",
        "no-deadlock-avoidance", "baseline", "treasures_delivered", D::kGreater},
       {"deadlock avoidance collects more treasures than without", "deadlock-avoidance",
@@ -126,9 +131,16 @@ std::vector<RunSpec> reproduce_runs(const ReproduceOptions& options) {
   return runs;
 }
 
+double paper_value(const PaperIndex& index, const std::string& config, double dt_s) {
+  for (const auto& [name, value] : index.paper)
+    if (name == config) return index.paper_in_iterations ? value * dt_s : value;
+  return std::nan("");
+}
+
 namespace {
 
-/// Values of one metric per (configuration, iterations), in seed order.
+/// Values of one metric per (configuration, iterations), in seed order, nulls (NaN) included so
+/// that position k is seed k + 1 in every configuration; estimate() skips the nulls.
 using Samples =
     std::map<std::pair<std::string, std::int64_t>, std::map<std::string, std::vector<double>>>;
 
@@ -140,20 +152,22 @@ Samples collect_samples(const std::vector<RunRecord>& records) {
   return samples;
 }
 
-double paper_value(const PaperIndex& index, const std::string& config) {
-  for (const auto& [name, value] : index.paper)
-    if (name == config) return value;
-  return std::nan("");
-}
-
 const PaperIndex* index_for(const std::string& metric) {
   for (const PaperIndex& i : paper_indices())
     if (i.metric == metric) return &i;
   return nullptr;
 }
 
-std::string cell(const Estimate& e) {
-  return fmt::format("{:.4g} ± {:.3g} [{:.4g}, {:.4g}]", e.mean, e.sd, e.ci_low, e.ci_high);
+/// The estimate of one metric over the seeds, its interval clipped to the metric's range.
+Estimate metric_estimate(const std::vector<double>& xs, const std::string& metric, double robots) {
+  return clipped_to(estimate(xs), metric_range(metric, robots));
+}
+
+/// A table cell: the estimate at the metric's precision, with its n when some runs had no value.
+std::string cell(const Estimate& e, const std::string& metric, std::size_t seeds) {
+  std::string text = format_estimate(e, metric_decimals(metric));
+  if (e.n != seeds && e.n > 1) text += fmt::format(" (n = {})", e.n);
+  return text;
 }
 
 std::string fmt_t(double t) {
@@ -166,7 +180,8 @@ nlohmann::json number_or_null(double v) {
 }
 
 std::string table_markdown(int table, std::int64_t iterations, std::size_t seeds,
-                           const Samples& samples) {
+                           const ScenarioDef& base, const Samples& samples) {
+  const double robots = static_cast<double>(base.robots.count);
   std::vector<const PaperConfiguration*> configs;
   for (const PaperConfiguration& c : paper_configurations())
     if (c.table == table) configs.push_back(&c);
@@ -181,8 +196,12 @@ std::string table_markdown(int table, std::int64_t iterations, std::size_t seeds
     out += "| " + index.label + " |";
     for (const auto* c : configs) {
       const auto it = samples.find({c->name, iterations});
-      const Estimate e = it == samples.end() ? Estimate{} : estimate(it->second.at(index.metric));
-      out += fmt::format(" {} | {} |", cell(e), format_number(paper_value(index, c->name)));
+      const Estimate e = it == samples.end()
+                             ? Estimate{}
+                             : metric_estimate(it->second.at(index.metric), index.metric, robots);
+      out += fmt::format(
+          " {} | {} |", cell(e, index.metric, seeds),
+          format_fixed(paper_value(index, c->name, base.dt_s), metric_decimals(index.metric)));
     }
     out += "\n";
   }
@@ -202,11 +221,16 @@ ReproduceReport build_reproduce_report(const ScenarioDef& base,
   std::vector<RunSpec> probes;
   for (const PaperConfiguration& c : paper_configurations())
     probes.push_back({0, c.name, c.overrides, 1, 0});
-  report.runs.header = sweep_header(base, probes);
+  std::vector<std::string> parameters;
+  for (const PaperConfiguration& c : paper_configurations())
+    for (const std::string& o : c.overrides)
+      if (std::find(parameters.begin(), parameters.end(), override_key(o)) == parameters.end())
+        parameters.push_back(override_key(o));
+  report.runs.header = sweep_header(base, probes, parameters);
   for (const RunRecord& r : records)
-    report.runs.rows.push_back(runs_csv_fields(report.runs.header, r.spec.index,
-                                               r.spec.configuration, r.spec.overrides,
-                                               r.spec.iterations, r.summary));
+    report.runs.rows.push_back(
+        runs_csv_fields(report.runs.header, r.spec.index, r.spec.configuration, r.spec.overrides,
+                        r.spec.iterations, r.summary, parameter_values(base, r.spec, parameters)));
 
   for (std::int64_t n : options.iterations)
     for (const PaperClaim& claim : paper_claims()) {
@@ -215,6 +239,10 @@ ReproduceReport build_reproduce_report(const ScenarioDef& base,
       const auto b = samples.find({claim.b, n});
       if (a != samples.end() && b != samples.end()) {
         result.comparison = paired_compare(a->second.at(claim.metric), b->second.at(claim.metric));
+        // A difference of two values in [lo, hi] lies in [lo - hi, hi - lo].
+        const MetricRange r = metric_range(claim.metric, static_cast<double>(base.robots.count));
+        result.comparison.ci_low = std::max(result.comparison.ci_low, r.lo - r.hi);
+        result.comparison.ci_high = std::min(result.comparison.ci_high, r.hi - r.lo);
         result.verdict = judge(result.comparison, claim.expected);
       }
       report.claims.push_back(result);
@@ -227,12 +255,21 @@ ReproduceReport build_reproduce_report(const ScenarioDef& base,
       "Binary {}, base scenario `{}`, seeds 1..{} (the same seeds for every configuration, so "
       "comparisons are paired). Each cell: mean ± sample sd [Student-t 95% CI of the mean] over "
       "n = {} seeds; `paper` is the paper's reported mean (it gives no sd). Times are "
-      "robot-iterations summed over the 5 robots.\n\n",
-      version, base.name, options.seeds, options.seeds);
+      "robot-seconds summed over the robots; the paper's times count robot-iterations and are "
+      "shown converted at dt = {} s per iteration.\n\n",
+      version, base.name, options.seeds, options.seeds, base.dt_s);
+  md +=
+      "An interval that would leave the metric's possible range (below 0, above the team size "
+      "for robot counts) is clipped to it and marked *.\n\n";
+  if (options.seeds < kFewValues)
+    md += fmt::format(
+        "**Warning: only {} seed{}; with fewer than {} the intervals are wide and rough. Run "
+        "more seeds (--seeds).**\n\n",
+        options.seeds, options.seeds == 1 ? "" : "s", kFewValues);
   for (std::int64_t n : options.iterations) {
     md += fmt::format("## {} iterations ({:.0f} s)\n\n", n, static_cast<double>(n) * base.dt_s);
-    md += table_markdown(1, n, options.seeds, samples);
-    md += table_markdown(2, n, options.seeds, samples);
+    md += table_markdown(1, n, options.seeds, base, samples);
+    md += table_markdown(2, n, options.seeds, base, samples);
     md += fmt::format(
         "### Comparisons the paper draws, {} iterations (paired over n = {} seeds)\n\n"
         "| claim | metric | paper (a vs b) | ours: mean a - b [95% CI] | paired t | verdict |\n"
@@ -242,13 +279,18 @@ ReproduceReport build_reproduce_report(const ScenarioDef& base,
       if (r.iterations != n) continue;
       const PaperIndex* index = index_for(r.claim->metric);
       const std::string paper =
-          index ? fmt::format("{} vs {}", format_number(paper_value(*index, r.claim->a)),
-                              format_number(paper_value(*index, r.claim->b)))
+          index ? fmt::format("{} vs {}",
+                              format_fixed(paper_value(*index, r.claim->a, base.dt_s),
+                                           metric_decimals(r.claim->metric)),
+                              format_fixed(paper_value(*index, r.claim->b, base.dt_s),
+                                           metric_decimals(r.claim->metric)))
                 : "";
       const PairedComparison& c = r.comparison;
-      md += fmt::format("| {} | {} | {} | {:.4g} [{:.4g}, {:.4g}] | {} | **{}** |\n", r.claim->text,
-                        r.claim->metric, paper, c.mean_diff, c.ci_low, c.ci_high, fmt_t(c.t_stat),
-                        to_string(r.verdict));
+      const int decimals = metric_decimals(r.claim->metric);
+      md += fmt::format("| {} | {} | {} | {} [{}, {}] | {} | **{}** |\n", r.claim->text,
+                        r.claim->metric, paper, format_fixed(c.mean_diff, decimals),
+                        format_fixed(c.ci_low, decimals), format_fixed(c.ci_high, decimals),
+                        fmt_t(c.t_stat), to_string(r.verdict));
     }
     md += "\n";
   }
@@ -270,18 +312,20 @@ ReproduceReport build_reproduce_report(const ScenarioDef& base,
   j["estimates"] = nlohmann::json::array();
   for (const auto& [key, metrics] : samples)
     for (const auto& [metric, xs] : metrics) {
-      const Estimate e = estimate(xs);
+      const Estimate e = metric_estimate(xs, metric, static_cast<double>(base.robots.count));
       const PaperIndex* index = index_for(metric);
-      j["estimates"].push_back({{"configuration", key.first},
-                                {"iterations", key.second},
-                                {"metric", metric},
-                                {"n", e.n},
-                                {"mean", e.mean},
-                                {"sd", e.sd},
-                                {"ci_low", e.ci_low},
-                                {"ci_high", e.ci_high},
-                                {"paper", index ? number_or_null(paper_value(*index, key.first))
-                                                : nlohmann::json(nullptr)}});
+      j["estimates"].push_back(
+          {{"configuration", key.first},
+           {"iterations", key.second},
+           {"metric", metric},
+           {"n", e.n},
+           {"mean", e.mean},
+           {"sd", e.sd},
+           {"ci_low", e.ci_low},
+           {"ci_high", e.ci_high},
+           {"ci_clipped", e.clipped},
+           {"paper", index ? number_or_null(paper_value(*index, key.first, base.dt_s))
+                           : nlohmann::json(nullptr)}});
     }
   j["comparisons"] = nlohmann::json::array();
   for (const ClaimResult& r : report.claims) {

@@ -30,11 +30,17 @@ struct PaperIndex {
   std::string label;                                  ///< the paper's name of the index
   std::string metric;                                 ///< our RunSummary metric
   std::vector<std::pair<std::string, double>> paper;  ///< configuration -> paper's mean
+  bool paper_in_iterations = false;  ///< the paper's number counts iterations; ours seconds
 };
 
 /// The seven indices of Tables 1 and 2 with the paper's numbers. The paper gives no units for the
-/// three times; they only fit robot-iterations (see docs/results.md), so those are compared.
+/// three times; they only fit robot-iterations (see docs/results.md), so they are converted to
+/// robot-seconds (x dt_s) and compared with our `_s` metrics.
 const std::vector<PaperIndex>& paper_indices();
+
+/// The paper's value of `index` for configuration `config` in our metric's unit (robot-seconds
+/// for the times, at `dt_s` per iteration); NaN if the paper gives none.
+double paper_value(const PaperIndex& index, const std::string& config, double dt_s);
 
 /// A comparison the paper draws: configuration a vs b on one metric, expected direction of a - b.
 struct PaperClaim {

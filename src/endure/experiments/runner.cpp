@@ -3,8 +3,12 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
+#include <toml++/toml.h>
+
+#include "endure/io/run_output.hpp"
 #include "endure/io/scenario_toml.hpp"
 #include "endure/metrics/run.hpp"
 
@@ -17,6 +21,54 @@ Scenario make_run_scenario(const ScenarioDef& base, const RunSpec& spec, const s
   def.seed = spec.seed;
   def.iterations = spec.iterations;
   return make_scenario(std::move(def), file);
+}
+
+namespace {
+
+std::string plain_text(const toml::table& doc, const std::string& key) {
+  const toml::node_view<const toml::node> node = doc.at_path(key);
+  if (!node) return "";
+  if (const auto s = node.value_exact<std::string>()) return *s;
+  if (const auto b = node.value_exact<bool>()) return *b ? "true" : "false";
+  if (const auto i = node.value_exact<std::int64_t>()) return std::to_string(*i);
+  if (const auto d = node.value_exact<double>()) return format_number(*d);
+  std::ostringstream out;
+  out << node;
+  return out.str();
+}
+
+}  // namespace
+
+std::string plain_value(const ScenarioDef& def, const std::string& key) {
+  // The scenario as the TOML writer spells it, so every key --set accepts has its value here.
+  return plain_text(toml::parse(to_toml(def)), key);
+}
+
+std::string override_key(const std::string& assignment) {
+  std::string key = assignment.substr(0, assignment.find('='));
+  const auto first = key.find_first_not_of(" \t");
+  const auto last = key.find_last_not_of(" \t");
+  return first == std::string::npos ? "" : key.substr(first, last - first + 1);
+}
+
+std::string assignment_setting(const std::vector<std::string>& assignments,
+                               const std::string& key) {
+  for (auto it = assignments.rbegin(); it != assignments.rend(); ++it) {
+    const std::string k = override_key(*it);
+    if (key == k || key.rfind(k + ".", 0) == 0 || key.rfind(k + "[", 0) == 0) return *it;
+  }
+  return "";
+}
+
+std::vector<ParameterValue> parameter_values(const ScenarioDef& base, const RunSpec& spec,
+                                             const std::vector<std::string>& keys) {
+  std::vector<ParameterValue> values;
+  if (keys.empty()) return values;
+  ScenarioDef def = base;
+  apply_overrides(def, spec.overrides);
+  const toml::table doc = toml::parse(to_toml(def));
+  for (const std::string& key : keys) values.emplace_back(key, plain_text(doc, key));
+  return values;
 }
 
 unsigned resolve_jobs(unsigned jobs) {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "endure/io/results_csv.hpp"
 #include "endure/metrics/run_metrics.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/scenario/scenario_def.hpp"
@@ -35,6 +36,22 @@ struct RunRecord {
 /// `endure run --set o1 --set o2 ... --seed S --iterations N` on the base. Throws InputError.
 Scenario make_run_scenario(const ScenarioDef& base, const RunSpec& spec,
                            const std::string& file = "");
+
+/// The plain text of scenario key `key` (a dotted path as for `--set`, e.g.
+/// "sites.treasures[2].value") in `def`: numbers as numbers, strings without TOML quotes,
+/// booleans true/false, anything else as TOML; empty if the scenario has no such key.
+std::string plain_value(const ScenarioDef& def, const std::string& key);
+
+/// The key of an override "key=value" (spaces around it trimmed).
+std::string override_key(const std::string& assignment);
+
+/// The last of `assignments` ("key=value") that set `key` or a table above it
+/// ("robots" for "robots.count"); empty if none did. Names the --set behind a problem.
+std::string assignment_setting(const std::vector<std::string>& assignments, const std::string& key);
+
+/// `keys` with their plain values in the exact scenario of `spec` (base + its overrides).
+std::vector<ParameterValue> parameter_values(const ScenarioDef& base, const RunSpec& spec,
+                                             const std::vector<std::string>& keys);
 
 /// Called once per finished run, in completion order, never concurrently.
 using RunDone = std::function<void(const RunRecord&)>;

@@ -1,8 +1,10 @@
 #include "endure/experiments/sweep.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cstdlib>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -14,6 +16,7 @@
 #include "endure/io/folder_lock.hpp"
 #include "endure/io/run_output.hpp"
 #include "endure/io/scenario_toml.hpp"
+#include "endure/metrics/metric_info.hpp"
 #include "endure/metrics/run.hpp"
 #include "endure/scenario/scenario.hpp"
 
@@ -36,6 +39,12 @@ void collect(const InputError& e, const std::string& file, const std::string& wh
              std::vector<InputProblem>& out) {
   for (const InputProblem& p : e.problems())
     out.push_back({file, where, p.key.empty() ? p.message : p.key + ": " + p.message});
+}
+
+/// The --set argument behind a problem with `key`; all of them if none set it.
+std::string set_that_changed(const std::vector<std::string>& assignments, const std::string& key) {
+  const std::string a = assignment_setting(assignments, key);
+  return a.empty() ? join(assignments, " --set ") : a;
 }
 
 std::vector<Point> expand_points(const SweepDef& def) {
@@ -129,6 +138,12 @@ std::vector<double> column_values(const std::vector<const std::vector<std::strin
   return xs;
 }
 
+/// What identifies a run in runs.csv beside its index: configuration, iterations, seed, overrides.
+std::string run_identity(const std::string& configuration, const std::string& iterations,
+                         const std::string& seed, const std::string& overrides) {
+  return configuration + '\x1f' + iterations + '\x1f' + seed + '\x1f' + overrides;
+}
+
 std::size_t index_of(const std::vector<std::string>& row, const std::string& file) {
   bool ok = false;
   const double v = parse_number(row[0], ok);
@@ -145,13 +160,63 @@ void write_summaries(const std::string& dir, const CsvTable& table) {
 
 }  // namespace
 
-SweepPlan plan_sweep(const SweepDef& def) {
+std::vector<std::uint64_t> parse_seeds(const std::string& text) {
+  const auto bad = [&](const std::string& why) {
+    return InputError("", "--seeds",
+                      why + " (expected N for seeds 1..N, or a list 3,7,11), got \"" + text + "\"");
+  };
+  std::vector<std::uint64_t> numbers;
+  for (std::size_t pos = 0; pos <= text.size();) {
+    const std::size_t end = std::min(text.find(',', pos), text.size());
+    std::uint64_t v = 0;
+    const char* first = text.data() + pos;
+    const char* last = text.data() + end;
+    const auto [ptr, ec] = std::from_chars(first, last, v);
+    if (first == last || ec != std::errc() || ptr != last) throw bad("not a whole number");
+    numbers.push_back(v);
+    pos = end + 1;
+  }
+  if (numbers.size() == 1 && text.find(',') == std::string::npos) {
+    if (numbers[0] < 1 || numbers[0] > kMaxSweepRuns)
+      throw bad(fmt::format("a count must be 1..{}", kMaxSweepRuns));
+    std::vector<std::uint64_t> seeds(numbers[0]);
+    for (std::size_t k = 0; k < seeds.size(); ++k) seeds[k] = k + 1;
+    return seeds;
+  }
+  if (numbers.size() > kMaxSweepRuns) throw bad("too many seeds");
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t v : numbers)
+    if (!seen.insert(v).second) throw bad(fmt::format("seed {} is listed twice", v));
+  return numbers;
+}
+
+SweepPlan plan_sweep(const SweepDef& def, const std::vector<std::string>& extra_set) {
   SweepPlan plan;
   plan.base =
       def.scenario_file.empty() ? paper_scenario_def() : load_scenario_file(def.scenario_file);
-  std::vector<InputProblem> problems = check_entries(def, plan.base);
+  // A --set is checked on its own first, so its problems name it, not the sweep or the base.
+  std::vector<InputProblem> problems;
+  {
+    ScenarioDef with_set = plan.base;
+    for (const std::string& assignment : extra_set) {
+      try {
+        apply_override(with_set, assignment);
+      } catch (const InputError& e) {
+        collect(e, "--set " + assignment, "", problems);
+      }
+    }
+    if (problems.empty())
+      for (InputProblem& q : validate(with_set, "--set"))
+        problems.push_back({"--set " + set_that_changed(extra_set, q.key), q.key, q.message});
+    if (!problems.empty()) throw InputError(std::move(problems));
+  }
+  // Every run carries the --set overrides after the sweep's own `set`, so its row's overrides
+  // reproduce it and a resume with other --set values is refused.
+  SweepDef with_cli = def;
+  with_cli.set.insert(with_cli.set.end(), extra_set.begin(), extra_set.end());
+  problems = check_entries(with_cli, plan.base);
   if (!problems.empty()) throw InputError(std::move(problems));
-  const std::vector<Point> points = expand_points(def);
+  const std::vector<Point> points = expand_points(with_cli);
   for (const Point& p : points) {
     ScenarioDef d = plan.base;
     apply_overrides(d, p.overrides);
@@ -159,6 +224,20 @@ SweepPlan plan_sweep(const SweepDef& def) {
       problems.push_back({def.source, "point \"" + p.label + "\": " + q.key, q.message});
   }
   if (!problems.empty()) throw InputError(std::move(problems));
+  const auto add_parameter = [&plan](const std::string& key) {
+    if (std::find(plan.parameters.begin(), plan.parameters.end(), key) == plan.parameters.end())
+      plan.parameters.push_back(key);
+  };
+  for (const SweepAxis& axis : def.grid) add_parameter(axis.key);
+  for (const SweepRunDef& entry : def.runs)
+    for (const std::string& o : entry.overrides) add_parameter(override_key(o));
+  if (static_cast<double>(points.size()) * static_cast<double>(def.iterations.size()) *
+          static_cast<double>(def.seeds.size()) >
+      static_cast<double>(kMaxSweepRuns))
+    throw InputError(
+        def.source, "seeds",
+        fmt::format("{} points x {} lengths x {} seeds is more than {} runs", points.size(),
+                    def.iterations.size(), def.seeds.size(), kMaxSweepRuns));
   for (const Point& p : points)
     for (std::int64_t n : def.iterations)
       for (std::uint64_t s : def.seeds)
@@ -179,7 +258,8 @@ Shard parse_shard(const std::string& text) {
   return {static_cast<std::size_t>(k), static_cast<std::size_t>(n)};
 }
 
-std::vector<std::string> sweep_header(const ScenarioDef& base, const std::vector<RunSpec>& runs) {
+std::vector<std::string> sweep_header(const ScenarioDef& base, const std::vector<RunSpec>& runs,
+                                      const std::vector<std::string>& parameters) {
   std::vector<std::string> names;
   std::set<std::string> probed;
   for (const RunSpec& spec : runs) {
@@ -191,14 +271,15 @@ std::vector<std::string> sweep_header(const ScenarioDef& base, const std::vector
     for (const auto& [name, value] : run_simulation(scenario, request).metrics)
       if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
-  return runs_csv_header(names);
+  return runs_csv_header(parameters, names);
 }
 
 SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsigned jobs,
                        Shard shard, const SweepProgress& progress) {
   SweepOutcome outcome;
-  const std::vector<std::string> header = sweep_header(plan.base, plan.runs);
+  const std::vector<std::string> header = sweep_header(plan.base, plan.runs, plan.parameters);
   const std::string csv_path = (std::filesystem::path(out_dir) / "runs.csv").string();
+  require_output_folder(out_dir);
   std::filesystem::create_directories(out_dir);
   // Held until the sorted runs.csv and the summaries are written: a second sweep into this
   // folder is refused instead of interleaving rows with ours.
@@ -214,17 +295,26 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsign
       throw InputError(csv_path, "line 1",
                        "runs.csv has other columns than this sweep writes (another sweep or "
                        "binary?); use a new --out folder");
+    // Rows are matched by what they ran, not by index, so a sweep grown with more seeds or
+    // values (which shifts the indices) keeps every row it already has, re-indexed.
+    std::map<std::string, std::size_t> index_of_run;
+    for (const RunSpec& spec : plan.runs)
+      index_of_run.emplace(run_identity(spec.configuration, std::to_string(spec.iterations),
+                                        std::to_string(spec.seed),
+                                        join(spec.overrides, std::string(1, kOverrideSeparator))),
+                           spec.index);
     for (auto& row : existing.table.rows) {
-      const std::size_t i = index_of(row, csv_path);
-      const RunSpec* spec = i < plan.runs.size() ? &plan.runs[i] : nullptr;
-      if (!spec || row[1] != spec->configuration || row[2] != std::to_string(spec->iterations) ||
-          row[3] != std::to_string(spec->seed) ||
-          row[5] != join(spec->overrides, std::string(1, kOverrideSeparator)))
-        throw InputError(
-            csv_path, "index " + row[0],
-            "this row is not run " + row[0] + " of this sweep; use a new --out folder");
+      index_of(row, csv_path);  // a malformed index is damage, even if the row is re-indexed
+      const auto it = index_of_run.find(run_identity(row[1], row[2], row[3], row[5]));
+      if (it == index_of_run.end())
+        throw InputError(csv_path, "index " + row[0],
+                         fmt::format("this row (configuration {}, {} iterations, seed {}) is not "
+                                     "a run of this sweep; use a new --out folder",
+                                     row[1], row[2], row[3]));
+      const std::size_t i = it->second;
       if (done[i]) throw InputError(csv_path, "index " + row[0], "run listed twice");
       done[i] = true;
+      row[0] = std::to_string(i);
       table.rows.push_back(std::move(row));
     }
     keep_bytes = existing.valid_bytes;
@@ -247,7 +337,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsign
     if (progress) progress(finished, outcome.in_shard);
     run_all(plan.base, todo, jobs, [&](const RunRecord& r) {
       auto fields = runs_csv_fields(header, r.spec.index, r.spec.configuration, r.spec.overrides,
-                                    r.spec.iterations, r.summary);
+                                    r.spec.iterations, r.summary,
+                                    parameter_values(plan.base, r.spec, plan.parameters));
       appender.append(fields);
       table.rows.push_back(std::move(fields));
       ++outcome.ran;
@@ -288,6 +379,7 @@ CsvTable collate(const std::vector<std::string>& dirs, const std::string& out_di
   }
   if (!problems.empty()) throw InputError(std::move(problems));
   for (auto& [i, row] : by_index) merged.rows.push_back(std::move(row.first));
+  require_output_folder(out_dir);
   std::filesystem::create_directories(out_dir);
   const FolderLock lock(out_dir);
   write_file_atomically((std::filesystem::path(out_dir) / "runs.csv").string(), csv_text(merged));
@@ -295,36 +387,69 @@ CsvTable collate(const std::vector<std::string>& dirs, const std::string& out_di
   return merged;
 }
 
+namespace {
+
+/// The team size of a group of rows (the `robots` metric; 0 if the table has none).
+double robots_of(const CsvTable& runs, const std::vector<const std::vector<std::string>*>& rows) {
+  const auto it = std::find(runs.header.begin(), runs.header.end(), "robots");
+  if (it == runs.header.end()) return 0.0;
+  const std::vector<double> xs =
+      column_values(rows, static_cast<std::size_t>(it - runs.header.begin()));
+  return xs.empty() ? 0.0 : *std::max_element(xs.begin(), xs.end());
+}
+
+Estimate metric_estimate(const CsvTable& runs,
+                         const std::vector<const std::vector<std::string>*>& rows,
+                         std::size_t col) {
+  return clipped_to(estimate(column_values(rows, col)),
+                    metric_range(runs.header[col], robots_of(runs, rows)));
+}
+
+}  // namespace
+
 std::string summary_csv(const CsvTable& runs) {
-  CsvTable out{{"configuration", "iterations", "n", "metric", "mean", "sd", "ci_low", "ci_high"},
+  CsvTable out{{"configuration", "iterations", "n", "metric", "mean", "sd", "ci_low", "ci_high",
+                "ci_clipped"},
                {}};
   if (runs.rows.empty()) return csv_text(out);
   const std::size_t config_col = runs.column("configuration");
   const std::size_t iter_col = runs.column("iterations");
   for (const auto& [key, rows] : groups_of(runs, config_col, iter_col)) {
-    for (std::size_t c = kRunIdentityColumns.size(); c < runs.header.size(); ++c) {
-      const std::vector<double> xs = column_values(rows, c);
-      const Estimate e = estimate(xs);
+    for (std::size_t c : metric_columns(runs)) {
+      const Estimate e = metric_estimate(runs, rows, c);
+      const auto cell = [&](double v, std::size_t at_least) {
+        return e.n >= at_least ? format_number(v) : std::string();
+      };
       out.rows.push_back({(*rows.front())[config_col], (*rows.front())[iter_col],
-                          std::to_string(e.n), runs.header[c], format_number(e.mean),
-                          format_number(e.sd), format_number(e.ci_low), format_number(e.ci_high)});
+                          std::to_string(e.n), runs.header[c], cell(e.mean, 1), cell(e.sd, 2),
+                          cell(e.ci_low, 2), cell(e.ci_high, 2),
+                          e.n >= 2 ? (e.clipped ? "true" : "false") : ""});
     }
   }
   return csv_text(out);
 }
 
 std::string summary_markdown(const CsvTable& runs) {
-  static const std::vector<std::string> kIndices = {"alive_robots_end",
-                                                    "distance_m",
-                                                    "go_to_charger_iterations",
-                                                    "charging_iterations",
-                                                    "wait_for_charger_iterations",
-                                                    "treasures_delivered",
-                                                    "treasure_value_delivered"};
+  static const std::vector<std::string> kIndices = {
+      "alive_robots_end",   "distance_m",          "go_to_charger_s",         "charging_s",
+      "wait_for_charger_s", "treasures_delivered", "treasure_value_delivered"};
   std::string out =
-      "# Sweep summary\n\nMean ± sample sd [Student-t 95% CI] over the n seeds of each "
-      "configuration (times in robot-iterations). Every metric is in summary.csv.\n\n";
+      "# Sweep summary\n\nMean ± sample sd [Student-t 95% CI of the mean] over the n seeds of "
+      "each configuration (times in robot-seconds, distances in metres). An interval that would "
+      "leave the metric's possible range (below 0 robots, above the team size...) is clipped to "
+      "it and marked *. A metric that does not apply to a run is left out, and its cell gives the "
+      "n it used. Every metric, at full precision, is in summary.csv.\n\n";
   if (runs.rows.empty()) return out + "(no runs)\n";
+  const std::size_t config_col = runs.column("configuration");
+  const std::size_t iter_col = runs.column("iterations");
+  const auto groups = groups_of(runs, config_col, iter_col);
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (const auto& [key, rows] : groups) fewest = std::min(fewest, rows.size());
+  if (fewest < kFewValues)
+    out += fmt::format(
+        "**Warning: only {} seed{} in some configuration; with fewer than {} the intervals are "
+        "wide and rough. Run more seeds (--seeds).**\n\n",
+        fewest, fewest == 1 ? "" : "s", kFewValues);
   std::vector<std::size_t> cols;
   out += "| configuration | iterations | n |";
   for (const std::string& m : kIndices) {
@@ -336,14 +461,14 @@ std::string summary_markdown(const CsvTable& runs) {
   out += "\n|---|---:|---:|";
   for (std::size_t k = 0; k < cols.size(); ++k) out += "---:|";
   out += "\n";
-  const std::size_t config_col = runs.column("configuration");
-  const std::size_t iter_col = runs.column("iterations");
-  for (const auto& [key, rows] : groups_of(runs, config_col, iter_col)) {
+  for (const auto& [key, rows] : groups) {
     out += fmt::format("| {} | {} | {} |", (*rows.front())[config_col], (*rows.front())[iter_col],
                        rows.size());
     for (std::size_t c : cols) {
-      const Estimate e = estimate(column_values(rows, c));
-      out += fmt::format(" {:.4g} ± {:.3g} [{:.4g}, {:.4g}] |", e.mean, e.sd, e.ci_low, e.ci_high);
+      const Estimate e = metric_estimate(runs, rows, c);
+      out += " " + format_estimate(e, metric_decimals(runs.header[c]));
+      if (e.n != rows.size() && e.n > 1) out += fmt::format(" (n = {})", e.n);
+      out += " |";
     }
     out += "\n";
   }

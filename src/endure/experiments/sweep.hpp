@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -21,11 +22,18 @@ namespace endure {
 struct SweepPlan {
   ScenarioDef base;
   std::vector<RunSpec> runs;
+  std::vector<std::string> parameters;  ///< the swept keys (grid, then [[runs]]): runs.csv columns
 };
 
 /// Expands and checks a sweep: every key and value of every point is applied to the base
-/// scenario and validated. Throws InputError naming the sweep file, key and problem.
-SweepPlan plan_sweep(const SweepDef& def);
+/// scenario and validated. `extra_set` (the CLI's `--set key=value`) is applied to every run
+/// after the sweep's own `set`. Throws InputError naming the sweep file, key and problem, or the
+/// `--set` argument that caused it.
+SweepPlan plan_sweep(const SweepDef& def, const std::vector<std::string>& extra_set = {});
+
+/// `--seeds N` (seeds 1..N) or `--seeds 3,7,11` (that list). Throws InputError (key "--seeds")
+/// for anything else, a repeated seed, or more than kMaxSweepRuns seeds.
+std::vector<std::uint64_t> parse_seeds(const std::string& text);
 
 /// `--shard K/N`: this process runs the indices i with i % count == k.
 struct Shard {
@@ -55,9 +63,11 @@ using SweepProgress = std::function<void(std::size_t, std::size_t)>;
 SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsigned jobs,
                        Shard shard, const SweepProgress& progress = {});
 
-/// The runs.csv header for these runs: identity columns, then the metrics every policy used by
-/// `runs` reports (found with a zero-iteration run of each distinct policy).
-std::vector<std::string> sweep_header(const ScenarioDef& base, const std::vector<RunSpec>& runs);
+/// The runs.csv header for these runs: identity columns, one column per swept key in
+/// `parameters`, then the metrics (found with a zero-iteration run of each distinct policy; every
+/// policy reports the same keys).
+std::vector<std::string> sweep_header(const ScenarioDef& base, const std::vector<RunSpec>& runs,
+                                      const std::vector<std::string>& parameters);
 
 /// Merges the runs.csv of several sweep folders (shards) into OUT/runs.csv sorted by index, plus
 /// OUT/summary.md and OUT/summary.csv. Different headers, a duplicated index or conflicting rows
@@ -65,7 +75,9 @@ std::vector<std::string> sweep_header(const ScenarioDef& base, const std::vector
 CsvTable collate(const std::vector<std::string>& dirs, const std::string& out_dir);
 
 /// Mean, sd and 95% CI of every metric per (configuration, iterations): CSV in long form
-/// (configuration, iterations, n, metric, mean, sd, ci_low, ci_high).
+/// (configuration, iterations, n, metric, mean, sd, ci_low, ci_high). Empty cells (metrics that
+/// do not apply) are left out and n counts the rest; with n = 0 the statistics are empty, with
+/// n = 1 sd and the interval are.
 std::string summary_csv(const CsvTable& runs);
 
 /// The paper's seven indices per (configuration, iterations) as a Markdown table, seeds stated.

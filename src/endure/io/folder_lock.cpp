@@ -7,6 +7,7 @@
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -31,6 +32,13 @@ std::string this_process() {
 }
 
 }  // namespace
+
+void require_output_folder(const std::string& folder) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(folder, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_directory(status))
+    throw InputError(folder, "--out", "exists and is not a folder; give a new or existing folder");
+}
 
 FolderLock::FolderLock(const std::string& folder) {
   const std::string path = folder + "/" + kFileName;

@@ -8,6 +8,10 @@
 
 namespace endure {
 
+/// Throws InputError (key `--out`) if `folder` exists and is not a folder, so an output folder
+/// given at a file fails with a clear message before any work.
+void require_output_folder(const std::string& folder);
+
 class FolderLock {
  public:
   /// Locks `folder` (which must exist) or throws InputError naming the folder and the holder's

@@ -9,12 +9,15 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "endure/core/errors.hpp"
 #include "endure/io/atomic_file.hpp"
 #include "endure/io/run_output.hpp"
+#include "endure/scenario/fields.hpp"
+#include "endure/scenario/scenario_def.hpp"
 
 namespace endure {
 
@@ -92,18 +95,20 @@ std::optional<std::vector<std::string>> parse_csv_line(std::string_view line) {
   return fields;
 }
 
-std::vector<std::string> runs_csv_header(const std::vector<std::string>& metric_names) {
+std::vector<std::string> runs_csv_header(const std::vector<std::string>& parameters,
+                                         const std::vector<std::string>& metric_names) {
   std::vector<std::string> header = kRunIdentityColumns;
-  for (const std::string& m : metric_names)
-    if (!is_identity_column(m) && std::find(header.begin(), header.end(), m) == header.end())
-      header.push_back(m);
+  for (const auto* names : {&parameters, &metric_names})
+    for (const std::string& m : *names)
+      if (std::find(header.begin(), header.end(), m) == header.end()) header.push_back(m);
   return header;
 }
 
 std::vector<std::string> runs_csv_fields(const std::vector<std::string>& header, std::size_t index,
                                          const std::string& configuration,
                                          const std::vector<std::string>& overrides,
-                                         std::int64_t iterations, const RunSummary& summary) {
+                                         std::int64_t iterations, const RunSummary& summary,
+                                         const std::vector<ParameterValue>& parameters) {
   std::string joined;
   for (std::size_t i = 0; i < overrides.size(); ++i) {
     if (i > 0) joined += kOverrideSeparator;
@@ -114,13 +119,48 @@ std::vector<std::string> runs_csv_fields(const std::vector<std::string>& header,
       std::to_string(summary.seed), summary.policy,  joined,
       summary.scenario_hash,        summary.version, summary.world_hash};
   fields.resize(header.size());
-  for (const auto& [name, value] : summary.metrics) {
-    if (is_identity_column(name)) continue;
+  const auto place = [&](const std::string& name, std::string value) {
+    if (is_identity_column(name)) return;
     const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) throw std::logic_error("runs.csv header lacks metric " + name);
-    fields[static_cast<std::size_t>(it - header.begin())] = format_number(value);
-  }
+    if (it == header.end()) throw std::logic_error("runs.csv header lacks column " + name);
+    fields[static_cast<std::size_t>(it - header.begin())] = std::move(value);
+  };
+  for (const auto& [name, value] : parameters) place(name, value);
+  for (const auto& [name, value] : summary.metrics) place(name, format_number(value));
   return fields;
+}
+
+namespace {
+
+// Collects the top-level keys of a scenario (those without a '.').
+struct TopLevelKeys {
+  std::set<std::string, std::less<>> keys;
+  template <class T>
+  void field(std::string_view key, const T&) {
+    if (key.find('.') == std::string_view::npos) keys.emplace(key);
+  }
+  template <class E>
+  void table_array(std::string_view, const std::vector<E>&) {}
+};
+
+}  // namespace
+
+bool is_parameter_column(const std::string& name) {
+  static const std::set<std::string, std::less<>> kTopLevel = [] {
+    TopLevelKeys v;
+    const ScenarioDef def = paper_scenario_def();
+    visit_fields(def, v);
+    return v.keys;
+  }();
+  return name.find('.') != std::string::npos || kTopLevel.count(name) > 0;
+}
+
+std::vector<std::size_t> metric_columns(const CsvTable& table) {
+  std::vector<std::size_t> cols;
+  for (std::size_t c = 0; c < table.header.size(); ++c)
+    if (!is_identity_column(table.header[c]) && !is_parameter_column(table.header[c]))
+      cols.push_back(c);
+  return cols;
 }
 
 std::string csv_text(const CsvTable& table) {
@@ -130,6 +170,14 @@ std::string csv_text(const CsvTable& table) {
 }
 
 RunsCsvFile read_runs_csv(const std::string& path, bool allow_torn_tail) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(path, "", "no such file");
+  if (std::filesystem::is_directory(status))
+    throw InputError(path, "", "is a folder, not a runs.csv file");
+  // A FIFO would block the read forever and a device never ends.
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(path, "", "not a regular file (a device, FIFO or socket)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot read the file");
   std::stringstream buffer;

@@ -1,6 +1,7 @@
 // runs.csv: one row per run (index, configuration, iterations, seed, policy, overrides,
-// scenario_hash, version, world_hash, then every metric), written whole (reproduce, collate) or
-// streamed one fsynced row at a time (sweep), and read back for resume and collate.
+// scenario_hash, version, world_hash, then one column per swept scenario key with its plain
+// value, then every metric), written whole (reproduce, collate) or streamed one fsynced row at a
+// time (sweep), and read back for resume and collate.
 #pragma once
 
 #include <cstddef>
@@ -8,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "endure/metrics/run_metrics.hpp"
@@ -38,15 +40,30 @@ std::string csv_line(const std::vector<std::string>& fields);
 /// Splits one line (without its '\n'); nullopt when a quote is left open (a torn line).
 std::optional<std::vector<std::string>> parse_csv_line(std::string_view line);
 
-/// The runs.csv header for these metric names (metrics named like identity columns are skipped).
-std::vector<std::string> runs_csv_header(const std::vector<std::string>& metric_names);
+/// The runs.csv header: the identity columns, the swept scenario keys (`parameters`, e.g.
+/// "comms.comm_range_m"), then the metric names. Names already in the header are skipped.
+std::vector<std::string> runs_csv_header(const std::vector<std::string>& parameters,
+                                         const std::vector<std::string>& metric_names);
 
-/// One run's fields for `header` (from runs_csv_header); a metric the run lacks is left empty.
-/// Throws std::logic_error if the run has a metric the header lacks.
+/// A scenario key's value as a runs.csv cell: `name` plus its plain value (numbers as numbers,
+/// strings without TOML quotes, booleans true/false).
+using ParameterValue = std::pair<std::string, std::string>;
+
+/// One run's fields for `header` (from runs_csv_header); a metric the run lacks is left empty,
+/// and so is one that does not apply (kNotApplicable). Throws std::logic_error if the run has
+/// a metric or parameter the header lacks.
 std::vector<std::string> runs_csv_fields(const std::vector<std::string>& header, std::size_t index,
                                          const std::string& configuration,
                                          const std::vector<std::string>& overrides,
-                                         std::int64_t iterations, const RunSummary& summary);
+                                         std::int64_t iterations, const RunSummary& summary,
+                                         const std::vector<ParameterValue>& parameters = {});
+
+/// Whether a runs.csv column holds a scenario key (a swept parameter) rather than a metric:
+/// its name has a '.' or is a top-level scenario key (dt_s, ...). No metric is named so.
+bool is_parameter_column(const std::string& name);
+
+/// The metric columns of a runs.csv table: neither identity nor parameter columns.
+std::vector<std::size_t> metric_columns(const CsvTable& table);
 
 /// The whole table as CSV text.
 std::string csv_text(const CsvTable& table);

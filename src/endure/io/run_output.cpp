@@ -20,6 +20,7 @@ nlohmann::ordered_json number_json(double v) {
 }  // namespace
 
 std::string format_number(double value) {
+  if (is_not_applicable(value)) return "";
   if (std::isfinite(value) && value == std::floor(value) && std::abs(value) < 9.0e15)
     return fmt::format("{}", static_cast<std::int64_t>(value));
   return fmt::format("{}", value);
@@ -43,14 +44,14 @@ std::string robots_to_csv(const RunSummary& summary) {
       "robot,battery_capacity_pct,energy_end_pct,state_end,alive,death_time_s,distance_m,"
       "treasures_delivered,treasure_value_delivered";
   for (std::size_t k = 0; k < kRobotStateCount; ++k)
-    out += fmt::format(",{}_iterations", to_string(static_cast<RobotState>(k)));
+    out += fmt::format(",{}_s", to_string(static_cast<RobotState>(k)));
   out += "\n";
   for (const RobotSummary& r : summary.robots) {
     out += fmt::format("{},{},{},{},{},{},{},{},{}", r.robot, format_number(r.battery_capacity_pct),
                        format_number(r.energy_end_pct), r.state_end, r.alive ? 1 : 0,
                        format_number(r.death_time_s), format_number(r.distance_m),
                        r.treasures_delivered, format_number(r.treasure_value_delivered));
-    for (std::int64_t n : r.state_iterations) out += fmt::format(",{}", n);
+    for (double seconds : r.state_s) out += "," + format_number(seconds);
     out += "\n";
   }
   return out;

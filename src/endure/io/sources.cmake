@@ -2,6 +2,7 @@
 list(APPEND ENDURE_SOURCES
   io/run_output.cpp
   io/budget_json.cpp
+  io/timeseries.cpp
   io/trace_input.cpp
   io/atomic_file.cpp
   io/scenario_toml.cpp

@@ -312,7 +312,12 @@ SweepDef parse_sweep_toml(std::string_view text, const std::string& source_name,
 
 SweepDef load_sweep_file(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "no such file");
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(path, "", "no such file");
+  if (std::filesystem::is_directory(status))
+    throw InputError(path, "", "is a folder, not a sweep file");
+  if (!std::filesystem::is_regular_file(status))
+    throw InputError(path, "", "not a regular file (a device, FIFO or socket), not a sweep file");
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxSweepFileBytes)
     throw InputError(path, "",

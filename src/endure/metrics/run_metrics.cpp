@@ -13,6 +13,28 @@ double RunSummary::at(const std::string& name) const {
   throw std::out_of_range("no metric named " + name);
 }
 
+const std::vector<CounterKey>& policy_counter_keys() {
+  // Communication a policy does not report, it does not do (0); a mechanism it lacks has no
+  // count (null). docs/metrics.md says which policy reports which.
+  static const std::vector<CounterKey> kKeys = {{"messages_sent", 0.0},
+                                                {"message_bytes", 0.0},
+                                                {"messages_dropped", 0.0},
+                                                {"exchange_rounds", 0.0},
+                                                {"auction_rounds", kNotApplicable},
+                                                {"claim_changes", kNotApplicable},
+                                                {"self_assignments", kNotApplicable},
+                                                {"assignments_solved", kNotApplicable},
+                                                {"deadlocks_detected", kNotApplicable},
+                                                {"deadlocks_resolved", kNotApplicable},
+                                                {"reconnections", kNotApplicable},
+                                                {"recharges", kNotApplicable},
+                                                {"planned_recharges", kNotApplicable},
+                                                {"forced_recharges", kNotApplicable},
+                                                {"station_yields", kNotApplicable},
+                                                {"turned_back", kNotApplicable}};
+  return kKeys;
+}
+
 std::string endure_version() {
   return std::string(ENDURE_VERSION) + "+" + ENDURE_GIT_DESCRIBE;
 }
@@ -21,7 +43,7 @@ RunMetrics::RunMetrics(std::size_t robot_count)
     : state_iterations_(robot_count),
       delivered_(robot_count, 0),
       delivered_value_(robot_count, 0.0),
-      death_time_s_(robot_count, -1.0) {}
+      death_time_s_(robot_count, kNotApplicable) {}
 
 void RunMetrics::record(const Simulation& sim) {
   const WorldState& world = sim.world();
@@ -86,7 +108,8 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
     rs.distance_m = sim.distance_m()[i];
     rs.treasures_delivered = delivered_[i];
     rs.treasure_value_delivered = delivered_value_[i];
-    rs.state_iterations = state_iterations_[i];
+    for (std::size_t k = 0; k < kRobotStateCount; ++k)
+      rs.state_s[k] = static_cast<double>(state_iterations_[i][k]) * dt_s;
     for (std::size_t k = 0; k < kRobotStateCount; ++k) state_total[k] += state_iterations_[i][k];
     distance_total += rs.distance_m;
     alive_end += r.alive[i];
@@ -119,10 +142,8 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
                  static_cast<double>(r.size() - alive_end) - static_cast<double>(robots_failed_));
   m.emplace_back("station_outage_s", static_cast<double>(outage_iterations_) * dt_s);
   m.emplace_back("treasures_dropped", static_cast<double>(world.treasures_dropped));
-  m.emplace_back("first_death_s", s.death_times_s.empty() ? -1.0 : s.death_times_s.front());
-  m.emplace_back("go_to_charger_iterations", iters(RobotState::kGoToCharger));
-  m.emplace_back("charging_iterations", iters(RobotState::kCharging));
-  m.emplace_back("wait_for_charger_iterations", iters(RobotState::kWaitForCharger));
+  m.emplace_back("first_death_s",
+                 s.death_times_s.empty() ? kNotApplicable : s.death_times_s.front());
   for (std::size_t k = 0; k < kRobotStateCount; ++k) {
     const auto st = static_cast<RobotState>(k);
     if (st == RobotState::kGoToCharger || st == RobotState::kCharging ||
@@ -135,21 +156,21 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
   m.emplace_back("collision_steps", static_cast<double>(v.collision_steps));
   m.emplace_back("boundary_violations", static_cast<double>(v.boundary_steps));
   m.emplace_back("actuator_violations", static_cast<double>(v.actuator_steps));
-  m.emplace_back("min_robot_distance_m", r.size() > 1 ? v.min_distance_m : -1.0);
+  m.emplace_back("min_robot_distance_m", r.size() > 1 && n > 0 ? v.min_distance_m : kNotApplicable);
   m.emplace_back("barrier_failures", static_cast<double>(sim.barrier_stats().failures));
   m.emplace_back("disconnected_s", static_cast<double>(disconnected_iterations_) * dt_s);
   m.emplace_back("isolated_s", static_cast<double>(isolated_iterations_) * dt_s);
   m.emplace_back("connected_fraction",
-                 n > 0 ? static_cast<double>(connected_iterations_) / n : 1.0);
-  // Every policy reports the same communication and deadlock columns (0 when it has none), so
-  // runs of different policies share one CSV schema.
-  PolicyCounters counters{{"messages_sent", 0.0},
-                          {"message_bytes", 0.0},
-                          {"auction_rounds", 0.0},
-                          {"deadlocks_detected", 0.0},
-                          {"deadlocks_resolved", 0.0}};
-  for (const auto& [key, value] : sim.policy().counters()) counters[key] = value;
-  for (const auto& [key, value] : counters) m.emplace_back(key, value);
+                 n > 0 ? static_cast<double>(connected_iterations_) / n : kNotApplicable);
+  // The same counter keys for every policy, in one order; a counter the policy does not report
+  // takes its documented default, and one it reports beyond the list is kept after them.
+  PolicyCounters reported = sim.policy().counters();
+  for (const CounterKey& key : policy_counter_keys()) {
+    const auto it = reported.find(key.name);
+    m.emplace_back(key.name, it == reported.end() ? key.when_unreported : it->second);
+    if (it != reported.end()) reported.erase(it);
+  }
+  for (const auto& [key, value] : reported) m.emplace_back(key, value);
   return s;
 }
 

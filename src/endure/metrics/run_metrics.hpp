@@ -1,10 +1,12 @@
 // Metrics: the paper's seven indices and the extras of paper-spec.md, folded from the world and
-// each step's events into a RunSummary. Times are robot-seconds (and robot-iterations) summed
-// over robots, distances metres, energies percent of battery.
+// each step's events into a RunSummary. Times are robot-seconds summed over robots, distances
+// metres, energies percent of battery; every key is documented in docs/metrics.md.
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -16,6 +18,22 @@ namespace endure {
 
 class Simulation;
 
+/// The value of a metric that does not apply to a run (no robot died, fewer than two robots):
+/// NaN here, `null` in JSON, an empty cell in CSV; summaries skip it and count what is left.
+inline constexpr double kNotApplicable = std::numeric_limits<double>::quiet_NaN();
+inline bool is_not_applicable(double value) {
+  return std::isnan(value);
+}
+
+/// A policy counter and what a run reports for it when its policy does not count it.
+struct CounterKey {
+  const char* name;
+  double when_unreported;  ///< 0 (the policy never does it) or kNotApplicable (it has no such part)
+};
+
+/// Every policy counter a summary has, in order: every policy reports this same key set.
+const std::vector<CounterKey>& policy_counter_keys();
+
 /// One robot's totals for the per-robot CSV.
 struct RobotSummary {
   std::size_t robot = 0;
@@ -23,15 +41,16 @@ struct RobotSummary {
   double energy_end_pct = 0.0;
   std::string state_end;
   bool alive = true;
-  double death_time_s = -1.0;  ///< -1 while alive
+  double death_time_s = kNotApplicable;  ///< kNotApplicable while alive
   double distance_m = 0.0;
   std::int64_t treasures_delivered = 0;
   double treasure_value_delivered = 0.0;
-  std::array<std::int64_t, kRobotStateCount> state_iterations{};
+  std::array<double, kRobotStateCount> state_s{};  ///< seconds spent in each state
 };
 
 /// The result of one run. `metrics` is an ordered list of named numbers: the JSON keys, CSV
-/// columns and table rows all come from it, so a new metric is added in one place.
+/// columns and table rows all come from it, so a new metric is added in one place. The key set
+/// is the same for every policy and run; a value that does not apply is kNotApplicable.
 struct RunSummary {
   std::string policy;
   std::string scenario;

@@ -2,4 +2,5 @@
 list(APPEND ENDURE_SOURCES
   metrics/run.cpp
   metrics/run_metrics.cpp
+  metrics/metric_info.cpp
 )

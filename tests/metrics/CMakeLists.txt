@@ -1,0 +1,3 @@
+endure_add_test(metrics
+  metrics_test.cpp
+)
