@@ -109,7 +109,7 @@ TEST_F(SweepCliTest, ResumeAfterKillNineLosesAndDuplicatesNothing) {
 
 TEST_F(SweepCliTest, ASecondSweepIntoTheSameFolderIsRefusedAndLosesNothing) {
   const fs::path sweep = write(
-      "s.toml", "seeds = 10\niterations = 1500\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n");
+      "s.toml", "seeds = 16\niterations = 1500\n[grid]\npolicy = [\"greedy\", \"energy-aware\"]\n");
   const fs::path out = dir_ / "shared";
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
@@ -134,9 +134,9 @@ TEST_F(SweepCliTest, ASecondSweepIntoTheSameFolderIsRefusedAndLosesNothing) {
   EXPECT_NE(err.find("pid " + std::to_string(pid) + " on host"), std::string::npos) << err;
   // The first sweep's results are whole: every row once, readable, as a resume sees them.
   const endure::RunsCsvFile file = endure::read_runs_csv((out / "runs.csv").string(), false);
-  EXPECT_EQ(file.table.rows.size(), 20u);
+  EXPECT_EQ(file.table.rows.size(), 32u);
   ASSERT_EQ(cli("sweep " + sweep.string() + " --jobs 1 --out " + out.string(), &err), 0) << err;
-  EXPECT_NE(read(dir_ / "stdout.txt").find("20 already done, 0 run now"), std::string::npos);
+  EXPECT_NE(read(dir_ / "stdout.txt").find("32 already done, 0 run now"), std::string::npos);
 }
 
 TEST_F(SweepCliTest, GrowingASweepWithSeedsOrValuesRecomputesNothing) {
