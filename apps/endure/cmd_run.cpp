@@ -56,8 +56,15 @@ void print_table(const RunSummary& s, double dt_s, std::ostream& out) {
   out << fmt::format("  {:<16} {}\n", "value",
                      table_value("treasure_value_delivered", s.at("treasure_value_delivered")));
   out << fmt::format(
-      "  {:<16} {}\n\n", "value per minute",
+      "  {:<16} {}\n", "value per minute",
       minutes > 0 ? format_fixed(s.at("treasure_value_delivered") / minutes, 1) : "n/a");
+  const double fraction = s.at("value_fraction_of_bound");
+  out << fmt::format(
+      "  {:<16} {}\n\n", "of the bound",
+      is_not_applicable(fraction)
+          ? "n/a"
+          : fmt::format("{}% of {} (endure analyze)", format_fixed(100 * fraction, 1),
+                        table_value("value_bound", s.at("value_bound"))));
   out << fmt::format("{:<32} {:>14}\n", "metric", "value");
   out << std::string(47, '-') << "\n";
   for (const auto& [key, value] : s.metrics)

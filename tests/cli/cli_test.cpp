@@ -71,7 +71,7 @@ TEST(Cli, RunOpensWithAHeadlineThenRoundedDetails) {
   // The headline block comes before the table, in this order.
   std::size_t at = 0;
   for (const char* line : {"\n  alive ", "\n  deaths ", "\n  treasures ", "\n  value ",
-                           "\n  value per minute ", "\nmetric "}) {
+                           "\n  value per minute ", "\n  of the bound ", "\nmetric "}) {
     const std::size_t found = r.out.find(line, at);
     ASSERT_NE(found, std::string::npos) << line << " in\n" << r.out;
     at = found;

@@ -13,7 +13,8 @@ struct MetricRange {
 };
 
 /// The possible values of metric `key` for a team of `robots`: [0, robots] for robot counts,
-/// [0, 1] for fractions, [0, +inf) for every other metric (all are counts, times, distances).
+/// [0, 1] for fractions (a "fraction" key), [0, +inf) for every other metric (all are counts,
+/// times, distances, values).
 MetricRange metric_range(std::string_view key, double robots);
 
 /// Decimals a table shows metric `key` with, in fixed notation: 3 for fractions and the

@@ -17,8 +17,9 @@ void add_budget_metrics(const EnergyBudget& budget, RunSummary& summary) {
   summary.metrics.emplace_back("sustainable_robots",
                                static_cast<double>(budget.sustainable_robots));
   summary.metrics.emplace_back("value_bound", bound);
-  summary.metrics.emplace_back("value_fraction_of_bound",
-                               bound > 0.0 ? summary.at("treasure_value_delivered") / bound : 0.0);
+  summary.metrics.emplace_back(
+      "value_fraction_of_bound",
+      bound > 0.0 ? summary.at("treasure_value_delivered") / bound : kNotApplicable);
 }
 
 }  // namespace
