@@ -22,6 +22,7 @@ struct SweepCliOptions {
   std::string out_dir;
   unsigned jobs = 0;
   std::string shard = "0/1";
+  std::string scenario;          ///< empty: the sweep file's scenario
   std::string seeds;             ///< empty: the sweep file's seeds
   std::vector<std::string> set;  ///< applied to every run, after the file's `set`
 };
@@ -37,6 +38,7 @@ int sweep(const SweepCliOptions& o) {
   require_output_folder(o.out_dir);
   SweepDef def = load_sweep_file(o.file);
   if (!o.seeds.empty()) def.seeds = parse_seeds(o.seeds);
+  if (!o.scenario.empty()) def.scenario_file = o.scenario == "paper" ? "" : o.scenario;
   const SweepPlan plan = plan_sweep(def, o.set);
   if (def.seeds.size() < kFewValues)
     std::cerr << fmt::format(
@@ -95,6 +97,10 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
   s->add_option("--jobs", so->jobs, "Parallel runs (default: all cores)");
   s->add_option("--shard", so->shard, "Run only indices i with i % N == K (default 0/1)")
       ->type_name("K/N");
+  s->add_option("--scenario", so->scenario,
+                "Scenario file (or paper) instead of the sweep file's, e.g. one of "
+                "scenarios/suite/")
+      ->type_name("FILE");
   s->add_option("--seeds", so->seeds, "Seeds 1..N, or a list 3,7,11 (replaces the file's seeds)")
       ->type_name("N|LIST");
   s->add_option("--set", so->set, "Override a scenario key in every run, e.g. --set robots.count=6")

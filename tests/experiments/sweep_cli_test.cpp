@@ -165,6 +165,30 @@ TEST_F(SweepCliTest, GrowingASweepWithSeedsOrValuesRecomputesNothing) {
   EXPECT_EQ(read(dir_ / "grown" / "runs.csv"), read(dir_ / "fresh3" / "runs.csv"));
 }
 
+TEST_F(SweepCliTest, ScenarioReplacesTheFilesAndAResumeOnAnotherScenarioIsRefused) {
+  const fs::path sweep = write("s.toml", "seeds = 2\niterations = 50\n");
+  const std::string suite = std::string(ENDURE_SOURCE_DIR) + "/scenarios/suite/";
+  const fs::path out = dir_ / "suite";
+  std::string err;
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --scenario " + suite + "corridor.toml --out " +
+                    out.string(),
+                &err),
+            0)
+      << err;
+  const std::string rows = read(out / "runs.csv");
+  EXPECT_EQ(cli("sweep " + sweep.string() + " --scenario " + suite + "wall-gap.toml --out " +
+                    out.string(),
+                &err),
+            2);
+  EXPECT_NE(err.find("the scenario changed?"), std::string::npos) << err;
+  EXPECT_EQ(read(out / "runs.csv"), rows);
+  EXPECT_EQ(cli("sweep " + sweep.string() + " --scenario " + suite + "nowhere.toml --out " +
+                    (dir_ / "none").string(),
+                &err),
+            2);
+  EXPECT_FALSE(fs::exists(dir_ / "none"));
+}
+
 TEST_F(SweepCliTest, SetAppliesToEveryRunAndABadSetIsNamed) {
   const fs::path sweep = write("s.toml", "seeds = 2\niterations = 50\n");
   std::string err;

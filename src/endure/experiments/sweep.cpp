@@ -297,6 +297,8 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsign
                        "binary?); use a new --out folder");
     // Rows are matched by what they ran, not by index, so a sweep grown with more seeds or
     // values (which shifts the indices) keeps every row it already has, re-indexed.
+    const std::size_t hash_column = static_cast<std::size_t>(
+        std::find(header.begin(), header.end(), "scenario_hash") - header.begin());
     std::map<std::string, std::size_t> index_of_run;
     for (const RunSpec& spec : plan.runs)
       index_of_run.emplace(run_identity(spec.configuration, std::to_string(spec.iterations),
@@ -313,6 +315,13 @@ SweepOutcome run_sweep(const SweepPlan& plan, const std::string& out_dir, unsign
                                      row[1], row[2], row[3]));
       const std::size_t i = it->second;
       if (done[i]) throw InputError(csv_path, "index " + row[0], "run listed twice");
+      // The same configuration of an edited (or another) scenario is another run.
+      const std::string hash = make_run_scenario(plan.base, plan.runs[i]).hash_hex();
+      if (row[hash_column] != hash)
+        throw InputError(csv_path, "index " + row[0],
+                         fmt::format("this row ran scenario {}, this sweep's run is scenario {} "
+                                     "(the scenario changed?); use a new --out folder",
+                                     row[hash_column], hash));
       done[i] = true;
       row[0] = std::to_string(i);
       table.rows.push_back(std::move(row));
