@@ -25,6 +25,25 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 
+# The Python module (python/): built for Debian's python3 at /usr/bin/python3, never for whatever
+# python3 comes first on the PATH (pyenv, conda, a venv), whose headers and ABI may differ. On by
+# default when Python 3, its development files, NumPy and pybind11 are all found.
+if(NOT DEFINED ENDURE_BUILD_PYTHON OR ENDURE_BUILD_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 3.9 COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+set(ENDURE_PYTHON_FOUND OFF)
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(ENDURE_PYTHON_FOUND ON)
+endif()
+option(ENDURE_BUILD_PYTHON "Build the Python module endure (python/)" ${ENDURE_PYTHON_FOUND})
+if(ENDURE_BUILD_PYTHON AND NOT ENDURE_PYTHON_FOUND)
+  message(FATAL_ERROR "ENDURE_BUILD_PYTHON needs python3-dev, python3-numpy and pybind11-dev")
+endif()
+
 # Warnings for everything we compile. Floating point: the Robotarium kinematics must match the
 # Python reference bit for bit, so no FMA contraction and no fast-math anywhere (robotarium-model.md §11).
 add_library(endure_options INTERFACE)
@@ -60,6 +79,9 @@ endif()
 
 add_subdirectory(src/endure)
 add_subdirectory(apps/endure)
+if(ENDURE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(ENDURE_BUILD_TESTS)
   enable_testing()

@@ -17,3 +17,7 @@ foreach(module core scenario world motion safety energy comms policy sim metrics
     add_subdirectory(${module})
   endif()
 endforeach()
+
+if(ENDURE_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

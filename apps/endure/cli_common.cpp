@@ -19,22 +19,9 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& options) {
 
 Scenario load_scenario(const ScenarioOptions& options) {
   ScenarioDef def = options.file.empty() ? paper_scenario_def() : load_scenario_file(options.file);
-  apply_overrides(def, options.set);
-  for (const auto& [flag, assignment] : options.flags) apply_override(def, assignment);
-  try {
-    return make_scenario(std::move(def),
-                         options.file.empty() ? "<embedded paper scenario>" : options.file);
-  } catch (const InputError& e) {
-    // A problem with a key that a --set changed is that --set's, not the base scenario's.
-    std::vector<InputProblem> problems = e.problems();
-    for (InputProblem& p : problems) {
-      const std::string set = assignment_setting(options.set, p.key);
-      if (!set.empty()) p.file = "--set " + set;
-      for (const auto& [flag, assignment] : options.flags)
-        if (!assignment_setting({assignment}, p.key).empty()) p.file = flag;
-    }
-    throw InputError(std::move(problems));
-  }
+  return make_command_scenario(std::move(def),
+                               options.file.empty() ? "<embedded paper scenario>" : options.file,
+                               options.set, options.flags);
 }
 
 int guarded(const std::function<int()>& body) {

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "cli_common.hpp"
+#include "endure/experiments/runner.hpp"
 #include "endure/experiments/stats.hpp"
 #include "endure/io/recording.hpp"
 #include "endure/io/run_output.hpp"
@@ -78,11 +79,7 @@ void print_table(const RunSummary& s, double dt_s, std::ostream& out) {
 
 int run(const RunOptions& o) {
   ScenarioOptions so = o.scenario;
-  if (!o.policy.empty())
-    so.flags.emplace_back("--policy " + o.policy, "policy.name=\"" + o.policy + "\"");
-  if (o.seed >= 0) so.flags.emplace_back("--seed", "seed=" + std::to_string(o.seed));
-  if (o.iterations >= 0)
-    so.flags.emplace_back("--iterations", "iterations=" + std::to_string(o.iterations));
+  so.flags = run_option_flags(o.policy, o.seed, o.iterations);
   const Scenario scenario = load_scenario(so);
   RunRequest request;
   request.seed = scenario.def().seed;

@@ -18,3 +18,9 @@ target_link_libraries(endure PRIVATE Boost::headers)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(endure PRIVATE PkgConfig::CAIRO)
+# The Python module links the library into a shared object, so it must be position-independent;
+# no semantic interposition keeps calls inside the library as inlinable as in an executable.
+if(ENDURE_BUILD_PYTHON)
+  set_target_properties(endure PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(endure PRIVATE -fno-semantic-interposition)
+endif()

@@ -210,6 +210,23 @@ std::string table_markdown(int table, std::int64_t iterations, std::size_t seeds
 
 }  // namespace
 
+std::vector<std::string> reproduce_parameters() {
+  std::vector<std::string> parameters;
+  for (const PaperConfiguration& c : paper_configurations())
+    for (const std::string& o : c.overrides)
+      if (std::find(parameters.begin(), parameters.end(), override_key(o)) == parameters.end())
+        parameters.push_back(override_key(o));
+  return parameters;
+}
+
+std::vector<std::string> reproduce_runs_header(const ScenarioDef& base) {
+  // Every metric of every policy; a zero-iteration run per configuration finds them.
+  std::vector<RunSpec> probes;
+  for (const PaperConfiguration& c : paper_configurations())
+    probes.push_back({0, c.name, c.overrides, 1, 0});
+  return sweep_header(base, probes, reproduce_parameters());
+}
+
 ReproduceReport build_reproduce_report(const ScenarioDef& base,
                                        const std::vector<RunRecord>& records,
                                        const ReproduceOptions& options,
@@ -217,16 +234,8 @@ ReproduceReport build_reproduce_report(const ScenarioDef& base,
   ReproduceReport report;
   const Samples samples = collect_samples(records);
 
-  // runs.csv: every metric of every policy; a zero-iteration run per configuration finds them.
-  std::vector<RunSpec> probes;
-  for (const PaperConfiguration& c : paper_configurations())
-    probes.push_back({0, c.name, c.overrides, 1, 0});
-  std::vector<std::string> parameters;
-  for (const PaperConfiguration& c : paper_configurations())
-    for (const std::string& o : c.overrides)
-      if (std::find(parameters.begin(), parameters.end(), override_key(o)) == parameters.end())
-        parameters.push_back(override_key(o));
-  report.runs.header = sweep_header(base, probes, parameters);
+  const std::vector<std::string> parameters = reproduce_parameters();
+  report.runs.header = reproduce_runs_header(base);
   for (const RunRecord& r : records)
     report.runs.rows.push_back(
         runs_csv_fields(report.runs.header, r.spec.index, r.spec.configuration, r.spec.overrides,

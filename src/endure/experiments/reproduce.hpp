@@ -63,6 +63,13 @@ struct ReproduceOptions {
 /// Every run, in index order: ((configuration * lengths) + length) * seeds + seed - 1.
 std::vector<RunSpec> reproduce_runs(const ReproduceOptions& options);
 
+/// The keys the configurations set (runs.csv's parameter columns), in first-use order.
+std::vector<std::string> reproduce_parameters();
+
+/// The runs.csv header of a reproduction on `base`: identity, reproduce_parameters(), then every
+/// metric of every configuration's policy.
+std::vector<std::string> reproduce_runs_header(const ScenarioDef& base);
+
 /// A claim evaluated at one run length.
 struct ClaimResult {
   const PaperClaim* claim = nullptr;

@@ -71,6 +71,37 @@ std::vector<ParameterValue> parameter_values(const ScenarioDef& base, const RunS
   return values;
 }
 
+std::vector<std::pair<std::string, std::string>> run_option_flags(const std::string& policy,
+                                                                  std::int64_t seed,
+                                                                  std::int64_t iterations) {
+  std::vector<std::pair<std::string, std::string>> flags;
+  if (!policy.empty()) flags.emplace_back("--policy " + policy, "policy.name=\"" + policy + "\"");
+  if (seed >= 0) flags.emplace_back("--seed", "seed=" + std::to_string(seed));
+  if (iterations >= 0)
+    flags.emplace_back("--iterations", "iterations=" + std::to_string(iterations));
+  return flags;
+}
+
+Scenario make_command_scenario(ScenarioDef base, const std::string& source,
+                               const std::vector<std::string>& set,
+                               const std::vector<std::pair<std::string, std::string>>& flags) {
+  apply_overrides(base, set);
+  for (const auto& [flag, assignment] : flags) apply_override(base, assignment);
+  try {
+    return make_scenario(std::move(base), source);
+  } catch (const InputError& e) {
+    // A problem with a key that a --set changed is that --set's, not the base scenario's.
+    std::vector<InputProblem> problems = e.problems();
+    for (InputProblem& p : problems) {
+      const std::string setting = assignment_setting(set, p.key);
+      if (!setting.empty()) p.file = "--set " + setting;
+      for (const auto& [flag, assignment] : flags)
+        if (!assignment_setting({assignment}, p.key).empty()) p.file = flag;
+    }
+    throw InputError(std::move(problems));
+  }
+}
+
 unsigned resolve_jobs(unsigned jobs) {
   if (jobs > 0) return jobs;
   const unsigned hw = std::thread::hardware_concurrency();

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "endure/io/results_csv.hpp"
@@ -52,6 +53,20 @@ std::string assignment_setting(const std::vector<std::string>& assignments, cons
 /// `keys` with their plain values in the exact scenario of `spec` (base + its overrides).
 std::vector<ParameterValue> parameter_values(const ScenarioDef& base, const RunSpec& spec,
                                              const std::vector<std::string>& keys);
+
+/// The assignments `endure run --policy P --seed S --iterations N` stand for, each with the flag
+/// that names it in problems ({"--policy greedy", "policy.name=\"greedy\""}). An empty policy or
+/// a negative seed or iteration count adds nothing (the scenario's own value stays).
+std::vector<std::pair<std::string, std::string>> run_option_flags(const std::string& policy,
+                                                                  std::int64_t seed,
+                                                                  std::int64_t iterations);
+
+/// The scenario a command names: `base` (read from `source`), the `set` assignments, then the
+/// flags' (run_option_flags()), validated. A problem with a key an assignment changed names that
+/// --set or flag instead of `source`. Throws InputError. The CLI and the Python package share it.
+Scenario make_command_scenario(ScenarioDef base, const std::string& source,
+                               const std::vector<std::string>& set,
+                               const std::vector<std::pair<std::string, std::string>>& flags);
 
 /// Called once per finished run, in completion order, never concurrently.
 using RunDone = std::function<void(const RunRecord&)>;

@@ -1,0 +1,36 @@
+# The Python package endure: pure-Python modules in endure/ around the compiled extension
+# endure._endure (the bindings in *.cpp). The build tree's build/python is a package root
+# (PYTHONPATH=build/python); `cmake --install` puts the package in the interpreter's
+# dist-packages (site-packages) under the install prefix.
+pybind11_add_module(endure_python MODULE NO_EXTRAS
+  bindings.cpp
+  bind_recording.cpp
+  bind_scenario.cpp
+  bind_simulation.cpp
+  bind_sweep.cpp
+)
+set_target_properties(endure_python PROPERTIES OUTPUT_NAME _endure
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/endure)
+target_link_libraries(endure_python PRIVATE endure nlohmann_json::nlohmann_json)
+# The static library's symbols stay inside the extension.
+target_link_options(endure_python PRIVATE -Wl,--exclude-libs,ALL)
+
+set(ENDURE_PYTHON_FILES
+  __init__.py
+  _convert.py
+  _recording.py
+  _sweep.py
+)
+foreach(file ${ENDURE_PYTHON_FILES})
+  configure_file(endure/${file} ${CMAKE_BINARY_DIR}/python/endure/${file} COPYONLY)
+endforeach()
+
+# lib/python3.X/dist-packages on Debian (on its sys.path for /usr and /usr/local), else
+# lib/python3.X/site-packages.
+get_filename_component(_site_dir_name "${Python3_SITEARCH}" NAME)
+set(ENDURE_PYTHON_INSTALL_DIR
+  "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${_site_dir_name}"
+  CACHE STRING "Where `cmake --install` puts the endure package, relative to the prefix")
+install(TARGETS endure_python LIBRARY DESTINATION ${ENDURE_PYTHON_INSTALL_DIR}/endure)
+list(TRANSFORM ENDURE_PYTHON_FILES PREPEND endure/ OUTPUT_VARIABLE _files)
+install(FILES ${_files} DESTINATION ${ENDURE_PYTHON_INSTALL_DIR}/endure)
