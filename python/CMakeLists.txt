@@ -20,6 +20,7 @@ set(ENDURE_PYTHON_FILES
   _convert.py
   _recording.py
   _sweep.py
+  plot.py
 )
 foreach(file ${ENDURE_PYTHON_FILES})
   configure_file(endure/${file} ${CMAKE_BINARY_DIR}/python/endure/${file} COPYONLY)

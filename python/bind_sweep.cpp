@@ -4,8 +4,10 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "endure/experiments/plots.hpp"
 #include "endure/experiments/reproduce.hpp"
 #include "endure/experiments/runner.hpp"
+#include "endure/experiments/stats.hpp"
 #include "endure/experiments/sweep.hpp"
 #include "endure/io/results_csv.hpp"
 #include "endure/io/scenario_toml.hpp"
@@ -93,6 +95,23 @@ std::vector<std::vector<std::string>> run_units(const std::string& base_toml,
   return rows;
 }
 
+py::dict estimate_of(const std::vector<double>& values, double level) {
+  const Estimate e = estimate(values, level);
+  py::dict d;
+  d["n"] = e.n;
+  d["mean"] = e.mean;
+  d["sd"] = e.sd;
+  d["ci_low"] = e.ci_low;
+  d["ci_high"] = e.ci_high;
+  return d;
+}
+
+std::vector<std::string> paper_index_metrics() {
+  std::vector<std::string> out;
+  for (const PaperIndex& index : paper_indices()) out.push_back(index.metric);
+  return out;
+}
+
 }  // namespace
 
 void bind_sweep(py::module_& m) {
@@ -106,7 +125,11 @@ void bind_sweep(py::module_& m) {
   m.def("run_units", &run_units, py::arg("base_toml"), py::arg("header"), py::arg("parameters"),
         py::arg("units"), py::arg("jobs"),
         "Runs every unit on `jobs` threads (0: all cores); rows in unit order.");
+  m.def("estimate", &estimate_of, py::arg("values"), py::arg("level") = 0.95,
+        "n, mean, sd and the Student-t confidence interval of the mean, as the CLI's summaries.");
   m.attr("RUN_IDENTITY_COLUMNS") = kRunIdentityColumns;
+  m.attr("SWEEP_PLOT_METRICS") = sweep_plot_metrics();
+  m.attr("PAPER_INDEX_METRICS") = paper_index_metrics();
 }
 
 }  // namespace endure::python

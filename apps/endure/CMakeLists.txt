@@ -4,6 +4,7 @@ add_executable(endure_cli
   cli_common.cpp
   cmd_analyze.cpp
   cmd_bench.cpp
+  cmd_plot.cpp
   cmd_render.cpp
   cmd_reproduce.cpp
   cmd_run.cpp
@@ -14,3 +15,9 @@ add_executable(endure_cli
 )
 set_target_properties(endure_cli PROPERTIES OUTPUT_NAME endure)
 target_link_libraries(endure_cli PRIVATE endure CLI11::CLI11 nlohmann_json::nlohmann_json)
+# `endure plot` runs the Python package with the interpreter it was built for.
+if(ENDURE_BUILD_PYTHON)
+  target_compile_definitions(endure_cli PRIVATE
+    ENDURE_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}"
+    ENDURE_PYTHON_PACKAGE_ROOT="${CMAKE_BINARY_DIR}/python")
+endif()

@@ -7,6 +7,7 @@ set(ENDURE_PYTHON_TESTS
   test_recording.py
   test_sweep.py
   test_examples.py
+  test_plot.py
 )
 foreach(suite ${ENDURE_PYTHON_TESTS})
   get_filename_component(name ${suite} NAME_WE)

@@ -4,9 +4,15 @@ import os
 import subprocess
 import sys
 
+import pathlib
+
 import pytest
 
+import endure
 from conftest import SOURCE_DIR
+
+# The package root of the endure under test, for the example's own interpreter.
+PACKAGE_ROOT = str(pathlib.Path(endure.__file__).resolve().parents[1])
 
 EXAMPLES = sorted((SOURCE_DIR / "examples" / "python").glob("*.py"))
 
@@ -17,7 +23,8 @@ def test_there_are_examples():
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=lambda p: p.name)
 def test_example_runs(example, tmp_path):
-    env = dict(os.environ, MPLBACKEND="Agg", MPLCONFIGDIR=str(tmp_path / "mpl"))
+    env = dict(os.environ, MPLBACKEND="Agg", MPLCONFIGDIR=str(tmp_path / "mpl"),
+               PYTHONPATH=os.pathsep.join([PACKAGE_ROOT, os.environ.get("PYTHONPATH", "")]))
     result = subprocess.run([sys.executable, str(example), str(tmp_path / "out")],
                             capture_output=True, text=True, cwd=tmp_path, env=env, timeout=600)
     assert result.returncode == 0, result.stderr
