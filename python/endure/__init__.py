@@ -80,13 +80,15 @@ class Simulation(_endure.Simulation):
       alive       bool
       distance_m  distance travelled (m), float64
 
-    metrics() is the summary dict of the run so far, equal to endure.run() with as many
-    iterations. With record_every=k every k-th iteration is recorded; write_recording(path)
+    metrics() is the summary dict of the run so far, folded as endure.run() folds it: stepped
+    to its scenario's iterations, it equals endure.run() of the same scenario, policy and seed,
+    key for key (the scenario hash names the iterations too). With record_every=k every k-th iteration is recorded; write_recording(path)
     saves the recording for `endure view` / `endure render` / endure.read_recording().
     """
 
     def __init__(self, scenario=None, policy="energy-aware", seed=1, overrides={},
                  record_every=None):
+        """See help(endure.Simulation)."""
         super().__init__(
             _convert.scenario_argument(scenario),
             policy or "",

@@ -17,6 +17,7 @@ import os
 import pathlib
 import sys
 import tempfile
+import textwrap
 
 from . import _convert, _endure
 
@@ -37,16 +38,17 @@ def unit_of(name):
 
 
 def axis_title(name):
-    """"wait_for_charger_s" -> "wait for charger (s)"; a unitless count gets "(count)"."""
+    """"wait_for_charger_s" -> "wait for charger (s)", "comms.comm_range_m" -> "comm range (m)";
+    without a unit suffix, a value is "(value)" and anything else "(count)"."""
     last = name.rsplit(".", 1)[-1]
     unit = unit_of(name)
-    text = name
     for suffix, u in _UNITS:
         if last.endswith(suffix) and u == unit:
-            text = name[: len(name) - len(suffix)]
+            last = last[: len(last) - len(suffix)]
             break
-    text = text.replace("_", " ")
-    return f"{text} ({unit or 'count'})"
+    if not unit:
+        unit = "value" if "value" in last else "count"
+    return f"{last.replace('_', ' ')} ({unit})"
 
 
 def read_runs(folder):
@@ -86,6 +88,12 @@ def _settings(row):
             value = value[1:-1]
         settings[key] = value
     return settings
+
+
+def _group_label(row):
+    """A run's configuration label without its policy (the bar's colour says that)."""
+    words = [w for w in str(row["configuration"]).split(" ") if not w.startswith("policy.name=")]
+    return " ".join(words) or row["policy"]
 
 
 def swept_keys(rows):
@@ -143,7 +151,7 @@ def figure_data(rows, metric):
             x = settings[x_key]
         else:
             series = row["policy"]
-            x = label or row["configuration"]
+            x = _group_label(row)
         cell = groups.setdefault((row["iterations"], series, x), [])
         if value is not None:
             cell.append(float(value))
@@ -199,21 +207,25 @@ def _draw(plt, data, iterations, dt_s_note):
         ax.set_xlim(min(xs), max(xs))
     else:
         groups = list(dict.fromkeys(p["x"] for p in points))
-        width = 0.8 / max(len(series), 1)
-        for k, name in enumerate(series):
-            ps = {p["x"]: p for p in points if p["series"] == name}
-            xs = [g + (k - (len(series) - 1) / 2) * width for g in range(len(groups))
-                  if groups[g] in ps]
-            means = [ps[g]["mean"] for g in groups if g in ps]
-            err_low = [ps[g]["mean"] - ps[g]["ci_low"] for g in groups if g in ps]
-            err_high = [ps[g]["ci_high"] - ps[g]["mean"] for g in groups if g in ps]
-            ax.bar(xs, means, width * 0.95, color=colours[k % len(colours)], label=name,
-                   yerr=[err_low, err_high], capsize=3, error_kw={"linewidth": 1})
+        per_group = max(sum(1 for p in points if p["x"] == g) for g in groups)
+        width = 0.8 / per_group
+        labelled = set()
+        for g, group in enumerate(groups):
+            here = [p for p in points if p["x"] == group]  # one bar per policy, centred
+            for k, p in enumerate(here):
+                colour = colours[series.index(p["series"]) % len(colours)]
+                label = None if p["series"] in labelled else p["series"]
+                labelled.add(p["series"])
+                ax.bar(g + (k - (len(here) - 1) / 2) * width, p["mean"], width * 0.95,
+                       color=colour, label=label,
+                       yerr=[[p["mean"] - p["ci_low"]], [p["ci_high"] - p["mean"]]],
+                       capsize=3, error_kw={"linewidth": 1})
         ax.set_xticks(range(len(groups)))
-        long_labels = max((len(str(g)) for g in groups), default=0) > 12 or len(groups) > 6
-        ax.set_xticklabels([str(g) for g in groups], rotation=30 if long_labels else 0,
-                           ha="right" if long_labels else "center", fontsize="small")
-        ax.set_xlabel("setting" if any(p["x"] for p in points) else "")
+        names = [textwrap.fill(str(g), 22) for g in groups]
+        crowded = len(groups) > 5 or sum(len(str(g)) + 4 for g in groups) > 70
+        ax.set_xticklabels(names, rotation=25 if crowded else 0, ha="right" if crowded else
+                           "center", fontsize="small")
+        fig.set_size_inches(max(7.0, 1.1 * len(groups) + 2.0), 4.8 if crowded else 4.2)
     low, high = data["bounds"]
     top = max([p["ci_high"] for p in points] + [p["mean"] for p in points] + [0.0])
     ax.set_ylim(bottom=low if math.isfinite(low) else None,

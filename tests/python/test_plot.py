@@ -83,7 +83,8 @@ def test_no_numeric_key_gives_grouped_bars_per_run_length(tmp_path):
 
 def test_units_in_axis_titles():
     assert endure.plot.axis_title("wait_for_charger_s") == "wait for charger (s)"
-    assert endure.plot.axis_title("comms.comm_range_m") == "comms.comm range (m)"
+    assert endure.plot.axis_title("comms.comm_range_m") == "comm range (m)"
+    assert endure.plot.axis_title("treasure_value_delivered") == "treasure value delivered (value)"
     assert endure.plot.axis_title("energy_end_pct") == "energy end (%)"
     assert endure.plot.axis_title("treasures_delivered") == "treasures delivered (count)"
 
