@@ -1,6 +1,7 @@
 // endure.Simulation: a run stepped from Python, its per-robot columns as read-only numpy views
 // of the world's own storage (no copies), its metrics as `endure run --json` gives them, and an
 // optional recording.
+#include <algorithm>
 #include <cstddef>
 #include <memory>
 
@@ -39,12 +40,23 @@ class PySimulation {
           scenario, scenario.def().policy.name, scenario.def().seed, record_every));
   }
 
-  // Exactly the loop of run_simulation(): step, fold the metrics, observe.
+  // Exactly the loop of run_simulation(): step, fold the metrics, observe. The GIL is released
+  // while it runs; between chunks of iterations Ctrl-C (a pending signal) stops it, after a
+  // whole iteration, raising KeyboardInterrupt.
   void step(std::int64_t n) {
-    for (std::int64_t k = 0; k < n; ++k) {
-      sim_.step();
-      metrics_.record(sim_);
-      if (recorder_) recorder_->observe(sim_);
+    constexpr std::int64_t kChunkIterations = 4096;
+    for (std::int64_t done = 0; done < n;) {
+      const std::int64_t chunk = std::min(kChunkIterations, n - done);
+      {
+        const py::gil_scoped_release release;
+        for (std::int64_t k = 0; k < chunk; ++k) {
+          sim_.step();
+          metrics_.record(sim_);
+          if (recorder_) recorder_->observe(sim_);
+        }
+      }
+      done += chunk;
+      if (done < n && PyErr_CheckSignals() != 0) throw py::error_already_set();
     }
   }
 
@@ -128,8 +140,8 @@ for `endure view` / `endure render` / endure.read_recording().)")
            }),
            py::arg("scenario"), py::arg("policy"), py::arg("seed"), py::arg("overrides"),
            py::arg("record_every"))
-      .def("step", &PySimulation::step, py::arg("n") = 1, py::call_guard<py::gil_scoped_release>(),
-           "Advances n iterations (0.033 s each).")
+      .def("step", &PySimulation::step, py::arg("n") = 1,
+           "Advances n iterations (0.033 s each); Ctrl-C stops it between iterations.")
       .def_property_readonly(
           "iteration", [](const PySimulation& s) { return s.sim().world().iteration; },
           "Iterations run so far.")

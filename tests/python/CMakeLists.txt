@@ -8,6 +8,7 @@ set(ENDURE_PYTHON_TESTS
   test_sweep.py
   test_examples.py
   test_plot.py
+  test_install.py
 )
 foreach(suite ${ENDURE_PYTHON_TESTS})
   get_filename_component(name ${suite} NAME_WE)
@@ -15,5 +16,5 @@ foreach(suite ${ENDURE_PYTHON_TESTS})
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
       ${CMAKE_CURRENT_SOURCE_DIR}/${suite})
   set_tests_properties(python.${name} PROPERTIES LABELS python ENVIRONMENT
-    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ENDURE_CLI=$<TARGET_FILE:endure_cli>;ENDURE_SOURCE_DIR=${CMAKE_SOURCE_DIR};MPLBACKEND=Agg")
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;ENDURE_CLI=$<TARGET_FILE:endure_cli>;ENDURE_SOURCE_DIR=${CMAKE_SOURCE_DIR};ENDURE_BUILD_DIR=${CMAKE_BINARY_DIR};MPLBACKEND=Agg")
 endforeach()

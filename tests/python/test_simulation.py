@@ -1,6 +1,9 @@
 """endure.Simulation: stepping, zero-copy read-only views, metrics equal to endure.run."""
 
 import gc
+import os
+import signal
+import threading
 
 import numpy as np
 import pytest
@@ -80,3 +83,18 @@ def test_time_and_repr():
     assert sim.time_s == pytest.approx(0.33)
     assert "iteration 10" in repr(sim)
     assert sim.scenario.seed == 1 and sim.scenario.policy == "energy-aware"
+
+
+def test_ctrl_c_stops_a_long_step_after_a_whole_iteration():
+    sim = endure.Simulation()
+    timer = threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.step(10**12)  # years of CPU time: only the interrupt ends it
+    finally:
+        timer.cancel()
+    stopped_at = sim.iteration
+    assert 0 < stopped_at < 10**12
+    sim.step()
+    assert sim.iteration == stopped_at + 1
