@@ -40,20 +40,20 @@ class PySimulation {
           scenario, scenario.def().policy.name, scenario.def().seed, record_every));
   }
 
-  // Exactly the loop of run_simulation(): step, fold the metrics, observe. The GIL is released
-  // while it runs; between chunks of iterations Ctrl-C (a pending signal) stops it, after a
+  // Exactly the loop of run_simulation(): step, fold the metrics, observe. Other Python threads
+  // run meanwhile (the GIL is released) unless n is small, where releasing it would cost more
+  // than the steps; between chunks of iterations Ctrl-C (a pending signal) stops it, after a
   // whole iteration, raising KeyboardInterrupt.
   void step(std::int64_t n) {
     constexpr std::int64_t kChunkIterations = 4096;
+    constexpr std::int64_t kReleaseFromIterations = 16;
     for (std::int64_t done = 0; done < n;) {
       const std::int64_t chunk = std::min(kChunkIterations, n - done);
-      {
+      if (chunk >= kReleaseFromIterations) {
         const py::gil_scoped_release release;
-        for (std::int64_t k = 0; k < chunk; ++k) {
-          sim_.step();
-          metrics_.record(sim_);
-          if (recorder_) recorder_->observe(sim_);
-        }
+        steps(chunk);
+      } else {
+        steps(chunk);
       }
       done += chunk;
       if (done < n && PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -75,6 +75,14 @@ class PySimulation {
   const Simulation& sim() const { return sim_; }
 
  private:
+  void steps(std::int64_t n) {
+    for (std::int64_t k = 0; k < n; ++k) {
+      sim_.step();
+      metrics_.record(sim_);
+      if (recorder_) recorder_->observe(sim_);
+    }
+  }
+
   Simulation sim_;
   RunMetrics metrics_;
   std::unique_ptr<RecordingWriter> recorder_;

@@ -74,6 +74,30 @@ def main():
     print(f"  step() + reading sim.poses:           {poses_s * us:8.2f} us per iteration "
           f"(+{(poses_s - cpp_s) * us:.2f} us)")
 
+    # The binding's own cost, without any simulation work: a call that steps nothing, and
+    # making the poses view.
+    calls = 200000
+    idle = endure.Simulation(policy="energy-aware")
+
+    def empty_calls():
+        step = idle.step
+        for _ in range(calls):
+            step(0)
+
+    def poses_reads():
+        for _ in range(calls):
+            idle.poses
+
+    def python_loop_only():
+        for _ in range(calls):
+            pass
+
+    loop_overhead_s = best(python_loop_only, args.repeat)
+    print(f"  step(0) call alone:                   "
+          f"{(best(empty_calls, args.repeat) - loop_overhead_s) / calls * 1e6:8.2f} us")
+    print(f"  sim.poses view alone:                 "
+          f"{(best(poses_reads, args.repeat) - loop_overhead_s) / calls * 1e6:8.2f} us")
+
     def python_run():
         endure.run()
 
