@@ -5,7 +5,6 @@
 #include <cstddef>
 #include <memory>
 
-#include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
@@ -60,11 +59,7 @@ class PySimulation {
     }
   }
 
-  std::string metrics_json() const {
-    RunSummary summary = metrics_.summary(sim_);
-    summary.world_hash = fmt::format("{:016x}", world_hash(sim_.world()));
-    return summary_to_json(summary);
-  }
+  std::string metrics_json() const { return summary_to_json(finish_summary(sim_, metrics_)); }
 
   void write_recording(const py::object& path) const {
     if (!recorder_)

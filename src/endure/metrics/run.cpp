@@ -36,9 +36,14 @@ RunSummary run_simulation(const Scenario& scenario, const RunRequest& request,
     metrics.record(sim);
     if (observer) observer(sim);
   }
+  return finish_summary(sim, metrics);
+}
+
+RunSummary finish_summary(const Simulation& sim, const RunMetrics& metrics) {
   RunSummary summary = metrics.summary(sim);
   summary.world_hash = fmt::format("{:016x}", world_hash(sim.world()));
-  add_budget_metrics(analyze_energy_budget(scenario, sim.planner(), iterations), summary);
+  add_budget_metrics(analyze_energy_budget(sim.scenario(), sim.planner(), sim.world().iteration),
+                     summary);
   return summary;
 }
 

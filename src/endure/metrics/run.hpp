@@ -24,6 +24,11 @@ using StepObserver = std::function<void(const Simulation&)>;
 RunSummary run_simulation(const Scenario& scenario, const RunRequest& request,
                           const StepObserver& observer = {});
 
+/// The summary of `sim` as stepped so far, `metrics` having recorded every step: the metrics,
+/// the world hash and the scenario's energy budget for a run of as many iterations. What
+/// run_simulation() returns at its end, and Python's Simulation.metrics() at any iteration.
+RunSummary finish_summary(const Simulation& sim, const RunMetrics& metrics);
+
 /// 64-bit FNV-1a hash over the bits of every robot's pose, energy and state, the sites' state
 /// and the delivered totals: equal hashes mean bit-identical worlds (golden determinism test).
 std::uint64_t world_hash(const WorldState& world);
