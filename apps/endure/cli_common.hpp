@@ -29,11 +29,32 @@ struct ScenarioOptions {
 /// before CLI11 converts the text, which would otherwise clamp an overflowing number silently.
 CLI::Validator whole_number_at_most(std::uint64_t max);
 
+/// A CLI11 check on the text of an integer option: a whole number in [lo, hi], with a message
+/// that states the bounds readably ("at least 1" when hi is the type's maximum).
+CLI::Validator whole_number_in(std::int64_t lo, std::int64_t hi);
+
+/// A CLI11 check on the text of a real option: a finite number in [lo, hi] (NaN, inf and
+/// overflowing text such as 1e999 are refused), bounds printed in shortest form.
+CLI::Validator real_number_in(double lo, double hi);
+
 /// Adds the positional SCENARIO argument and --set to `cmd`.
 void add_scenario_options(CLI::App& cmd, ScenarioOptions& options);
 
 /// Loads, overrides and validates; throws InputError listing every problem.
 Scenario load_scenario(const ScenarioOptions& options);
+
+/// A file a command reads or writes, with the argument or option that names it.
+struct NamedPath {
+  std::string option;  ///< e.g. "--out", "recording"
+  std::string path;
+};
+
+/// Refuses (InputError, exit code 2) an output that is one of the inputs (same device and
+/// inode, so links and other spellings of the path count) or the same file as another output.
+/// Call it before reading anything: a refused command writes nothing and leaves inputs as
+/// they are.
+void refuse_outputs_over_inputs(const std::vector<NamedPath>& inputs,
+                                const std::vector<NamedPath>& outputs);
 
 /// Runs `body`, turning InputError into messages on stderr and exit code 2, and any other
 /// exception into a message and exit code 1. Returns the exit code.

@@ -205,7 +205,7 @@ void add_bench_command(CLI::App& app, int& exit_code) {
                   "Robot counts to measure (default 5 ... 10000; 5, 100, 1000 for several "
                   "policies)")
       ->delimiter(',')
-      ->check(CLI::Range(std::int64_t{2}, std::int64_t{100000}));
+      ->check(whole_number_in(2, 100000));
   cmd->add_option("--policy", options->policies,
                   "Policy to run, a comma-separated list, or all (side by side, ratios to the "
                   "first)")
@@ -213,11 +213,11 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("--set", options->set, "Override a scenario key on the scene: key=value");
   cmd->add_option("--seconds", options->seconds, "Minimum timed seconds per robot count")
-      ->check(CLI::Range(0.0, 3600.0))
+      ->check(real_number_in(0.0, 3600.0))
       ->capture_default_str();
   cmd->add_option("--repeat", options->repeat,
                   "Runs per robot count, interleaved; reports the median run and the range")
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{1000}))
+      ->check(whole_number_in(1, 1000))
       ->capture_default_str();
   cmd->add_option("--seed", options->seed, "Seed of the scene's initial poses")
       ->check(whole_number_at_most(std::numeric_limits<std::uint64_t>::max()))

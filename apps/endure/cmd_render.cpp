@@ -1,6 +1,7 @@
 #include "cmd_render.hpp"
 
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "cli_common.hpp"
@@ -30,8 +31,12 @@ int render(const RenderCliOptions& o) {
   if (o.out.empty() && o.video.empty() && o.battery_plot.empty())
     throw InputError("", "render",
                      "nothing to do: give -o FRAME, --video FILE or --battery-plot FILE");
+  refuse_outputs_over_inputs(
+      {{"recording", o.recording}},
+      {{"--out", o.out}, {"--video", o.video}, {"--battery-plot", o.battery_plot}});
   const Recording recording = read_recording(o.recording);
-  if (recording.frames.empty()) throw InputError(o.recording, "", "the recording has no frames");
+  if (recording.frames.empty())
+    throw InputError(o.recording, "", "the recording has no frames to draw");
   if (!o.out.empty()) {
     const std::size_t frame =
         o.at < 0 ? recording.frames.size() - 1 : recording.frame_at_iteration(o.at);
@@ -71,21 +76,21 @@ void add_render_command(CLI::App& app, int& exit_code) {
       ->required();
   cmd->add_option("--at", options->at,
                   "Iteration to draw (the last recorded at or before it; default: the last)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_in(0, std::numeric_limits<std::int64_t>::max()));
   cmd->add_option("-o,--out", options->out, "Frame picture, .png or .svg");
   cmd->add_option("--video", options->video, "Video file (e.g. out.mp4), encoded with ffmpeg");
-  cmd->add_option("--fps", options->fps, "Video frames per second")->check(CLI::Range(1, 240));
+  cmd->add_option("--fps", options->fps, "Video frames per second")->check(whole_number_in(1, 240));
   cmd->add_option("--stride", options->stride,
                   "Video: use every N-th recorded frame (default: at most 1800 frames)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_in(1, std::numeric_limits<std::int64_t>::max()));
   cmd->add_option("--battery-plot", options->battery_plot,
                   "Battery of each robot over time, .png or .svg");
   cmd->add_option("--width", options->render.width_px, "Picture width (px)")
-      ->check(CLI::Range(64, 8192));
+      ->check(whole_number_in(64, 8192));
   cmd->add_option("--height", options->render.height_px, "Picture height (px)")
-      ->check(CLI::Range(64, 8192));
+      ->check(whole_number_in(64, 8192));
   cmd->add_option("--trail", options->render.trail_s, "Trail length behind each robot (s)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(real_number_in(0.0, 1e9));
   cmd->callback([options, &exit_code] { exit_code = guarded([&] { return render(*options); }); });
 }
 

@@ -72,6 +72,17 @@ void write_reproduce_plots(const ScenarioDef& base, const ReproduceReport& repor
 int reproduce(const ReproduceCliOptions& o) {
   // Load and validate everything before any run or any file, so bad input writes nothing.
   if (!o.out_dir.empty()) require_output_folder(o.out_dir);
+  for (std::size_t k = 0; k < o.iterations.size(); ++k)
+    if (std::find(o.iterations.begin(), o.iterations.begin() + static_cast<std::ptrdiff_t>(k),
+                  o.iterations[k]) != o.iterations.begin() + static_cast<std::ptrdiff_t>(k))
+      throw InputError("--iterations", "",
+                       fmt::format("run length {} is given twice", o.iterations[k]));
+  if (!o.out_dir.empty()) {
+    std::vector<NamedPath> outputs;
+    for (const char* name : {"runs.csv", "summary.json", "tables.md"})
+      outputs.push_back({"--out", (std::filesystem::path(o.out_dir) / name).string()});
+    refuse_outputs_over_inputs({{"scenario", o.scenario.file}}, outputs);
+  }
   const Scenario base = load_scenario(o.scenario);
   ReproduceOptions options;
   options.seeds = o.seeds;
@@ -116,11 +127,11 @@ void add_reproduce_command(CLI::App& app, int& exit_code) {
       "Reproduce the paper's Tables 1 and 2 over many seeds, with 95% CIs and verdicts");
   add_scenario_options(*cmd, options->scenario);
   cmd->add_option("--seeds", options->seeds, "Seeds 1..N per configuration (default 30)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{100000}));
+      ->check(whole_number_in(1, 100000));
   cmd->add_option("--iterations", options->iterations,
                   "Run lengths, comma-separated (default 1000,10000)")
       ->delimiter(',')
-      ->check(CLI::Range(std::int64_t{1}, std::int64_t{100'000'000}));
+      ->check(whole_number_in(1, 100'000'000));
   cmd->add_option("--jobs", options->jobs, "Parallel runs (default: all cores)");
   cmd->add_option("--out", options->out_dir,
                   "Write tables.md, runs.csv, summary.json and plots/ here");

@@ -1,6 +1,7 @@
 #include "cmd_run.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -80,6 +81,11 @@ void print_table(const RunSummary& s, double dt_s, std::ostream& out) {
 int run(const RunOptions& o) {
   ScenarioOptions so = o.scenario;
   so.flags = run_option_flags(o.policy, o.seed, o.iterations);
+  std::vector<NamedPath> outputs{{"--record", o.record}, {"--timeseries", o.timeseries}};
+  if (!o.out_dir.empty())
+    for (const char* name : {"scenario.toml", "robots.csv", "summary.json"})
+      outputs.push_back({"--out", (std::filesystem::path(o.out_dir) / name).string()});
+  refuse_outputs_over_inputs({{"scenario", o.scenario.file}}, outputs);
   const Scenario scenario = load_scenario(so);
   RunRequest request;
   request.seed = scenario.def().seed;
@@ -124,17 +130,17 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->check(whole_number_at_most(std::numeric_limits<std::int64_t>::max()));
   cmd->add_option("--iterations", options->iterations,
                   "Iterations of 0.033 s (default: the scenario's iterations)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(whole_number_in(0, 1'000'000'000));
   cmd->add_flag("--json", options->json, "Print one JSON object instead of a table");
   cmd->add_option("--out", options->out_dir, "Write summary.json, robots.csv, scenario.toml here");
   cmd->add_option("--record", options->record, "Write a recording of the run (endure view/render)");
   cmd->add_option("--record-every", options->record_every, "Record every k-th iteration")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_in(1, std::numeric_limits<std::int64_t>::max()));
   cmd->add_option("--timeseries", options->timeseries,
                   "Write every robot's pose, energy, state and task to this CSV");
   cmd->add_option("--timeseries-every", options->timeseries_every,
                   "A time series row block every k-th iteration (default 1)")
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number_in(1, std::numeric_limits<std::int64_t>::max()));
   cmd->callback([options, &exit_code] { exit_code = guarded([&] { return run(*options); }); });
 }
 

@@ -12,6 +12,7 @@
 #include "endure/experiments/stats.hpp"
 #include "endure/experiments/sweep.hpp"
 #include "endure/io/folder_lock.hpp"
+#include "endure/io/input_file.hpp"
 #include "endure/io/results_csv.hpp"
 
 namespace endure::cli {
@@ -36,6 +37,10 @@ int sweep(const SweepCliOptions& o) {
   // Parse and check everything first: a bad sweep file must leave no output folder behind.
   const Shard shard = parse_shard(o.shard);
   require_output_folder(o.out_dir);
+  std::vector<NamedPath> outputs;
+  for (const char* name : {"runs.csv", "summary.md", "summary.csv"})
+    outputs.push_back({"--out", (std::filesystem::path(o.out_dir) / name).string()});
+  refuse_outputs_over_inputs({{"sweep", o.file}}, outputs);
   SweepDef def = load_sweep_file(o.file);
   if (!o.seeds.empty()) def.seeds = parse_seeds(o.seeds);
   if (!o.scenario.empty()) def.scenario_file = o.scenario == "paper" ? "" : o.scenario;
@@ -66,6 +71,14 @@ int sweep(const SweepCliOptions& o) {
 
 int collate_dirs(const CollateCliOptions& o) {
   require_output_folder(o.out_dir);
+  // A shard folder as --out would have its own runs.csv replaced by the merge.
+  std::vector<NamedPath> inputs;
+  for (const std::string& dir : o.dirs) {
+    inputs.push_back({"dirs", (std::filesystem::path(dir) / "runs.csv").string()});
+    refuse_special_file(inputs.back().path, "runs.csv");  // a FIFO would block the reader
+  }
+  refuse_outputs_over_inputs(inputs,
+                             {{"--out", (std::filesystem::path(o.out_dir) / "runs.csv").string()}});
   const CsvTable merged = collate(o.dirs, o.out_dir);
   write_metric_plots(merged, sweep_plot_metrics(),
                      (std::filesystem::path(o.out_dir) / "plots").string());

@@ -18,13 +18,14 @@ struct ViewOptions {
 };
 
 int view(const ViewOptions& o) {
-  const Recording recording = read_recording(o.recording);
   const std::string out =
       o.out.empty() ? std::filesystem::path(o.recording).replace_extension(".html").string()
                     : o.out;
-  write_replay_html(out, recording);
-  std::cerr << "endure view: wrote " << out << " (" << recording.frames.size() << " frames, "
-            << recording.meta.robot_count() << " robots)\n";
+  refuse_outputs_over_inputs({{"recording", o.recording}}, {{"--out", out}});
+  // Frame by frame: the decoded recording is never held whole (docs/reliability.md).
+  const ReplayPageSize size = write_replay_html_file(o.recording, out);
+  std::cerr << "endure view: wrote " << out << " (" << size.frames << " frames, " << size.robots
+            << " robots)\n";
   return 0;
 }
 

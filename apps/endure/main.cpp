@@ -14,6 +14,7 @@
 #include "cmd_sweep.hpp"
 #include "cmd_trace.hpp"
 #include "cmd_view.hpp"
+#include "endure/io/temp_cleanup.hpp"
 #include "endure/metrics/run_metrics.hpp"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
       "endure: energy-aware multi-robot task allocation on a Robotarium-faithful simulator"};
   app.set_version_flag("--version", endure::endure_version());
   app.require_subcommand(1);
+  // An interrupted write removes its temporary files instead of leaving them behind.
+  endure::install_temp_cleanup_handlers();
   int exit_code = 0;
   endure::cli::add_run_command(app, exit_code);
   endure::cli::add_analyze_command(app, exit_code);

@@ -179,7 +179,8 @@ TEST(Cli, HugeInputsAreRefusedWithExitTwoAndTheLimit) {
     std::string args, needle;
   };
   const Case cases[] = {
-      {"run --iterations 1000000000000000", "iterations: must be in [0, 1000000000]"},
+      {"run --iterations 1000000000000000",
+       "--iterations: '1000000000000000' must be a whole number in 0..1000000000"},
       {"run --set robots.count=1000000000", "robots.count: must be in [1, 100000]"},
       {"run " + deep_path, deep_path + ": keys/arrays/tables nested"},
       {"run " + huge_toml, huge_toml + ": file is 1099511627776 bytes; the limit is 8388608"},

@@ -6,4 +6,5 @@ endure_add_test(io
   render_test.cpp
   input_limits_test.cpp
   fuzz_regression_test.cpp
+  adversarial_input_test.cpp
 )

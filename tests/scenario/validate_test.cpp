@@ -201,7 +201,7 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
       {"E_min above 100", [](ScenarioDef& d) { d.policy.min_energy_pct = 101; },
        "policy.min_energy_pct", "[0, 100]"},
       {"deadlock noise above pi", [](ScenarioDef& d) { d.policy.deadlock_noise_rad = 4; },
-       "policy.deadlock_noise_rad", "[0, 3.141593]"},
+       "policy.deadlock_noise_rad", "[0, 3.141592653589793]"},
       {"greedy target below threshold",
        [](ScenarioDef& d) { d.policy.greedy_charge_target_pct = 20; },
        "policy.greedy_charge_target_pct", "above greedy_low_battery_pct"},
@@ -229,6 +229,53 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
          d.faults.station_outages = {{0, 10.0, 10.0}};
        },
        "faults.station_outages[0].until_s", "must be after from_s (10)"},
+      {"dt of 1e308 (every position turns inf)", [](ScenarioDef& d) { d.dt_s = 1e308; }, "dt_s",
+       "magnitude 1e+308 is above the limit of 1000000000"},
+      {"dt above a second", [](ScenarioDef& d) { d.dt_s = 2.0; }, "dt_s", "must be at most 1 s"},
+      {"absurd speed", [](ScenarioDef& d) { d.robots.params.max_speed_mps = 1e12; },
+       "robots.max_speed_mps", "above the limit of 1000000000"},
+      {"absurd treasure value", [](ScenarioDef& d) { d.sites.treasures[1].value = 1e300; },
+       "sites.treasures[1].value", "above the limit"},
+      {"arena beyond the coordinate limit", [](ScenarioDef& d) { d.arena.x_max_m = 2e6; },
+       "arena.x_max_m", "must be in [-1000000, 1000000] m, got 2000000"},
+      {"bowtie polygon (crossing edges, non-zero area)",
+       [](ScenarioDef& d) {
+         d.obstacles.polygons = {{{{0.1, 0.1}, {0.5, 0.1}, {0.1, 0.4}, {0.5, 0.5}}}};
+       },
+       "obstacles.polygons[0].vertices_m", "not simple: edges 1-2 and 3-0 cross"},
+      {"pentagram",
+       [](ScenarioDef& d) {
+         std::vector<Vec2> star;
+         for (int k = 0; k < 5; ++k)
+           star.push_back(
+               {0.3 * std::cos(4.0 * M_PI * k / 5.0), 0.5 + 0.3 * std::sin(4.0 * M_PI * k / 5.0)});
+         d.obstacles.polygons = {{star}};
+       },
+       "obstacles.polygons[0].vertices_m", "not simple"},
+      {"a vertex touching another edge",
+       [](ScenarioDef& d) {
+         d.obstacles.polygons = {{{{0.0, 0.3}, {0.4, 0.3}, {0.4, 0.6}, {0.2, 0.3}, {0.0, 0.6}}}};
+       },
+       "obstacles.polygons[0].vertices_m", "not simple"},
+      {"a repeated vertex",
+       [](ScenarioDef& d) {
+         d.obstacles.polygons = {{{{0.1, 0.1}, {0.5, 0.1}, {0.5, 0.1}, {0.3, 0.4}}}};
+       },
+       "obstacles.polygons[0].vertices_m", "vertices 1 and 2 coincide"},
+      {"an edge folding back",
+       [](ScenarioDef& d) {
+         d.obstacles.polygons = {{{{0.1, 0.1}, {0.5, 0.1}, {0.3, 0.1}, {0.3, 0.4}}}};
+       },
+       "obstacles.polygons[0].vertices_m", "folds back"},
+      {"a polygon over the vertex limit",
+       [](ScenarioDef& d) {
+         std::vector<Vec2> ring;
+         for (int k = 0; k < 10001; ++k)
+           ring.push_back({0.2 * std::cos(2.0 * M_PI * k / 10001.0),
+                           0.5 + 0.2 * std::sin(2.0 * M_PI * k / 10001.0)});
+         d.obstacles.polygons = {{ring}};
+       },
+       "obstacles.polygons[0].vertices_m", "has 10001 vertices; the limit is 10000"},
       {"outage starting before the run",
        [](ScenarioDef& d) {
          d.faults.station_outages = {{0, -1.0, 10.0}};
@@ -242,6 +289,37 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
     EXPECT_TRUE(has_problem(problems, c.key, c.message))
         << c.what << ": expected " << c.key << ": ..." << c.message << "...; got\n"
         << dump(problems);
+  }
+}
+
+TEST(Validate, SimplePolygonsOfEveryShapeAreAccepted) {
+  const std::vector<std::vector<Vec2>> shapes = {
+      {{-0.4, -0.45}, {0.4, -0.45}, {0.4, -0.35}, {-0.4, -0.35}},                // rectangle
+      {{0.0, 0.3}, {0.2, 0.6}, {0.4, 0.3}},                                      // clockwise
+      {{0.0, 0.3}, {0.4, 0.3}, {0.4, 0.4}, {0.1, 0.4}, {0.1, 0.7}, {0.0, 0.7}},  // concave L
+      {{0.0, 0.3}, {0.2, 0.3}, {0.4, 0.3}, {0.4, 0.6}, {0.0, 0.6}}};             // collinear vertex
+  for (const auto& shape : shapes) {
+    ScenarioDef def = paper_scenario_def();
+    def.obstacles.polygons = {{shape}};
+    std::vector<InputProblem> polygon_problems;
+    for (const InputProblem& p : validate(def))
+      if (p.key.rfind("obstacles.", 0) == 0) polygon_problems.push_back(p);
+    EXPECT_EQ(dump(polygon_problems), dump({})) << shape.size() << " vertices";
+  }
+}
+
+TEST(Validate, AHugeArenaIsReportedOnTheArenaInReadableNumbers) {
+  ScenarioDef def = paper_scenario_def();
+  def.arena.x_min_m = -1e308;
+  def.arena.x_max_m = 1e308;
+  const auto problems = validate(def);
+  EXPECT_TRUE(has_problem(problems, "arena.x_min_m", "magnitude 1e+308")) << dump(problems);
+  EXPECT_TRUE(has_problem(problems, "arena.x_max_m", "magnitude 1e+308")) << dump(problems);
+  for (const InputProblem& p : problems) {
+    // The placement check would compute with an infinite width; it must stay silent.
+    EXPECT_NE(p.key, "robots.min_spacing_m") << dump(problems);
+    EXPECT_NE(p.key, "robots.count") << dump(problems);
+    EXPECT_LT(p.message.size(), 200u) << p.message;
   }
 }
 

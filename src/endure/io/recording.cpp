@@ -5,9 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -48,7 +46,9 @@ class Encoder {
 // Bounds-checked little-endian decoder; any overrun is an InputError naming the byte offset.
 class Decoder {
  public:
-  Decoder(std::string_view bytes, const std::string& source) : bytes_(bytes), source_(source) {}
+  /// `base`: the offset of `bytes` in the file, for messages (a reader decodes piece by piece).
+  Decoder(std::string_view bytes, const std::string& source, std::uint64_t base = 0)
+      : bytes_(bytes), source_(source), base_(base) {}
   std::size_t offset() const { return pos_; }
   bool done() const { return pos_ == bytes_.size(); }
   std::uint8_t u8() { return static_cast<std::uint8_t>(uint_le(1)); }
@@ -65,9 +65,9 @@ class Decoder {
     return s;
   }
   [[noreturn]] void fail(const std::string& what) const {
-    throw InputError(
-        source_, "",
-        "not a valid endure recording: " + what + " (at byte " + std::to_string(pos_) + ")");
+    throw InputError(source_, "",
+                     "not a valid endure recording: " + what + " (at byte " +
+                         std::to_string(base_ + pos_) + ")");
   }
   void need(std::size_t n) const {
     if (bytes_.size() - pos_ < n) fail("truncated");
@@ -86,6 +86,7 @@ class Decoder {
   }
   std::string_view bytes_;
   const std::string& source_;
+  std::uint64_t base_ = 0;
   std::size_t pos_ = 0;
 };
 
@@ -246,6 +247,10 @@ RecordingFrame decode_frame(Decoder& d, const RecordingMeta& meta) {
     f.pose[i].y = d.f32();
     f.pose[i].theta = d.f32();
     f.energy_pct[i] = d.f32();
+    if (!std::isfinite(f.pose[i].x) || !std::isfinite(f.pose[i].y) ||
+        !std::isfinite(f.pose[i].theta) || !std::isfinite(f.energy_pct[i]))
+      d.fail("robot " + std::to_string(i) + " of iteration " + std::to_string(f.iteration) +
+             " has a pose or energy that is not a finite number");
     const std::uint8_t state = d.u8();
     if (state >= kRobotStateCount) d.fail("robot state out of range");
     f.state[i] = static_cast<RobotState>(state);
@@ -301,9 +306,12 @@ RecordingFrame decode_frame(Decoder& d, const RecordingMeta& meta) {
     ev.bin = d.i16();
     check_index(d, ev.bin, meta.bin_m.size(), "event bin");
     ev.value = d.f32();
+    if (!std::isfinite(ev.value)) d.fail("an event value is not a finite number");
   }
   f.treasures_delivered = d.i64();
   f.treasure_value_delivered = d.f64();
+  if (!std::isfinite(f.treasure_value_delivered))
+    d.fail("the delivered value is not a finite number");
   f.deaths = d.u32();
   if (d.offset() != end) d.fail("frame length does not match its contents");
   return f;
@@ -484,54 +492,114 @@ std::string meta_problem(const RecordingMeta& m) {
     return "the arena is empty or not finite";
   if (!(m.dt_s > 0.0) || !std::isfinite(m.dt_s)) return "dt_s must be a positive number";
   if (m.record_every < 1) return "record_every must be at least 1";
+  std::vector<double> numbers{m.arrival_radius_m, m.comm_range_m, m.min_energy_pct};
+  for (const auto* points : {&m.treasure_m, &m.bin_m, &m.station_m})
+    for (const Vec2& p : *points) numbers.insert(numbers.end(), {p.x, p.y});
+  for (const auto& [centre, radius] : m.disc_obstacles)
+    numbers.insert(numbers.end(), {centre.x, centre.y, radius});
+  for (const auto& polygon : m.polygon_obstacles)
+    for (const Vec2& p : polygon) numbers.insert(numbers.end(), {p.x, p.y});
+  numbers.insert(numbers.end(), m.treasure_value.begin(), m.treasure_value.end());
+  numbers.insert(numbers.end(), m.battery_capacity_pct.begin(), m.battery_capacity_pct.end());
+  for (double v : numbers)
+    if (!std::isfinite(v)) return "a position, radius, value or capacity is not a finite number";
   return "";
 }
 
 }  // namespace
 
-Recording parse_recording(std::string_view bytes, const std::string& source) {
-  Decoder d(bytes, source);
-  if (bytes.size() > kMaxRecordingBytes)
-    throw InputError(source, "",
-                     "recording is " + std::to_string(bytes.size()) + " bytes; the limit is " +
-                         std::to_string(kMaxRecordingBytes));
-  if (bytes.substr(0, kMagicBytes.size()) != kMagicBytes) d.fail("wrong magic bytes");
-  d.raw(kMagicBytes.size());
+namespace {
+
+/// Magic, version, header JSON and counts: the bytes before the first frame.
+RecordingMeta decode_header(Decoder& d) {
+  if (d.raw(kMagicBytes.size()) != kMagicBytes) d.fail("wrong magic bytes");
   const std::uint32_t version = d.u32();
   if (version != kRecordingVersion)
     d.fail("version " + std::to_string(version) + ", this endure reads version " +
            std::to_string(kRecordingVersion));
   const std::string_view meta_text = d.raw(d.u32());
-  Recording rec;
+  RecordingMeta meta;
   try {
-    rec.meta = meta_from_json(nlohmann::json::parse(meta_text));
+    meta = meta_from_json(nlohmann::json::parse(meta_text));
   } catch (const nlohmann::json::exception& e) {
     d.fail(std::string("bad header: ") + e.what());
   }
   const std::uint32_t robots = d.u32();
   const std::uint32_t treasures = d.u32();
   const std::uint32_t stations = d.u32();
-  if (robots != rec.meta.robot_count() || treasures != rec.meta.treasure_m.size() ||
-      stations != rec.meta.station_m.size() || rec.meta.treasure_value.size() != treasures)
+  if (robots != meta.robot_count() || treasures != meta.treasure_m.size() ||
+      stations != meta.station_m.size() || meta.treasure_value.size() != treasures)
     d.fail("header counts disagree with the header JSON");
-  if (const std::string problem = meta_problem(rec.meta); !problem.empty())
+  if (const std::string problem = meta_problem(meta); !problem.empty())
     d.fail("bad header: " + problem);
+  return meta;
+}
+
+std::uint32_t u32_le(std::string_view four) {
+  std::uint32_t v = 0;
+  for (int k = 0; k < 4; ++k)
+    v |= static_cast<std::uint32_t>(static_cast<unsigned char>(four[static_cast<std::size_t>(k)]))
+         << (8 * k);
+  return v;
+}
+
+void refuse_oversized(std::uint64_t bytes, const std::string& source) {
+  if (bytes > kMaxRecordingBytes)
+    throw InputError(source, "",
+                     "recording is " + std::to_string(bytes) + " bytes; the limit is " +
+                         std::to_string(kMaxRecordingBytes));
+}
+
+}  // namespace
+
+Recording parse_recording(std::string_view bytes, const std::string& source) {
+  refuse_oversized(bytes.size(), source);
+  Decoder d(bytes, source);
+  if (bytes.substr(0, kMagicBytes.size()) != kMagicBytes) d.fail("wrong magic bytes");
+  Recording rec;
+  rec.meta = decode_header(d);
   while (!d.done()) rec.frames.push_back(decode_frame(d, rec.meta));
   return rec;
 }
 
-Recording read_recording(const std::string& path) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (!ec && size > kMaxRecordingBytes)
+RecordingReader::RecordingReader(const std::string& path) : file_(path, "recording") {
+  refuse_oversized(file_.size(), path);
+  // The signature first: a file that is not a recording costs 8 bytes of reading.
+  std::string head = file_.read_up_to(16);
+  if (head.substr(0, kMagicBytes.size()) != kMagicBytes)
     throw InputError(path, "",
-                     "recording is " + std::to_string(size) + " bytes; the limit is " +
-                         std::to_string(kMaxRecordingBytes));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open recording");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  return parse_recording(buffer.str(), path);
+                     "not an endure recording (it does not start with the recording signature; "
+                     "recordings are written by endure run --record)");
+  Decoder(head, path).need(16);
+  const std::uint32_t meta_bytes = u32_le(std::string_view(head).substr(12, 4));
+  if (meta_bytes > file_.size() - head.size())
+    Decoder(head, path, 16)
+        .fail("header of " + std::to_string(meta_bytes) + " bytes, longer than the file");
+  head += file_.read_up_to(std::size_t{meta_bytes} + 12);
+  Decoder d(head, path);
+  meta_ = decode_header(d);
+  offset_ = head.size();
+}
+
+bool RecordingReader::next(RecordingFrame& frame) {
+  std::string bytes = file_.read_up_to(4);
+  if (bytes.empty()) return false;
+  const std::uint32_t length = bytes.size() == 4 ? u32_le(bytes) : 0;
+  const std::uint64_t left = file_.size() > offset_ + 4 ? file_.size() - offset_ - 4 : 0;
+  if (bytes.size() < 4 || length > left) Decoder(bytes, file_.path(), offset_).fail("truncated");
+  bytes += file_.read_up_to(length);
+  Decoder d(bytes, file_.path(), offset_);
+  frame = decode_frame(d, meta_);
+  offset_ += bytes.size();
+  return true;
+}
+
+Recording read_recording(const std::string& path) {
+  RecordingReader reader(path);
+  Recording rec;
+  rec.meta = reader.meta();
+  for (RecordingFrame f; reader.next(f);) rec.frames.push_back(std::move(f));
+  return rec;
 }
 
 }  // namespace endure

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "endure/core/vec2.hpp"
+#include "endure/io/input_file.hpp"
 #include "endure/world/world_state.hpp"
 
 namespace endure {
@@ -132,7 +133,23 @@ class RecordingWriter {
 /// that readers of a Recording may index with what it holds.
 Recording parse_recording(std::string_view bytes, const std::string& source = "recording");
 
-/// Reads and decodes the recording file at `path` (InputError if unreadable or invalid).
+/// Reads a recording file frame by frame, holding one frame at a time (the viewer's page is
+/// built this way). Refuses anything but a regular file, and a file without the recording
+/// signature after reading its first 16 bytes, with an InputError naming the file.
+class RecordingReader {
+ public:
+  explicit RecordingReader(const std::string& path);
+  const RecordingMeta& meta() const { return meta_; }
+  /// The next frame into `frame`; false at the end of the file. InputError if invalid.
+  bool next(RecordingFrame& frame);
+
+ private:
+  InputFile file_;
+  RecordingMeta meta_;
+  std::uint64_t offset_ = 0;  ///< bytes read so far
+};
+
+/// Reads and decodes the whole recording file at `path` (InputError if unreadable or invalid).
 Recording read_recording(const std::string& path);
 
 /// The header as the JSON object stored in the file (also embedded in the HTML viewer).

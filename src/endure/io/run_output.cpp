@@ -1,7 +1,6 @@
 #include "endure/io/run_output.hpp"
 
 #include <cmath>
-#include <filesystem>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -59,15 +58,10 @@ std::string robots_to_csv(const RunSummary& summary) {
 
 void write_run_outputs(const std::string& dir, const RunSummary& summary,
                        const std::string& scenario_toml) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error(dir + ": cannot create directory: " + ec.message());
-  // Everything is rendered before the first write, so a failure cannot leave half a folder.
-  const std::string json = summary_to_json(summary);
-  const std::string csv = robots_to_csv(summary);
-  write_file_atomically(dir + "/scenario.toml", scenario_toml);
-  write_file_atomically(dir + "/robots.csv", csv);
-  write_file_atomically(dir + "/summary.json", json);
+  // Everything is rendered before the first write; the folder then appears whole or not at all.
+  write_folder_atomically(dir, {{"scenario.toml", scenario_toml},
+                                {"robots.csv", robots_to_csv(summary)},
+                                {"summary.json", summary_to_json(summary)}});
 }
 
 }  // namespace endure

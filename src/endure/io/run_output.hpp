@@ -17,8 +17,8 @@ std::string summary_to_json(const RunSummary& summary, int indent = 2);
 /// each state).
 std::string robots_to_csv(const RunSummary& summary);
 
-/// Writes DIR/summary.json, DIR/robots.csv and DIR/scenario.toml (the exact scenario run), each
-/// atomically. Creates DIR if needed. Throws std::runtime_error naming the path on failure.
+/// Writes DIR/summary.json, DIR/robots.csv and DIR/scenario.toml (the exact scenario run) with
+/// write_folder_atomically(): a new DIR appears whole or not at all. Throws naming the path.
 void write_run_outputs(const std::string& dir, const RunSummary& summary,
                        const std::string& scenario_toml);
 

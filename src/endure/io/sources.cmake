@@ -5,6 +5,8 @@ list(APPEND ENDURE_SOURCES
   io/timeseries.cpp
   io/trace_input.cpp
   io/atomic_file.cpp
+  io/temp_cleanup.cpp
+  io/input_file.cpp
   io/scenario_toml.cpp
   io/toml_limits.cpp
   io/recording.cpp

@@ -141,10 +141,13 @@ void read_iterations(const toml::node* n, SweepDef& def, Problems& p) {
     p.add("iterations", "missing: give a run length in iterations (or a list of them)");
     return;
   }
+  std::set<std::int64_t> seen;  // a length listed twice would run every point twice
   auto one = [&](const toml::node& v, const std::string& key) {
     const auto* i = v.as_integer();
     if (!i || i->get() < 0)
       p.add(key, "expected a non-negative integer (iterations of 0.033 s)" + line_of(v));
+    else if (!seen.insert(i->get()).second)
+      p.add(key, fmt::format("run length {} is listed twice", i->get()) + line_of(v));
     else
       def.iterations.push_back(i->get());
   };
@@ -178,10 +181,14 @@ void read_grid(const toml::node* n, SweepDef& def, Problems& p) {
       p.add(where, "the key is swept twice (policy is short for policy.name)");
       continue;
     }
+    std::set<std::string> seen;  // a value listed twice would run its points twice
     for (std::size_t k = 0; k < a->size(); ++k) {
       const std::string v = value_text(*a->get(k));
       if (v.empty())
         p.add(fmt::format("{}[{}]", where, k), "unsupported value (dates are not scenario values)");
+      else if (!seen.insert(v).second)
+        p.add(fmt::format("{}[{}]", where, k),
+              "the value " + v + " is listed twice" + line_of(*a->get(k)));
       else
         axis.values.push_back(v);
     }

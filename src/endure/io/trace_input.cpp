@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
+
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <vector>
@@ -167,8 +169,21 @@ TraceInput parse_trace_input(std::string_view json_text, const std::string& file
     problems.raise();
   }
   json root;
+  // JSON lets a key repeat and nlohmann keeps the last silently; a trace must say it once.
+  std::vector<std::set<std::string>> keys_by_object;
+  std::vector<std::string> duplicates;
+  const json::parser_callback_t find_duplicates = [&](int, json::parse_event_t event,
+                                                      json& parsed) {
+    if (event == json::parse_event_t::object_start) keys_by_object.emplace_back();
+    if (event == json::parse_event_t::object_end && !keys_by_object.empty())
+      keys_by_object.pop_back();
+    if (event == json::parse_event_t::key && !keys_by_object.empty() &&
+        !keys_by_object.back().insert(parsed.get<std::string>()).second)
+      duplicates.push_back(parsed.get<std::string>());
+    return true;
+  };
   try {
-    root = json::parse(json_text.begin(), json_text.end());
+    root = json::parse(json_text.begin(), json_text.end(), find_duplicates);
   } catch (const json::parse_error& e) {
     problems.add("", std::string("malformed JSON: ") + e.what());
     problems.raise();
@@ -181,6 +196,9 @@ TraceInput parse_trace_input(std::string_view json_text, const std::string& file
     problems.add("", "must be a JSON object");
     problems.raise();
   }
+  for (const std::string& key : duplicates)
+    problems.add(key, "the key appears more than once (JSON readers would keep only one)");
+  if (!problems.empty()) problems.raise();
   check_unknown_keys(root, problems);
 
   TraceInput input;

@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "endure/core/geometry.hpp"
 #include "endure/scenario/fields.hpp"
 #include "endure/scenario/scenario.hpp"
@@ -22,6 +24,14 @@ namespace {
 constexpr std::int64_t kMaxRobots = 100000;
 constexpr std::int64_t kMaxIterations = 1000000000;
 constexpr std::int64_t kMaxRoundsPerIteration = 1000;
+// Magnitude bounds: far beyond any sensible robot world, and far enough from the double range
+// that no product or sum of a run (speed x time, value x deliveries, width x height) overflows
+// to inf or turns into NaN.
+constexpr double kMaxMagnitude = 1e9;
+constexpr double kMaxArenaCoordinateM = 1e6;
+constexpr double kMaxDtS = 1.0;
+// The simple-polygon check compares every pair of edges.
+constexpr std::size_t kMaxPolygonVertices = 10000;
 constexpr std::array<std::string_view, 4> kPolicyNames = {"greedy", "energy-aware", "cbaa",
                                                           "centralized"};
 constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
@@ -43,12 +53,9 @@ class Problems {
   std::vector<InputProblem> list_;
 };
 
+/// Shortest text that reads back as `x` (1e+308, not 309 digits; 0.5, not 0.500000).
 std::string fmt_num(double x) {
-  std::string s = std::to_string(x);
-  // std::to_string always prints 6 decimals; trim them for readable messages.
-  while (!s.empty() && s.back() == '0') s.pop_back();
-  if (!s.empty() && s.back() == '.') s.pop_back();
-  return s;
+  return fmt::format("{}", x);
 }
 
 std::string indexed(std::string_view key, std::size_t i) {
@@ -63,7 +70,15 @@ class NonFiniteFinder {
 
   template <class T>
   void field(std::string_view key, const T& value) {
-    if (!all_finite(value)) problems_.add(prefix_ + std::string(key), "not a finite number");
+    if (!all_finite(value)) {
+      problems_.add(prefix_ + std::string(key), "not a finite number");
+      return;
+    }
+    const double largest = largest_magnitude(value);
+    if (largest > kMaxMagnitude)
+      problems_.add(
+          prefix_ + std::string(key),
+          "magnitude " + fmt_num(largest) + " is above the limit of " + fmt_num(kMaxMagnitude));
   }
   template <class E>
   void table_array(std::string_view key, const std::vector<E>& elements) {
@@ -89,6 +104,22 @@ class NonFiniteFinder {
   template <class T>
   static bool all_finite(const T&) {
     return true;  // integers, strings, bools
+  }
+  static double largest_magnitude(double x) { return std::abs(x); }
+  static double largest_magnitude(Vec2 p) { return std::max(std::abs(p.x), std::abs(p.y)); }
+  static double largest_magnitude(const Pose& p) {
+    return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.theta)});
+  }
+  static double largest_magnitude(const std::optional<double>& x) { return x ? std::abs(*x) : 0.0; }
+  template <class T>
+  static double largest_magnitude(const std::vector<T>& xs) {
+    double m = 0.0;
+    for (const auto& x : xs) m = std::max(m, largest_magnitude(x));
+    return m;
+  }
+  template <class T>
+  static double largest_magnitude(const T&) {
+    return 0.0;  // integers (range-checked one by one), strings, bools
   }
 
   Problems& problems_;
@@ -131,10 +162,31 @@ void validate_top_level(const ScenarioDef& d, Problems& p) {
     p.add("seed", "must fit a TOML integer (at most 9223372036854775807)");
   require_count_in_range(p, "iterations", d.iterations, 0, kMaxIterations);
   require_positive(p, "dt_s", d.dt_s);
+  if (std::isfinite(d.dt_s) && d.dt_s > kMaxDtS)
+    p.add("dt_s", "must be at most " + fmt_num(kMaxDtS) +
+                      " s per iteration (the Robotarium's is "
+                      "0.033), got " +
+                      fmt_num(d.dt_s));
   require_one_of(p, "robotarium_profile", d.robotarium_profile, kProfileNames);
 }
 
+/// True if the arena's bounds are finite, within the coordinate limit and not empty, so its
+/// width and height are finite positive numbers that later checks may compute with.
+bool arena_is_usable(const ArenaDef& a) {
+  for (double v : {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m})
+    if (!std::isfinite(v) || std::abs(v) > kMaxArenaCoordinateM) return false;
+  return a.x_min_m < a.x_max_m && a.y_min_m < a.y_max_m;
+}
+
 void validate_arena(const ArenaDef& a, Problems& p) {
+  const std::pair<const char*, double> bounds[] = {{"arena.x_min_m", a.x_min_m},
+                                                   {"arena.x_max_m", a.x_max_m},
+                                                   {"arena.y_min_m", a.y_min_m},
+                                                   {"arena.y_max_m", a.y_max_m}};
+  for (const auto& [key, v] : bounds)
+    if (std::isfinite(v) && std::abs(v) > kMaxArenaCoordinateM && std::abs(v) <= kMaxMagnitude)
+      p.add(key, "must be in [" + fmt_num(-kMaxArenaCoordinateM) + ", " +
+                     fmt_num(kMaxArenaCoordinateM) + "] m, got " + fmt_num(v));
   if (std::isfinite(a.x_min_m) && std::isfinite(a.x_max_m) && a.x_min_m >= a.x_max_m)
     p.add("arena.x_max_m", "arena is empty: x_max_m must exceed x_min_m");
   if (std::isfinite(a.y_min_m) && std::isfinite(a.y_max_m) && a.y_min_m >= a.y_max_m)
@@ -239,6 +291,8 @@ void validate_spacing(const ScenarioDef& d, Problems& p) {
   const RobotsDef& r = d.robots;
   require_non_negative(p, "robots.min_spacing_m", r.min_spacing_m);
   if (!r.initial_poses.empty() || !std::isfinite(r.min_spacing_m) || r.min_spacing_m <= 0.0) return;
+  // With a bad arena (reported on its own keys) the areas below would be meaningless.
+  if (!arena_is_usable(d.arena) || r.count < 1 || r.count > kMaxRobots) return;
   // Random sequential placement jams near 55% disc coverage; refuse well before it, so that the
   // pose drawer always terminates. With tiles, the fullest tile is the one that counts.
   const bool tiled = r.placement_tiles_x > 0 && r.placement_tiles_y > 0 &&
@@ -293,6 +347,41 @@ void validate_sites(const ScenarioDef& d, Problems& p) {
     validate_point(d, p, indexed("sites.stations", i) + ".position_m", s.stations[i].position_m);
 }
 
+/// Why the closed polygon `v` is not simple (edges that cross or touch, a repeated vertex, an
+/// edge folding back on the previous one), or nullopt if it is. Every pair of non-adjacent
+/// edges is compared (O(n^2); callers bound n), with a bounding-box test first.
+std::optional<std::string> self_intersection(const std::vector<Vec2>& v) {
+  const std::size_t n = v.size();
+  const auto next = [n](std::size_t i) { return (i + 1) % n; };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = v[i];
+    const Vec2 b = v[next(i)];
+    const Vec2 c = v[next(next(i))];
+    if (a.x == b.x && a.y == b.y)
+      return "vertices " + std::to_string(i) + " and " + std::to_string(next(i)) + " coincide";
+    const double turn = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+    const double along = (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y);
+    if (turn == 0.0 && along < 0.0)
+      return "the edge from vertex " + std::to_string(next(i)) + " folds back over the one before";
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 a = v[i];
+    const Vec2 b = v[next(i)];
+    for (std::size_t j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;  // adjacent through the wrap-around
+      const Vec2 c = v[j];
+      const Vec2 d = v[next(j)];
+      if (std::max(c.x, d.x) < std::min(a.x, b.x) || std::min(c.x, d.x) > std::max(a.x, b.x) ||
+          std::max(c.y, d.y) < std::min(a.y, b.y) || std::min(c.y, d.y) > std::max(a.y, b.y))
+        continue;
+      if (segments_intersect(a, b, c, d))
+        return "edges " + std::to_string(i) + "-" + std::to_string(next(i)) + " and " +
+               std::to_string(j) + "-" + std::to_string(next(j)) + " cross";
+    }
+  }
+  return std::nullopt;
+}
+
 void validate_obstacles(const ObstaclesDef& o, Problems& p) {
   require_non_negative(p, "obstacles.clearance_m", o.clearance_m);
   for (std::size_t i = 0; i < o.discs.size(); ++i)
@@ -302,8 +391,16 @@ void validate_obstacles(const ObstaclesDef& o, Problems& p) {
     const std::string key = indexed("obstacles.polygons", i) + ".vertices_m";
     if (v.size() < 3) {
       p.add(key, "a polygon needs at least 3 vertices, got " + std::to_string(v.size()));
-    } else if (std::isfinite(polygon_signed_area(v)) && polygon_signed_area(v) == 0.0) {
+    } else if (v.size() > kMaxPolygonVertices) {
+      p.add(key, "has " + std::to_string(v.size()) + " vertices; the limit is " +
+                     std::to_string(kMaxPolygonVertices) + " per polygon");
+    } else if (!std::isfinite(polygon_signed_area(v))) {
+      // Non-finite vertices are reported by the finite-number check.
+    } else if (polygon_signed_area(v) == 0.0) {
       p.add(key, "polygon has zero area");
+    } else if (const auto why = self_intersection(v)) {
+      p.add(key, "the polygon is not simple: " + *why +
+                     " (draw its outline without crossing; split it into simple polygons)");
     }
   }
 }
