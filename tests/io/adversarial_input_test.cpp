@@ -145,6 +145,27 @@ TEST(AdversarialTrace, DuplicateKeysAreRefusedNotSilentlyOverridden) {
       << message;
 }
 
+TEST(AdversarialTrace, TheBarrierIsRefusedForMoreRobotsThanItCanSolveInTime) {
+  const auto input = [](std::size_t robots, const std::string& barrier) {
+    std::string poses;
+    std::string goals;
+    for (std::size_t i = 0; i < robots; ++i) {
+      const std::string x = std::to_string(-1.5 + 0.01 * static_cast<double>(i));
+      poses += (i ? "," : "") + ("[" + x + ", 0, 0]");
+      goals += (i ? "," : "") + ("[" + x + ", 0.5]");
+    }
+    return R"({"profile": "v1", "controller": "si_position", "iterations": 3, "barrier": ")" +
+           barrier + R"(", "initial_poses": [)" + poses + R"(], "goals": [)" + goals + "]}";
+  };
+  const std::string message = problems_of(
+      [&] { parse_trace_input(input(kMaxTraceBarrierRobots + 1, "unicycle_with_boundary"), "t"); });
+  EXPECT_NE(message.find("t: initial_poses: has 101 robots; with the barrier at most 100"),
+            std::string::npos)
+      << message;
+  EXPECT_NO_THROW(parse_trace_input(input(kMaxTraceBarrierRobots, "unicycle_with_boundary"), "t"));
+  EXPECT_NO_THROW(parse_trace_input(input(kMaxTraceBarrierRobots + 1, "none"), "t"));
+}
+
 TEST(AdversarialSweep, RepeatedRunLengthsAndGridValuesAreRefusedLikeRepeatedSeeds) {
   const auto problems = [](const std::string& text) {
     return problems_of([&] { parse_sweep_toml(text, "s.toml", "."); });

@@ -276,6 +276,18 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
          d.obstacles.polygons = {{ring}};
        },
        "obstacles.polygons[0].vertices_m", "has 10001 vertices; the limit is 10000"},
+      {"a dense team at no spacing",
+       [](ScenarioDef& d) {
+         d.robots.count = 10000;
+         d.robots.min_spacing_m = 0.0;
+       },
+       "robots.count", "10000 robots do not fit the 3.2 m x 2 m arena"},
+      {"a dense team at a tiny spacing",
+       [](ScenarioDef& d) {
+         d.robots.count = 500;
+         d.robots.min_spacing_m = 0.01;
+       },
+       "robots.count", "it holds at most 84"},
       {"outage starting before the run",
        [](ScenarioDef& d) {
          d.faults.station_outages = {{0, -1.0, 10.0}};

@@ -222,6 +222,12 @@ TraceInput parse_trace_input(std::string_view json_text, const std::string& file
       root.contains("goals") && root["goals"].is_array() ? root["goals"].size() : 0;
   input.initial_poses = read_poses(root, problems);
   input.goals = read_goals(root, problems);
+  if (input.barrier == TraceBarrier::kUnicycleWithBoundary && pose_count > kMaxTraceBarrierRobots &&
+      pose_count <= kMaxTraceRobots)
+    problems.add("initial_poses",
+                 "has " + std::to_string(pose_count) + " robots; with the barrier at most " +
+                     std::to_string(kMaxTraceBarrierRobots) +
+                     " are supported (its solve grows faster than the cube of the team)");
   if (pose_count > 0 && goal_count > 0 && pose_count != goal_count) {
     problems.add("goals", "has " + std::to_string(goal_count) + " entries but initial_poses has " +
                               std::to_string(pose_count) + " (one goal per robot)");

@@ -14,6 +14,9 @@ namespace endure {
 inline constexpr std::int64_t kMaxTraceIterations = 10'000'000;
 /// Largest accepted number of robots (the Robotarium itself allows 50).
 inline constexpr std::size_t kMaxTraceRobots = 10'000;
+/// Largest accepted number of robots with the barrier on: its solve grows faster than the cube
+/// of the team (3 iterations: 0.35 s of CPU at 100 robots, 8.5 s at 200; docs/reliability.md).
+inline constexpr std::size_t kMaxTraceBarrierRobots = 100;
 /// Inputs above this size are refused before parsing (10,000 robots take about 1 MB).
 inline constexpr std::size_t kMaxTraceFileBytes = 16u * 1024u * 1024u;
 

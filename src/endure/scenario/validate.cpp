@@ -2,6 +2,7 @@
 // are grouped by section; each reports and carries on, so the user sees all problems at once.
 // Non-finite numbers are reported once by a visitor over every field; the range checks below skip
 // them so that a NaN does not also read as "must be positive".
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "endure/core/geometry.hpp"
+#include "endure/motion/robotarium_profile.hpp"
 #include "endure/scenario/fields.hpp"
 #include "endure/scenario/scenario.hpp"
 
@@ -313,11 +315,33 @@ void validate_spacing(const ScenarioDef& d, Problems& p) {
                                       "; lower it or give initial_poses");
 }
 
+/// Robots the arena holds at the barrier's safety distance Ds: discs of diameter Ds covering at
+/// most 30% of it, the bound random placement uses. A denser team makes every robot a neighbour
+/// of many and the work per iteration grows with the square of the density (paper arena,
+/// min_spacing_m = 0: 0.02 s per iteration at 80 robots, 0.3 s at 160, over 1.5 s at 320, and
+/// 10,000 robots ran out of memory), so it is refused before any work.
+void validate_density(const ScenarioDef& d, Problems& p) {
+  const RobotsDef& r = d.robots;
+  if (!arena_is_usable(d.arena) || r.count < 1 || r.count > kMaxRobots) return;
+  if (std::find(kProfileNames.begin(), kProfileNames.end(), d.robotarium_profile) ==
+      kProfileNames.end())
+    return;
+  const double ds = robotarium_profile(d.robotarium_profile).barrier_safety_radius_m;
+  const double width = d.arena.x_max_m - d.arena.x_min_m;
+  const double height = d.arena.y_max_m - d.arena.y_min_m;
+  const auto most = static_cast<std::int64_t>(0.3 * width * height / (kPi * 0.25 * ds * ds));
+  if (r.count > most)
+    p.add("robots.count", fmt::format("{} robots do not fit the {} m x {} m arena: at the safety "
+                                      "distance of {} m it holds at most {}; enlarge the arena",
+                                      r.count, width, height, ds, most));
+}
+
 void validate_robots(const ScenarioDef& d, Problems& p) {
   const RobotsDef& r = d.robots;
   require_count_in_range(p, "robots.count", r.count, 1, kMaxRobots);
   validate_placement(r, p);
   validate_spacing(d, p);
+  validate_density(d, p);
   if (!r.initial_poses.empty() && static_cast<std::int64_t>(r.initial_poses.size()) != r.count)
     p.add("robots.initial_poses", "has " + std::to_string(r.initial_poses.size()) +
                                       " poses but robots.count is " + std::to_string(r.count));
