@@ -22,8 +22,8 @@ class Simulation;
 inline constexpr std::string_view kRecordingMagic = "ENDUREC\n";
 inline constexpr std::uint32_t kRecordingVersion = 1;
 /// Recordings above this size are refused before reading (input limits): decoded frames take
-/// about three times their encoded size. 50 robots recorded every iteration for 1,000,000
-/// iterations (a 9-hour run) take about 1 GB.
+/// 2.5-4.4 times their encoded size (docs/reliability.md). 50 robots recorded every iteration
+/// for 1,000,000 iterations (a 9-hour run) take about 1 GB.
 inline constexpr std::uint64_t kMaxRecordingBytes = 2ull * 1024u * 1024u * 1024u;
 
 /// The static part of a run, stored once in the header (as JSON): what never changes per frame.
