@@ -276,6 +276,15 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
          d.obstacles.polygons = {{ring}};
        },
        "obstacles.polygons[0].vertices_m", "has 10001 vertices; the limit is 10000"},
+      {"more obstacle corners than the path planner can take",
+       [](ScenarioDef& d) {
+         d.arena = {-10.0, 10.0, -10.0, 10.0};
+         for (int k = 0; k < 126; ++k)
+           d.obstacles.discs.push_back({{-9.0 + 0.5 * (k % 30), 5.0 + 0.5 * (k / 30)}, 0.05});
+       },
+       "obstacles",
+       "about 2016 corners (16 per disc, vertices + 8 per polygon); the path "
+       "planner's limit is 2000"},
       {"a dense team at no spacing",
        [](ScenarioDef& d) {
          d.robots.count = 10000;

@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "endure/core/geometry.hpp"
+#include "endure/motion/path_planner.hpp"
 #include "endure/motion/robotarium_profile.hpp"
 #include "endure/scenario/fields.hpp"
 #include "endure/scenario/scenario.hpp"
@@ -34,6 +35,11 @@ constexpr double kMaxArenaCoordinateM = 1e6;
 constexpr double kMaxDtS = 1.0;
 // The simple-polygon check compares every pair of edges.
 constexpr std::size_t kMaxPolygonVertices = 10000;
+// The path planner's visibility graph takes time with the cube of its corners and memory with
+// the square, all before the first iteration: 1600 corners took 7 s of CPU, 3200 took 47 s
+// (docs/reliability.md). Counted as kDiscSides per disc and vertices + 8 per polygon (its
+// convex corners are rounded by arcs of at most 45 degrees).
+constexpr std::size_t kMaxObstacleCorners = 2000;
 constexpr std::array<std::string_view, 4> kPolicyNames = {"greedy", "energy-aware", "cbaa",
                                                           "centralized"};
 constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
@@ -408,6 +414,12 @@ std::optional<std::string> self_intersection(const std::vector<Vec2>& v) {
 
 void validate_obstacles(const ObstaclesDef& o, Problems& p) {
   require_non_negative(p, "obstacles.clearance_m", o.clearance_m);
+  std::size_t corners = o.discs.size() * static_cast<std::size_t>(PathPlanner::kDiscSides);
+  for (const auto& polygon : o.polygons) corners += polygon.vertices_m.size() + 8;
+  if (corners > kMaxObstacleCorners)
+    p.add("obstacles", fmt::format("the obstacles have about {} corners ({} per disc, vertices + 8 "
+                                   "per polygon); the path planner's limit is {}",
+                                   corners, PathPlanner::kDiscSides, kMaxObstacleCorners));
   for (std::size_t i = 0; i < o.discs.size(); ++i)
     require_positive(p, indexed("obstacles.discs", i) + ".radius_m", o.discs[i].radius_m);
   for (std::size_t i = 0; i < o.polygons.size(); ++i) {
