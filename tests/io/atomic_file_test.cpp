@@ -162,6 +162,21 @@ TEST_F(AtomicFileTest, ASymlinkToAFifoWritesThroughTheFifo) {
   EXPECT_TRUE(fs::is_symlink(dir_ / "link"));
 }
 
+TEST_F(AtomicFileTest, ALinkToAPipeThroughProcWritesIntoThePipe) {
+  // /dev/stdout is such a link: /proc/self/fd/1 names "pipe:[N]", which readlink cannot follow.
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  const std::string proc_fd = "/proc/self/fd/" + std::to_string(fds[1]);
+  if (!fs::exists(proc_fd)) GTEST_SKIP() << "no /proc here";
+  fs::create_symlink(proc_fd, dir_ / "stdout");
+  ::fcntl(fds[0], F_SETFL, O_NONBLOCK);
+  write_file_atomically((dir_ / "stdout").string(), "to the pipe");
+  EXPECT_EQ(drain(fds[0]), "to the pipe");
+  ::close(fds[0]);
+  ::close(fds[1]);
+  EXPECT_TRUE(fs::is_symlink(dir_ / "stdout"));
+}
+
 TEST_F(AtomicFileTest, AFolderOrASymlinkLoopIsRefusedNamingThePath) {
   fs::create_directories(dir_ / "folder");
   EXPECT_THROW(write_file_atomically((dir_ / "folder").string(), "x"), InputError);

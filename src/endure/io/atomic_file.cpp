@@ -49,6 +49,12 @@ TargetKind kind_of(mode_t mode) {
 /// Follows `path` through symbolic links (relative ones from the link's folder) to what it
 /// names; `requested` is the path the user gave, for messages.
 Target resolve_target(const std::string& path, const std::string& requested) {
+  // What the path finally names, as the kernel follows it: a device, pipe or folder is used
+  // through the path as given, which also covers /proc's magic links (/dev/stdout ->
+  // /proc/self/fd/1 -> "pipe:[N]", which names nothing readlink could follow).
+  struct stat followed = {};
+  if (::stat(path.c_str(), &followed) == 0 && !S_ISREG(followed.st_mode))
+    return {path, kind_of(followed.st_mode), followed.st_mode};
   std::string current = path;
   for (int hops = 0; hops < 40; ++hops) {
     struct stat st = {};
