@@ -12,7 +12,6 @@
 #include "endure/experiments/stats.hpp"
 #include "endure/experiments/sweep.hpp"
 #include "endure/io/folder_lock.hpp"
-#include "endure/io/input_file.hpp"
 #include "endure/io/results_csv.hpp"
 
 namespace endure::cli {
@@ -73,10 +72,8 @@ int collate_dirs(const CollateCliOptions& o) {
   require_output_folder(o.out_dir);
   // A shard folder as --out would have its own runs.csv replaced by the merge.
   std::vector<NamedPath> inputs;
-  for (const std::string& dir : o.dirs) {
+  for (const std::string& dir : o.dirs)
     inputs.push_back({"dirs", (std::filesystem::path(dir) / "runs.csv").string()});
-    refuse_special_file(inputs.back().path, "runs.csv");  // a FIFO would block the reader
-  }
   refuse_outputs_over_inputs(inputs,
                              {{"--out", (std::filesystem::path(o.out_dir) / "runs.csv").string()}});
   const CsvTable merged = collate(o.dirs, o.out_dir);

@@ -242,7 +242,7 @@ TEST_F(CliReliability, SpecialFilesAsInputAreRefusedNamingThem) {
       {"render " + fifo.string() + " -o " + (dir_ / "f.png").string(),
        fifo.string() + ": is a FIFO"},
       {"collate " + (dir_ / "shard").string() + " --out " + (dir_ / "merged").string(),
-       "shard/runs.csv: is a FIFO"},
+       "shard/runs.csv: not a regular file"},
       {"view " + dir_.string(), dir_.string() + ": is a folder"},
   };
   if (const fs::path zero = device_node("zero", 5); !zero.empty()) {
