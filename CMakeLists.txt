@@ -9,6 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
 
 option(ENDURE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ENDURE_BUILD_BENCH "Build the Google Benchmark suite" ON)

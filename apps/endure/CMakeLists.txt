@@ -5,6 +5,7 @@ add_executable(endure_cli
   cmd_analyze.cpp
   cmd_bench.cpp
   cmd_plot.cpp
+  cmd_policies.cpp
   cmd_render.cpp
   cmd_reproduce.cpp
   cmd_run.cpp
@@ -21,3 +22,4 @@ if(ENDURE_BUILD_PYTHON)
     ENDURE_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}"
     ENDURE_PYTHON_PACKAGE_ROOT="${CMAKE_BINARY_DIR}/python")
 endif()
+install(TARGETS endure_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

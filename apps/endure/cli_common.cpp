@@ -18,6 +18,7 @@
 #include "endure/core/errors.hpp"
 #include "endure/experiments/runner.hpp"
 #include "endure/io/scenario_toml.hpp"
+#include "endure/policy/policy.hpp"
 
 namespace endure::cli {
 
@@ -26,6 +27,12 @@ void add_scenario_options(CLI::App& cmd, ScenarioOptions& options) {
                  "Scenario TOML file (default: the embedded paper scenario, scenarios/paper.toml)");
   cmd.add_option("--set", options.set, "Override a scenario key, e.g. --set robots.count=20")
       ->type_name("KEY=VALUE");
+}
+
+std::string policy_option_help(const std::string& lead) {
+  std::string names;
+  for (const std::string& name : policy_names()) names += (names.empty() ? "" : ", ") + name;
+  return lead + ": " + names + " (`endure policies` describes them)";
 }
 
 Scenario load_scenario(const ScenarioOptions& options) {

@@ -40,6 +40,9 @@ CLI::Validator real_number_in(double lo, double hi);
 /// Adds the positional SCENARIO argument and --set to `cmd`.
 void add_scenario_options(CLI::App& cmd, ScenarioOptions& options);
 
+/// The help text of a --policy option: every name of the policy table.
+std::string policy_option_help(const std::string& lead);
+
 /// Loads, overrides and validates; throws InputError listing every problem.
 Scenario load_scenario(const ScenarioOptions& options);
 

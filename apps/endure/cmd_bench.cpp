@@ -144,7 +144,7 @@ int run(BenchOptions o) {
     for (const std::string& name : policy_names())
       if (name != "greedy") o.policies.push_back(name);
   }
-  const std::vector<std::string>& known = policy_names();
+  const std::vector<std::string> known = policy_names();
   for (const std::string& name : o.policies)
     if (std::find(known.begin(), known.end(), name) == known.end())
       throw InputError("", "--policy",
@@ -207,8 +207,8 @@ void add_bench_command(CLI::App& app, int& exit_code) {
       ->delimiter(',')
       ->check(whole_number_in(2, 100000));
   cmd->add_option("--policy", options->policies,
-                  "Policy to run, a comma-separated list, or all (side by side, ratios to the "
-                  "first)")
+                  policy_option_help("Policy to run, a comma-separated list, or all (side by "
+                                     "side, ratios to the first)"))
       ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--set", options->set, "Override a scenario key on the scene: key=value");

@@ -125,7 +125,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
   CLI::App* cmd = app.add_subcommand("run", "Run one simulation and print its metrics");
   add_scenario_options(*cmd, options->scenario);
   cmd->add_option("--policy", options->policy,
-                  "Policy: energy-aware (default), greedy, cbaa, centralized");
+                  policy_option_help("Policy (default: the scenario's policy.name)"));
   cmd->add_option("--seed", options->seed, "Random seed (default: the scenario's seed)")
       ->check(whole_number_at_most(std::numeric_limits<std::int64_t>::max()));
   cmd->add_option("--iterations", options->iterations,

@@ -8,6 +8,7 @@
 #include "cmd_analyze.hpp"
 #include "cmd_bench.hpp"
 #include "cmd_plot.hpp"
+#include "cmd_policies.hpp"
 #include "cmd_render.hpp"
 #include "cmd_reproduce.hpp"
 #include "cmd_run.hpp"
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   endure::cli::add_sweep_commands(app, exit_code);
   endure::cli::add_bench_command(app, exit_code);
   endure::cli::add_plot_command(app, exit_code);
+  endure::cli::add_policies_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

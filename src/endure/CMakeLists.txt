@@ -6,8 +6,12 @@ foreach(module core scenario world motion safety energy comms policy sim metrics
 endforeach()
 
 add_library(endure STATIC ${ENDURE_SOURCES})
-target_include_directories(endure PUBLIC ${CMAKE_SOURCE_DIR}/src)
-target_link_libraries(endure PUBLIC endure_options fmt::fmt
+add_library(endure::endure ALIAS endure)
+target_include_directories(endure PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# endure_options (warnings, exact floating point) applies to this build only; an installed
+# package passes no compile options to the programs that use it.
+target_link_libraries(endure PUBLIC $<BUILD_INTERFACE:endure_options> fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 target_compile_definitions(endure PRIVATE ENDURE_VERSION="${PROJECT_VERSION}"
   ENDURE_GIT_DESCRIBE="${ENDURE_GIT_DESCRIBE}")
@@ -24,3 +28,18 @@ if(ENDURE_BUILD_PYTHON)
   set_target_properties(endure PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_compile_options(endure PRIVATE -fno-semantic-interposition)
 endif()
+
+# `cmake --install`: the library, its public headers and the CMake package endure::endure
+# (find_package(endure)). The library is static, so its private dependencies are found again by
+# endureConfig.cmake.
+include(CMakePackageConfigHelpers)
+install(TARGETS endure EXPORT endureTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/endure
+  FILES_MATCHING PATTERN "*.hpp" PATTERN "*.inl")
+install(EXPORT endureTargets NAMESPACE endure:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/endure)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/endureConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/endureConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/endure)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/endureConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/endureConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/endureConfigVersion.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/endure)

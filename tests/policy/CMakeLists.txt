@@ -9,4 +9,5 @@ endure_add_test(policy
   no_death_test.cpp
   faults_test.cpp
   record_horizon_test.cpp
+  registry_test.cpp
 )

@@ -19,7 +19,10 @@ namespace {
 
 // Distributed policies may briefly disagree after the graph changes; the rest never may.
 bool is_distributed(const std::string& policy) {
-  return policy != "greedy" && policy != "centralized";
+  for (const PolicyInfo& row : policy_table())
+    if (row.name == policy) return row.kind == PolicyKind::kDistributed;
+  ADD_FAILURE() << policy << " is not in the policy table";
+  return false;
 }
 
 // Iterations two claimants must share a component before their conflict counts as a violation.

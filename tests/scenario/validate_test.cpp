@@ -57,7 +57,7 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
       {"unknown controller", [](ScenarioDef& d) { d.motion.controller = "pid"; },
        "motion.controller", "unknown name"},
       {"unknown policy", [](ScenarioDef& d) { d.policy.name = "random"; }, "policy.name",
-       "\"greedy\", \"energy-aware\", \"cbaa\", \"centralized\""},
+       "\"energy-aware\", \"greedy\", \"cbaa\", \"centralized\""},
       {"empty arena x", [](ScenarioDef& d) { d.arena.x_max_m = d.arena.x_min_m; }, "arena.x_max_m",
        "arena is empty"},
       {"empty arena y", [](ScenarioDef& d) { d.arena.y_min_m = 2.0; }, "arena.y_max_m",

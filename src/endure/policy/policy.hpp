@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -42,11 +43,49 @@ class Policy {
   virtual PolicyCounters counters() const { return {}; }
 };
 
-/// Names accepted by make_policy, in documentation order.
-const std::vector<std::string>& policy_names();
+/// How a policy decides: each robot from what it knows and hears (distributed), or one planner
+/// for the whole team from the true world state (whole-world).
+enum class PolicyKind { kDistributed, kWholeWorld };
 
-/// A new policy for one run. `seed` keys its random streams. Throws std::invalid_argument for
-/// an unknown name (validate() rejects unknown names first).
+/// "distributed" or "whole-world".
+std::string_view to_string(PolicyKind kind);
+
+/// One row of the policy table: what `policy.name` may say, and what `--help` and the docs show.
+struct PolicyInfo {
+  std::string name;         ///< the value of policy.name, e.g. "energy-aware"
+  std::string description;  ///< one line
+  PolicyKind kind = PolicyKind::kDistributed;
+  /// Full scenario keys the policy reads (e.g. "policy.value_weight"); each must exist.
+  std::vector<std::string> parameter_keys;
+};
+
+/// What a policy is made from: the validated scenario of the run and the run's seed (which keys
+/// its random streams).
+struct PolicySetup {
+  const Scenario& scenario;
+  std::uint64_t seed;
+};
+
+using PolicyFactory = std::function<std::unique_ptr<Policy>(const PolicySetup& setup)>;
+
+/// Adds a policy to the table, after the built-in ones. From then on `policy.name = info.name`
+/// validates, `make_policy` builds it and it is listed in the table. Call it before starting
+/// runs (it is thread-safe, but a run started earlier does not see it). Throws
+/// std::invalid_argument for an empty or taken name, no factory, or a parameter key that is
+/// not a scenario key.
+void register_policy(PolicyInfo info, PolicyFactory factory);
+
+/// The policy table: the built-in policies in documentation order, then registered ones.
+std::vector<PolicyInfo> policy_table();
+
+/// The names of policy_table(), in its order.
+std::vector<std::string> policy_names();
+
+/// Whether `name` is in the policy table.
+bool is_policy_name(std::string_view name);
+
+/// A new policy for one run. Throws std::invalid_argument for a name not in the table
+/// (validate() rejects such names first).
 std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scenario,
                                     std::uint64_t seed);
 

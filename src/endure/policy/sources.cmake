@@ -4,6 +4,7 @@ list(APPEND ENDURE_SOURCES
   policy/energy_planning.cpp
   policy/greedy_baseline.cpp
   policy/registry.cpp
+  policy/agent.cpp
   policy/hungarian.cpp
   policy/cbaa.cpp
   policy/centralized.cpp

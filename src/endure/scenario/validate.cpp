@@ -18,6 +18,7 @@
 #include "endure/core/geometry.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/motion/robotarium_profile.hpp"
+#include "endure/policy/policy.hpp"
 #include "endure/scenario/fields.hpp"
 #include "endure/scenario/scenario.hpp"
 
@@ -40,8 +41,6 @@ constexpr std::size_t kMaxPolygonVertices = 10000;
 // (docs/reliability.md). Counted as kDiscSides per disc and vertices + 8 per polygon (its
 // convex corners are rounded by arcs of at most 45 degrees).
 constexpr std::size_t kMaxObstacleCorners = 2000;
-constexpr std::array<std::string_view, 4> kPolicyNames = {"greedy", "energy-aware", "cbaa",
-                                                          "centralized"};
 constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
 constexpr std::array<std::string_view, 2> kControllerNames = {"si_position", "unicycle_position"};
 constexpr std::array<std::string_view, 2> kBarrierModes = {"centralized", "decentralized"};
@@ -162,6 +161,15 @@ void require_one_of(Problems& p, const std::string& key, const std::string& valu
   std::string list;
   for (auto name : names) list += (list.empty() ? "\"" : ", \"") + std::string(name) + "\"";
   p.add(key, "unknown name \"" + value + "\"; expected one of " + list);
+}
+
+/// policy.name must be a row of the policy table (policy/policy.hpp), built-in or registered.
+void require_policy_name(Problems& p, const std::string& value) {
+  if (is_policy_name(value)) return;
+  std::string list;
+  for (const std::string& name : policy_names())
+    list += (list.empty() ? "\"" : ", \"") + name + "\"";
+  p.add("policy.name", "unknown policy \"" + value + "\"; expected one of " + list);
 }
 
 void validate_top_level(const ScenarioDef& d, Problems& p) {
@@ -451,7 +459,7 @@ void validate_comms(const CommsDef& c, Problems& p) {
 }
 
 void validate_policy(const PolicyDef& q, Problems& p) {
-  require_one_of(p, "policy.name", q.name, kPolicyNames);
+  require_policy_name(p, q.name);
   require_non_negative(p, "policy.value_weight", q.value_weight);
   require_in_range(p, "policy.min_energy_pct", q.min_energy_pct, 0.0, 100.0);
   require_in_range(p, "policy.arrival_reserve_pct", q.arrival_reserve_pct, 0.0, 100.0);
