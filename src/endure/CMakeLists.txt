@@ -17,7 +17,8 @@ target_compile_definitions(endure PRIVATE ENDURE_VERSION="${PROJECT_VERSION}"
   ENDURE_GIT_DESCRIBE="${ENDURE_GIT_DESCRIBE}")
 # Boost.Math (header-only) gives the Student-t distribution of experiments/stats.cpp.
 find_package(Boost 1.74 REQUIRED)
-target_link_libraries(endure PRIVATE Boost::headers)
+# Header-only, so nothing of it is linked: an installed package does not need it.
+target_link_libraries(endure PRIVATE $<BUILD_INTERFACE:Boost::headers>)
 # cairo draws frames and plots (io/render.cpp); only the library links it.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
