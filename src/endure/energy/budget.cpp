@@ -32,8 +32,7 @@ std::pair<std::size_t, double> nearest_by_path(const PathPlanner& planner, Vec2 
   std::pair<std::size_t, double> best{0, kInf};
   for (const auto& [straight_m, k] : order) {
     if (straight_m >= best.second) break;
-    const double path_m =
-        planner.has_obstacles() ? planner.path_length_m(from, targets[k]) : straight_m;
+    const double path_m = planner.path_length_m(from, targets[k]);
     if (path_m < best.second) best = {k, path_m};
   }
   return best;
