@@ -155,11 +155,9 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
   // (in record order, so the sums are the same as station by station).
   // A robot that hears nobody counts its stale records too, less the time since they were
   // written: a charge lasts hundreds of iterations, so a queue heard of before it was cut off is
-  // still mostly there. Counting only fresh records, a robot alone at the bins saw every queue
-  // empty and joined the nearest station's, four robots deep, while the other station served
-  // one; two died waiting (paper-slow seed 133). While it hears others it counts fresh records
-  // only, as before: stale ones there (robots in another component, which may have left the
-  // station) cost about 1% of treasures and value on paper-slow and saved no robot.
+  // still mostly there, and a robot alone would otherwise see every queue empty. While it hears
+  // others it counts fresh records only: stale ones there (robots in another component, which
+  // may have left the station) would make it avoid stations that are free.
   const std::int64_t now = view.world.iteration;
   const Agent& a = agents_[i];
   station_wait_.assign(station_count(view, a), 0.0);
@@ -508,8 +506,8 @@ std::int32_t EnergyAwarePolicy::closest_unheard(const PolicyView& view, std::siz
   // While it still hears others, only a lost neighbour counts: one last heard within comm range
   // of where it is now. Paper Sec. 2.4 drives to "the previously-closest robot", assumed still
   // within one comm radius of its last position. Chasing a robot across the arena while
-  // connected to the rest (with the paper's 1 m range, one charging at the far station) cost
-  // about 10% of the team's time on paper-slow and a fifth of its treasures (docs/results.md).
+  // connected to the rest (with the paper's 1 m range, one charging at the far station) costs
+  // about a tenth of the team's time on the paper scenario.
   // Heard by no one, it goes after the closest robot wherever that was last heard.
   const std::int64_t now = view.world.iteration;
   const Vec2 p = view.world.robots.pose[i].position();
