@@ -38,14 +38,7 @@ CliResult run_shell(const std::string& script, const fs::path& dir) {
   const std::string command = "ENDURE='timeout " + std::to_string(kCommandTimeoutS) + " " +
                               std::string(ENDURE_CLI) + "'; { " + script + "; } 2>" +
                               err_path.string();
-  CliResult r;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::size_t n = fread(buffer, 1, sizeof buffer, pipe)) r.out.append(buffer, n);
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream err(err_path);
-  r.err.assign(std::istreambuf_iterator<char>(err), {});
+  CliResult r = test::run_shell_command(command, err_path.string());
   fs::remove(err_path);
   return r;
 }

@@ -19,14 +19,8 @@ struct CliResult {
   std::string err;
 };
 
-/// `endure <args>`: its exit code, stdout and stderr.
-inline CliResult run_cli(const std::string& args) {
-  // One stderr file per process and call: ctest runs tests in parallel processes that share
-  // TempDir(), and a shared name let one test read another's stderr.
-  static int calls = 0;
-  const std::string err_path = testing::TempDir() + "cli_stderr_" + std::to_string(getpid()) + "_" +
-                               std::to_string(calls++) + ".txt";
-  const std::string command = std::string(ENDURE_CLI) + " " + args + " 2>" + err_path;
+/// A shell command whose stderr it sends to `err_path`: its exit code, stdout and that stderr.
+inline CliResult run_shell_command(const std::string& command, const std::string& err_path) {
   CliResult r;
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096];
@@ -36,6 +30,16 @@ inline CliResult run_cli(const std::string& args) {
   std::ifstream err(err_path);
   r.err.assign(std::istreambuf_iterator<char>(err), {});
   return r;
+}
+
+/// `endure <args>`: its exit code, stdout and stderr.
+inline CliResult run_cli(const std::string& args) {
+  // One stderr file per process and call: ctest runs tests in parallel processes that share
+  // TempDir(), and a shared name let one test read another's stderr.
+  static int calls = 0;
+  const std::string err_path = testing::TempDir() + "cli_stderr_" + std::to_string(getpid()) + "_" +
+                               std::to_string(calls++) + ".txt";
+  return run_shell_command(std::string(ENDURE_CLI) + " " + args + " 2>" + err_path, err_path);
 }
 
 }  // namespace endure::test
