@@ -1,4 +1,4 @@
-// `endure bench`: simulator speed on the scaled paper scene at several robot counts (issue 6),
+// `endure bench`: simulator speed on the scaled paper scene at several robot counts,
 // one child process per count so each peak-memory figure is that scene's alone.
 #pragma once
 

@@ -1,5 +1,5 @@
-// One Simulation::step() of the paper scenario (5 robots, barrier on), per policy: the number
-// issue 2 asks for (<= 3 us; the Python reference takes about 1.7 ms, robotarium-model.md).
+// One Simulation::step() of the paper scenario (5 robots, barrier on), per policy, against the
+// 3 us target (the Python reference takes about 1.7 ms, robotarium-model.md).
 #include <benchmark/benchmark.h>
 
 #include "endure/sim/simulation.hpp"

@@ -1,4 +1,4 @@
-// `endure bench` (issue 6): the library measurement, the fitted exponent, and the command's
+// `endure bench`: the library measurement, the fitted exponent, and the command's
 // output and errors as a user sees them.
 #include "endure/experiments/bench.hpp"
 

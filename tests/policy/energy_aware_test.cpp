@@ -1,4 +1,4 @@
-// The energy-aware policy's mechanisms on hand-built situations (issue 3): the auction and its
+// The energy-aware policy's mechanisms on hand-built situations: the auction and its
 // consensus over hops, self-assignment when cut off, the station queue, deadlock escape and
 // connectivity maintenance.
 #include "endure/policy/energy_aware.hpp"

@@ -1,4 +1,4 @@
-// The energy-aware policy under injected faults (issue 7): a failed robot's task is taken over,
+// The energy-aware policy under injected faults: a failed robot's task is taken over,
 // and with a station out of service robots charge at the other one and nobody dies who would
 // not otherwise. Every run also checks every world invariant after every iteration.
 #include <gtest/gtest.h>

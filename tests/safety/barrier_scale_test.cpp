@@ -1,4 +1,4 @@
-// The barrier at scale (issue 6): the exact fast path gives the dense QP's answer, the cutoff
+// The barrier at scale: the exact fast path gives the dense QP's answer, the cutoff
 // bound is sound, the decentralised barrier keeps every pair row, and whole runs are identical
 // with the fast paths on and off.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Soak (issue 7): a long run of 50 robots under the energy-aware policy with every world
+// Soak: a long run of 50 robots under the energy-aware policy with every world
 // invariant checked after every iteration and resident memory measured at the start and the
 // end. The normal suite runs 20000 iterations; the full soak of 1,000,000 iterations is
 // disabled by default (docs/reliability.md, "Soak"):

@@ -57,7 +57,7 @@ struct BenchSummary {
 /// Summarises one N's runs (at least one, all of the same robot count).
 BenchSummary summarize_repeats(std::vector<BenchResult> runs);
 
-/// The robot counts `endure bench` runs by default (issue 6).
+/// The robot counts `endure bench` runs by default.
 std::vector<std::int64_t> default_bench_robot_counts();
 
 /// The validated scene `request` runs: the scaled paper scenario with its overrides and policy.

@@ -136,7 +136,7 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
   m.emplace_back("treasure_value_delivered", world.treasure_value_delivered);
   // Extras (paper-spec.md, metrics).
   m.emplace_back("deaths", static_cast<double>(r.size() - alive_end));
-  // Fault injection (issue 7): deaths split by cause, and station-seconds out of service.
+  // Fault injection: deaths split by cause, and station-seconds out of service.
   m.emplace_back("robots_failed", static_cast<double>(robots_failed_));
   m.emplace_back("energy_deaths",
                  static_cast<double>(r.size() - alive_end) - static_cast<double>(robots_failed_));

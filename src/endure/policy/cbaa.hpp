@@ -1,4 +1,4 @@
-// The CBAA reference policy (issue 3, item 8): the Consensus-Based Auction Algorithm of Choi,
+// The CBAA reference policy: the Consensus-Based Auction Algorithm of Choi,
 // Brunet and How (IEEE T-RO 2009), single assignment, on the energy-aware policy's utilities
 // (paper eq. 2) and feasibility, with energy awareness only as a fixed threshold: below
 // policy.cbaa_low_battery_pct an idle robot charges at the nearest station up to

@@ -1,4 +1,4 @@
-// The centralized reference policy (issue 3, item 8): what global knowledge buys. Every
+// The centralized reference policy: what global knowledge buys. Every
 // iteration a central planner that sees the whole world gives the idle robots an optimal
 // assignment to the free treasures on the energy-aware policy's utilities (paper eq. 2,
 // Hungarian method), and runs the same recharging planner (paper Algorithm 1) on exact inputs.

@@ -1,4 +1,4 @@
-// The paper scenario scaled up for speed and scale studies (issue 6, `endure bench`): the paper's
+// The paper scenario scaled up for speed and scale studies (`endure bench`): the paper's
 // 3.2 x 2 m arena with its sites is one tile; N robots get ceil(N / 5) tiles laid out in a grid
 // as square as possible, so robot density, sites per robot and the distances inside a tile are
 // the paper's at every N. Robots are dealt to the tiles (robots.placement_tiles_x/y), each tile's

@@ -168,7 +168,7 @@ struct StationOutageDef {
   double until_s = 0.0;
 };
 
-/// Fault injection (issue 7). Message loss and delay are comms.drop_probability and
+/// Fault injection. Message loss and delay are comms.drop_probability and
 /// comms.delay_rounds. The defaults inject nothing: a fault-free run is bit-identical to one
 /// without this section.
 struct FaultsDef {

@@ -1,4 +1,4 @@
-// Fault injection (issue 7): robots that fail at a given time or at random, stations out of
+// Fault injection: robots that fail at a given time or at random, stations out of
 // service for a while. The scenario's faults section becomes a FaultSchedule once per run;
 // apply_faults() is the first stage of every iteration. Message loss and delay live in comms/.
 #pragma once

@@ -1,4 +1,4 @@
-// The world's invariants in one place (issue 7): what must hold after every iteration, whatever
+// The world's invariants in one place: what must hold after every iteration, whatever
 // the policy commands. Simulation::step() asserts them in debug and sanitizer builds
 // (ENDURE_ASSERTS_ON); the soak test checks them explicitly in any build.
 #pragma once
