@@ -4,7 +4,6 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
-#include "endure/experiments/plots.hpp"
 #include "endure/experiments/reproduce.hpp"
 #include "endure/experiments/runner.hpp"
 #include "endure/experiments/stats.hpp"
@@ -128,7 +127,6 @@ void bind_sweep(py::module_& m) {
   m.def("estimate", &estimate_of, py::arg("values"), py::arg("level") = 0.95,
         "n, mean, sd and the Student-t confidence interval of the mean, as the CLI's summaries.");
   m.attr("RUN_IDENTITY_COLUMNS") = kRunIdentityColumns;
-  m.attr("SWEEP_PLOT_METRICS") = sweep_plot_metrics();
   m.attr("PAPER_INDEX_METRICS") = paper_index_metrics();
 }
 

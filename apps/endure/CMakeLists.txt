@@ -12,6 +12,7 @@ add_executable(endure_cli
   cmd_sweep.cpp
   cmd_trace.cpp
   cmd_view.cpp
+  figures.cpp
   main.cpp
 )
 set_target_properties(endure_cli PROPERTIES OUTPUT_NAME endure)

@@ -1,5 +1,5 @@
-// `endure plot DIR`: figures of a sweep or reproduce folder's runs.csv, drawn with matplotlib by
-// the Python package (endure.plot), PNG and SVG.
+// `endure plot DIR|RECORDING`: figures of a sweep or reproduce folder, or the battery of a
+// recording, drawn with matplotlib by the Python package (endure.plot), PNG and SVG.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -18,7 +18,6 @@ struct RenderCliOptions {
   std::int64_t at = -1;
   std::string out;
   std::string video;
-  std::string battery_plot;
   int fps = 30;
   std::int64_t stride = 0;
   RenderOptions render;
@@ -28,12 +27,10 @@ struct RenderCliOptions {
 constexpr std::size_t kDefaultVideoFrames = 1800;
 
 int render(const RenderCliOptions& o) {
-  if (o.out.empty() && o.video.empty() && o.battery_plot.empty())
-    throw InputError("", "render",
-                     "nothing to do: give -o FRAME, --video FILE or --battery-plot FILE");
-  refuse_outputs_over_inputs(
-      {{"recording", o.recording}},
-      {{"--out", o.out}, {"--video", o.video}, {"--battery-plot", o.battery_plot}});
+  if (o.out.empty() && o.video.empty())
+    throw InputError("", "render", "nothing to do: give -o FRAME or --video FILE");
+  refuse_outputs_over_inputs({{"recording", o.recording}},
+                             {{"--out", o.out}, {"--video", o.video}});
   const Recording recording = read_recording(o.recording);
   if (recording.frames.empty())
     throw InputError(o.recording, "", "the recording has no frames to draw");
@@ -43,10 +40,6 @@ int render(const RenderCliOptions& o) {
     render_frame_file(recording, frame, o.out, o.render);
     std::cerr << "endure render: wrote " << o.out << " (iteration "
               << recording.frames[frame].iteration << ")\n";
-  }
-  if (!o.battery_plot.empty()) {
-    plot_battery_over_time(o.battery_plot, recording);
-    std::cerr << "endure render: wrote " << o.battery_plot << "\n";
   }
   if (!o.video.empty()) {
     if (!ffmpeg_available()) {
@@ -71,7 +64,8 @@ int render(const RenderCliOptions& o) {
 void add_render_command(CLI::App& app, int& exit_code) {
   auto options = std::make_shared<RenderCliOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "render", "Draw a recording: one frame (PNG/SVG), a video (ffmpeg) or a battery plot");
+      "render",
+      "Draw a recording: one frame (PNG/SVG) or a video (ffmpeg); `endure plot` charts it");
   cmd->add_option("recording", options->recording, "Recording file (endure run --record)")
       ->required();
   cmd->add_option("--at", options->at,
@@ -83,8 +77,6 @@ void add_render_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--stride", options->stride,
                   "Video: use every N-th recorded frame (default: at most 1800 frames)")
       ->check(whole_number_in(1, std::numeric_limits<std::int64_t>::max()));
-  cmd->add_option("--battery-plot", options->battery_plot,
-                  "Battery of each robot over time, .png or .svg");
   cmd->add_option("--width", options->render.width_px, "Picture width (px)")
       ->check(whole_number_in(64, 8192));
   cmd->add_option("--height", options->render.height_px, "Picture height (px)")

@@ -11,11 +11,12 @@
 
 #include "cli_common.hpp"
 #include "endure/core/errors.hpp"
-#include "endure/experiments/plots.hpp"
+#include "endure/experiments/battery_trace.hpp"
 #include "endure/experiments/reproduce.hpp"
 #include "endure/io/atomic_file.hpp"
 #include "endure/io/folder_lock.hpp"
 #include "endure/io/scenario_toml.hpp"
+#include "figures.hpp"
 
 namespace endure::cli {
 
@@ -44,6 +45,7 @@ struct ReproduceCliOptions {
   std::vector<std::int64_t> iterations{1000, 10000};
   unsigned jobs = 0;
   std::string out_dir;
+  bool no_figures = false;
 };
 
 // The command line that regenerates these results (--jobs is left out: it cannot change them).
@@ -56,17 +58,15 @@ std::string command_line(const ReproduceCliOptions& o) {
   return cmd;
 }
 
-// DIR/plots/<iterations>/<metric>.png for the paper's indices, and the battery of each robot
-// for seed 1 of each configuration at the longest run length (rerun, sampled every 10 steps).
-void write_reproduce_plots(const ScenarioDef& base, const ReproduceReport& report,
-                           const ReproduceCliOptions& o, const std::filesystem::path& dir) {
-  std::vector<std::string> metrics;
-  for (const PaperIndex& index : paper_indices()) metrics.push_back(index.metric);
-  write_metric_plots_by_iterations(report.runs, metrics, dir.string());
+// DIR/battery_<configuration>.csv: the battery of each robot for seed 1 of each configuration at
+// the longest run length (rerun, sampled every 10 steps), which the figures show.
+void write_battery_traces(const ScenarioDef& base, const ReproduceCliOptions& o,
+                          const std::filesystem::path& dir) {
   const std::int64_t longest = *std::max_element(o.iterations.begin(), o.iterations.end());
   for (const PaperConfiguration& c : paper_configurations())
-    write_battery_plot(base, {0, c.name, c.overrides, 1, longest},
-                       (dir / ("battery_" + c.name + ".png")).string());
+    write_file_atomically(
+        (dir / ("battery_" + c.name + ".csv")).string(),
+        battery_csv_text(record_battery(base, {0, c.name, c.overrides, 1, longest})));
 }
 
 int reproduce(const ReproduceCliOptions& o) {
@@ -81,6 +81,9 @@ int reproduce(const ReproduceCliOptions& o) {
     std::vector<NamedPath> outputs;
     for (const char* name : {"runs.csv", "summary.json", "tables.md"})
       outputs.push_back({"--out", (std::filesystem::path(o.out_dir) / name).string()});
+    for (const PaperConfiguration& c : paper_configurations())
+      outputs.push_back(
+          {"--out", (std::filesystem::path(o.out_dir) / ("battery_" + c.name + ".csv")).string()});
     refuse_outputs_over_inputs({{"scenario", o.scenario.file}}, outputs);
   }
   const Scenario base = load_scenario(o.scenario);
@@ -112,7 +115,8 @@ int reproduce(const ReproduceCliOptions& o) {
     write_file_atomically((dir / "runs.csv").string(), csv_text(report.runs));
     write_file_atomically((dir / "summary.json").string(), report.summary_json);
     write_file_atomically((dir / "tables.md").string(), report.tables_markdown);
-    write_reproduce_plots(base.def(), report, o, dir / "plots");
+    write_battery_traces(base.def(), o, dir);
+    if (!o.no_figures) draw_result_figures(o.out_dir, "reproduce");
   }
   std::cout << report.tables_markdown;
   return 0;
@@ -133,8 +137,10 @@ void add_reproduce_command(CLI::App& app, int& exit_code) {
       ->delimiter(',')
       ->check(whole_number_in(1, 100'000'000));
   cmd->add_option("--jobs", options->jobs, "Parallel runs (default: all cores)");
+  cmd->add_flag("--no-figures", options->no_figures,
+                "Skip drawing plots/ (endure plot draws them later)");
   cmd->add_option("--out", options->out_dir,
-                  "Write tables.md, runs.csv, summary.json and plots/ here");
+                  "Write tables.md, runs.csv, summary.json, battery_*.csv and plots/ here");
   cmd->callback(
       [options, &exit_code] { exit_code = guarded([&] { return reproduce(*options); }); });
 }

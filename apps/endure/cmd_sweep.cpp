@@ -8,11 +8,11 @@
 
 #include "cli_common.hpp"
 #include "cmd_reproduce.hpp"
-#include "endure/experiments/plots.hpp"
 #include "endure/experiments/stats.hpp"
 #include "endure/experiments/sweep.hpp"
 #include "endure/io/folder_lock.hpp"
 #include "endure/io/results_csv.hpp"
+#include "figures.hpp"
 
 namespace endure::cli {
 namespace {
@@ -25,11 +25,13 @@ struct SweepCliOptions {
   std::string scenario;          ///< empty: the sweep file's scenario
   std::string seeds;             ///< empty: the sweep file's seeds
   std::vector<std::string> set;  ///< applied to every run, after the file's `set`
+  bool no_figures = false;
 };
 
 struct CollateCliOptions {
   std::vector<std::string> dirs;
   std::string out_dir;
+  bool no_figures = false;
 };
 
 int sweep(const SweepCliOptions& o) {
@@ -55,11 +57,8 @@ int sweep(const SweepCliOptions& o) {
     outcome = run_sweep(plan, o.out_dir, o.jobs, shard,
                         [&](std::size_t done, std::size_t total) { bar.update(done, total); });
   }
-  // Plots from the whole runs.csv (this run and any resumed rows), written after every result.
-  const CsvTable runs =
-      read_runs_csv((std::filesystem::path(o.out_dir) / "runs.csv").string(), false).table;
-  write_metric_plots(runs, sweep_plot_metrics(),
-                     (std::filesystem::path(o.out_dir) / "plots").string());
+  // Figures of the whole runs.csv (this run and any resumed rows), drawn after every result.
+  if (!o.no_figures) draw_result_figures(o.out_dir, "sweep");
   std::cout << fmt::format(
       "endure sweep: {} runs in the sweep, {} in shard {}/{}: {} already done, {} run now{}; "
       "results in {}/runs.csv\n",
@@ -77,8 +76,7 @@ int collate_dirs(const CollateCliOptions& o) {
   refuse_outputs_over_inputs(inputs,
                              {{"--out", (std::filesystem::path(o.out_dir) / "runs.csv").string()}});
   const CsvTable merged = collate(o.dirs, o.out_dir);
-  write_metric_plots(merged, sweep_plot_metrics(),
-                     (std::filesystem::path(o.out_dir) / "plots").string());
+  if (!o.no_figures) draw_result_figures(o.out_dir, "collate");
   // Gaps are legal (a shard still running) but worth saying: the table is then partial.
   std::size_t expected = 0;
   std::size_t gaps = 0;
@@ -105,6 +103,7 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
   s->add_option("--out", so->out_dir, "Results folder: runs.csv, summary.md, summary.csv, plots/")
       ->required();
   s->add_option("--jobs", so->jobs, "Parallel runs (default: all cores)");
+  s->add_flag("--no-figures", so->no_figures, "Skip drawing plots/ (endure plot draws them later)");
   s->add_option("--shard", so->shard, "Run only indices i with i % N == K (default 0/1)")
       ->type_name("K/N");
   s->add_option("--scenario", so->scenario,
@@ -122,6 +121,7 @@ void add_sweep_commands(CLI::App& app, int& exit_code) {
       app.add_subcommand("collate", "Merge sweep shard folders into one runs.csv and table");
   c->add_option("dirs", co->dirs, "Shard folders, each with a runs.csv")->required();
   c->add_option("--out", co->out_dir, "Output folder")->required();
+  c->add_flag("--no-figures", co->no_figures, "Skip drawing plots/ (endure plot draws them later)");
   c->callback([co, &exit_code] { exit_code = guarded([&] { return collate_dirs(*co); }); });
 }
 

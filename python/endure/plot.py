@@ -1,11 +1,15 @@
-"""Figures of a results folder (`endure sweep --out DIR`, `endure reproduce --out DIR`), drawn with
-matplotlib from its runs.csv: for each metric, a line per policy with its 95% confidence band
-over a numeric swept key, or grouped bars (one group per setting, one bar per policy) when no
-swept key is numeric. One figure per run length, as PNG and SVG, with the plotted numbers beside
-them as CSV. Without matplotlib only the CSV is written.
+"""Figures of results, drawn with matplotlib.
 
-    python3 -m endure.plot DIR [--out FIGURES_DIR] [--metric NAME ...]
-    endure plot DIR                       (the same, from the CLI)
+A results folder (`endure sweep --out DIR`, `endure reproduce --out DIR`): from its runs.csv, for
+each metric a line per policy with its 95% confidence band over a numeric swept key, or grouped
+bars (one group per setting, one bar per policy) when no swept key is numeric; one figure per run
+length. From each battery_<name>.csv beside it (reproduce writes one per configuration), the
+battery of every robot over time. A recording (`endure run --record`): the battery of every robot
+over the run. Figures are PNG and SVG, with the plotted numbers beside them as CSV; without
+matplotlib only the CSV is written.
+
+    python3 -m endure.plot DIR|RECORDING [--out FIGURES_DIR] [--metric NAME ...]
+    endure plot DIR|RECORDING             (the same, from the CLI)
 """
 
 import argparse
@@ -15,6 +19,7 @@ import io
 import math
 import os
 import pathlib
+import stat
 import sys
 import tempfile
 import textwrap
@@ -22,6 +27,11 @@ import textwrap
 from . import _convert, _endure
 
 CONFIDENCE = 0.95
+
+# What a sweep or collate folder is plotted for by default (a reproduce folder adds the paper's
+# indices, endure._endure.PAPER_INDEX_METRICS).
+SWEEP_METRICS = ["treasures_delivered", "treasure_value_delivered", "alive_robots_mean",
+                 "wait_for_charger_s", "distance_m"]
 
 # Units by the suffix of a metric or key name (names carry their unit: design.md).
 _UNITS = [("_pct", "%"), ("_per_min", "per minute"), ("_iterations", "robot-iterations"),
@@ -164,17 +174,38 @@ def figure_data(rows, metric):
     return {"metric": metric, "kind": kind, "x_key": x_key, "bounds": bounds, "points": points}
 
 
-def _write_atomically(path, write):
-    """Calls write(tmp_path) and renames the file into place, so no partial file is left."""
+def _write_atomically(path, data):
+    """Writes the bytes `data` to `path` through a temporary file renamed into place, so no
+    partial file is left. A target that exists and is not a regular file (a device, a FIFO, a
+    link) is written through instead, never replaced."""
     path = pathlib.Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
     try:
-        write(tmp)
+        mode = os.lstat(path).st_mode
+    except FileNotFoundError:
+        mode = None
+    if mode is not None and not stat.S_ISREG(mode):
+        try:
+            with open(path, "wb") as f:
+                f.write(data)
+        except OSError as e:
+            raise OSError(e.errno, f"cannot write: {e.strerror}", str(path)) from None
+        return
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
         os.replace(tmp, path)
     except BaseException:
         os.unlink(tmp)
         raise
+
+
+def _figure_bytes(fig, fmt):
+    out = io.BytesIO()
+    # No date in the metadata, so the same results draw the same bytes.
+    metadata = {"Date": None} if fmt in ("svg", "pdf") else {}
+    fig.savefig(out, format=fmt, dpi=120, metadata=metadata)
+    return out.getvalue()
 
 
 def _data_csv(data):
@@ -242,61 +273,171 @@ def _draw(plt, data, iterations, dt_s_note):
     return fig
 
 
+def _pyplot(stream, out_dir):
+    """matplotlib.pyplot on the Agg backend, or None (said in one line) if it is missing."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("endure plot: matplotlib is not installed (apt install python3-matplotlib); "
+              f"writing the plotted numbers only, to {out_dir}", file=stream)
+        return None
+    return plt
+
+
+def _save(plt, fig, stem, out_dir, formats):
+    paths = []
+    for fmt in formats:
+        path = out_dir / f"{stem}.{fmt}"
+        _write_atomically(path, _figure_bytes(fig, fmt))
+        paths.append(path)
+    plt.close(fig)
+    return paths
+
+
+def read_battery_csv(path):
+    """A battery_<name>.csv (time_s, min_energy_pct, robot_<i>_energy_pct...) as
+    (time_s, energy_pct per robot, min_energy_pct); InputError naming the file if malformed."""
+    path = pathlib.Path(path)
+    try:
+        table = list(csv.reader(io.StringIO(path.read_text())))
+    except OSError as e:
+        raise _file_error(path, f"cannot read: {e.strerror}") from None
+    if len(table) < 2 or table[0][:2] != ["time_s", "min_energy_pct"]:
+        raise _file_error(path, "not a battery trace: the header must start time_s,min_energy_pct")
+    try:
+        columns = list(zip(*[[float(v) for v in row] for row in table[1:]]))
+    except ValueError as e:
+        raise _file_error(path, f"not a number: {e}") from None
+    if any(len(row) != len(table[0]) for row in table[1:]):
+        raise _file_error(path, "rows differ in length from the header")
+    return list(columns[0]), [list(c) for c in columns[2:]], columns[1][0]
+
+
+def battery_csv(time_s, energy_pct, min_energy_pct):
+    """The text of a battery trace, the layout read_battery_csv reads."""
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(["time_s", "min_energy_pct"] +
+               [f"robot_{i}_energy_pct" for i in range(len(energy_pct))])
+    for k, t in enumerate(time_s):
+        w.writerow([repr(float(t)), repr(float(min_energy_pct))] +
+                   [repr(float(e[k])) for e in energy_pct])
+    return out.getvalue()
+
+
+def draw_battery(plt, time_s, energy_pct, min_energy_pct, title):
+    """The battery (%) of every robot over time (s), with a dashed line at E_min."""
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    robots = len(energy_pct)
+    colours = plt.get_cmap("tab10" if robots <= 10 else "tab20").colors
+    for i, series in enumerate(energy_pct):
+        ax.plot(time_s, series, linewidth=1.2 if robots <= 20 else 0.6,
+                color=colours[i % len(colours)], label=f"robot {i}")
+    if min_energy_pct > 0:
+        ax.axhline(min_energy_pct, color="0.3", linestyle="--", linewidth=1,
+                   label=f"E_min {min_energy_pct:g}%")
+    ax.set_xlim(time_s[0] if time_s else 0, time_s[-1] if time_s else 1)
+    ax.set_ylim(0, 100)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("battery (%)")
+    ax.set_title(title, fontsize="small")
+    if robots <= 20:
+        ax.legend(fontsize="x-small", loc="center left", bbox_to_anchor=(1.0, 0.5))
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def _plot_battery(plt, stem, time_s, energy_pct, min_energy_pct, title, out_dir, formats):
+    csv_path = out_dir / f"{stem}.csv"
+    _write_atomically(csv_path, battery_csv(time_s, energy_pct, min_energy_pct).encode())
+    if plt is None:
+        return [csv_path]
+    fig = draw_battery(plt, time_s, energy_pct, min_energy_pct, title)
+    return [csv_path] + _save(plt, fig, stem, out_dir, formats)
+
+
+def plot_recording(path, out_dir=None, formats=("png", "svg"), stream=sys.stdout):
+    """Writes the battery of every robot of the recording PATH over its run into out_dir
+    (default: the recording's folder) as <stem>_battery.png, .svg and .csv. Returns the paths."""
+    from ._recording import read_recording
+    path = pathlib.Path(path)
+    recording = read_recording(path)
+    out_dir = pathlib.Path(out_dir) if out_dir else path.parent
+    plt = _pyplot(stream, out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    meta = recording.meta
+    title = f"Battery over time: {meta['scenario']}, {meta['policy']}, seed {meta['seed']}"
+    return _plot_battery(plt, f"{path.stem}_battery", list(recording.time_s),
+                         [list(c) for c in recording.energy_pct.T], meta["min_energy_pct"],
+                         title, out_dir, formats)
+
+
 def plot_folder(folder, out_dir=None, metrics=None, formats=("png", "svg"), stream=sys.stdout):
-    """Writes the figures of FOLDER/runs.csv into out_dir (default FOLDER/figures):
-    <metric>[_<iterations>].png and .svg, and <metric>.csv with the numbers plotted. Returns
-    the paths written. Without matplotlib, writes the CSVs and says so in one line."""
+    """Writes the figures of FOLDER/runs.csv into out_dir (default FOLDER/plots):
+    <metric>[_<iterations>].png and .svg, and <metric>.csv with the numbers plotted; and
+    battery_<name>.png/.svg of each FOLDER/battery_<name>.csv. Returns the paths written.
+    Without matplotlib, writes the CSVs and says so in one line."""
     rows = read_runs(folder)
-    out_dir = pathlib.Path(out_dir) if out_dir else pathlib.Path(folder) / "figures"
+    out_dir = pathlib.Path(out_dir) if out_dir else pathlib.Path(folder) / "plots"
     if metrics is None:
-        known = list(dict.fromkeys(_endure.SWEEP_PLOT_METRICS + _endure.PAPER_INDEX_METRICS))
+        known = list(dict.fromkeys(SWEEP_METRICS + _endure.PAPER_INDEX_METRICS))
         metrics = [m for m in known if m in rows[0]]
     else:
         missing = [m for m in metrics if m not in rows[0]]
         if missing:
             raise _file_error(pathlib.Path(folder) / "runs.csv",
                               f"no metric column {', '.join(missing)}")
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        plt = None
-        print("endure plot: matplotlib is not installed (apt install python3-matplotlib); "
-              f"writing the plotted numbers only, to {out_dir}", file=stream)
+    batteries = sorted(pathlib.Path(folder).glob("battery_*.csv"))
+    traces = [(p.stem, read_battery_csv(p)) for p in batteries]
+    plt = _pyplot(stream, out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     lengths = list(dict.fromkeys(r["iterations"] for r in rows))
     for metric in metrics:
         data = figure_data(rows, metric)
         csv_path = out_dir / f"{metric}.csv"
-        _write_atomically(csv_path, lambda p: pathlib.Path(p).write_text(_data_csv(data)))
+        _write_atomically(csv_path, _data_csv(data).encode())
         written.append(csv_path)
         if plt is None:
             continue
         for iterations in lengths:
             fig = _draw(plt, data, iterations, "")
             stem = metric if len(lengths) == 1 else f"{metric}_{iterations}"
-            for fmt in formats:
-                path = out_dir / f"{stem}.{fmt}"
-                _write_atomically(path, lambda p, f=fmt: fig.savefig(p, format=f, dpi=120))
-                written.append(path)
-            plt.close(fig)
+            written += _save(plt, fig, stem, out_dir, formats)
+    for stem, (time_s, energy_pct, min_energy_pct) in traces:
+        title = f"Battery over time: {stem[len('battery_'):]} (seed 1)"
+        written += _plot_battery(plt, stem, time_s, energy_pct, min_energy_pct, title, out_dir,
+                                 formats)
     return written
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="endure plot", description=__doc__.split("\n\n")[0])
-    parser.add_argument("dir", help="a results folder with runs.csv (endure sweep/reproduce)")
-    parser.add_argument("--out", help="where the figures go (default DIR/figures)")
+    parser.add_argument("path", help="a results folder with runs.csv (endure sweep/reproduce) "
+                                     "or a recording (endure run --record)")
+    parser.add_argument("--out", help="where the figures go (default DIR/plots, or the "
+                                      "recording's folder)")
     parser.add_argument("--metric", action="append", help="a runs.csv metric (repeatable)")
     args = parser.parse_args(argv)
     try:
-        written = plot_folder(args.dir, args.out, args.metric)
+        if not os.path.lexists(args.path):
+            raise _file_error(args.path, "no such results folder (with runs.csv) or recording")
+        if os.path.isdir(args.path):
+            written = plot_folder(args.path, args.out, args.metric)
+        else:
+            if args.metric:
+                parser.error("--metric applies to a results folder, not a recording")
+            written = plot_recording(args.path, args.out)
     except _endure.InputError as e:
         for line in str(e).splitlines():
             print(f"endure: error: {line}", file=sys.stderr)
         return 2
+    except OSError as e:
+        print(f"endure: error: {e.filename}: {e.strerror}", file=sys.stderr)
+        return 1
     figures = [p for p in written if p.suffix != ".csv"]
     print(f"endure plot: {len(figures)} figures and {len(written) - len(figures)} data files "
           f"in {pathlib.Path(written[0]).parent if written else args.out}")

@@ -101,9 +101,9 @@ TEST_F(CliReliability, AnOutputThatIsAnInputIsRefusedAndTheInputKept) {
       {"view " + r + " -o " + d + "/hard.bin", "hard.bin: --out: is the input"},
       {"view " + d + "/page.html", "page.html: --out: is the input"},
       {"render " + r + " -o " + r, "--out: is the input"},
-      {"render " + r + " --battery-plot " + d + "/link.bin", "--battery-plot: is the input"},
-      {"render " + r + " -o " + d + "/a.png --battery-plot " + d + "/./a.png",
-       "--battery-plot: is also the output of --out"},
+      {"render " + r + " -o " + d + "/link.bin", "link.bin: --out: is the input"},
+      {"render " + r + " -o " + d + "/a.mp4 --video " + d + "/./a.mp4",
+       "--video: is also the output of --out"},
       {"run " + scenario + " --out " + d + "/results", "--out: is the input " + scenario},
       {"run " + scenario + " --record " + scenario, "--record: is the input"},
       {"collate " + d + "/shard --out " + d + "/shard", "--out: is the input"},
@@ -165,8 +165,7 @@ TEST_F(CliReliability, AFullDeviceGivesANoSpaceErrorAndStaysADevice) {
   if (full.empty()) GTEST_SKIP() << "cannot make a character device here (needs root)";
   const fs::path rec = record();
   for (const std::string& args : {"view " + rec.string() + " -o " + full.string(),
-                                  "run --iterations 5 --record " + full.string(),
-                                  "render " + rec.string() + " --battery-plot " + full.string()}) {
+                                  "run --iterations 5 --record " + full.string()}) {
     const CliResult r = endure(args);
     EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("cannot write " + full.string() + ": write: No space left on device"),

@@ -4,7 +4,7 @@ endure_add_test(experiments
   runner_test.cpp
   sweep_test.cpp
   sweep_cli_test.cpp
-  plots_test.cpp
+  battery_trace_test.cpp
 )
 
 # Sharding without Slurm: shards as background processes (GNU parallel style), then collate.
@@ -20,8 +20,3 @@ add_test(NAME experiments.slurm_job_array
           ${CMAKE_SOURCE_DIR})
 set_tests_properties(experiments.slurm_job_array PROPERTIES LABELS "slurm" SKIP_RETURN_CODE 77
   TIMEOUT 180)
-
-# plots_test decodes the PNGs with cairo (the library links it privately, so find it here too).
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(CAIRO_FOR_TESTS REQUIRED IMPORTED_TARGET cairo)
-target_link_libraries(test_experiments PRIVATE PkgConfig::CAIRO_FOR_TESTS)

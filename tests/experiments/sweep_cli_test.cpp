@@ -29,8 +29,11 @@ class SweepCliTest : public endure::test::TempDirTest {
   /// Runs the CLI with `args`; returns its exit code, stderr into `err`.
   int cli(const std::string& args, std::string* err = nullptr) const {
     const fs::path err_file = dir_ / "stderr.txt";
-    const std::string cmd = std::string(ENDURE_CLI) + " " + args + " > " +
-                            (dir_ / "stdout.txt").string() + " 2> " + err_file.string();
+    // Figures are tested in tests/python/test_plot.py; here they would only cost time.
+    const bool draws = args.rfind("sweep ", 0) == 0 || args.rfind("collate ", 0) == 0 ||
+                       args.rfind("reproduce ", 0) == 0;
+    const std::string cmd = std::string(ENDURE_CLI) + " " + args + (draws ? " --no-figures" : "") +
+                            " > " + (dir_ / "stdout.txt").string() + " 2> " + err_file.string();
     const int status = std::system(cmd.c_str());
     if (err) *err = read(err_file);
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -188,20 +188,6 @@ TEST_F(RenderFiles, WritesPngAndSvgFrames) {
   EXPECT_FALSE(fs::exists(dir_ / "frame.gif"));
 }
 
-TEST_F(RenderFiles, PlotsMetricBarsAndBatteryCurves) {
-  plot_metric_bars((dir_ / "bars.svg").string(), "treasure value delivered",
-                   {"greedy", "energy-aware", "cbaa"}, {3.0, 7.5, 6.0}, {2.0, 6.5, 5.0},
-                   {4.0, 8.5, 7.0});
-  const std::string svg = read_file(dir_ / "bars.svg");
-  EXPECT_NE(svg.find("<svg"), std::string::npos);
-  plot_metric_bars((dir_ / "bars.png").string(), "x", {"a"}, {1.0}, {0.5}, {1.5});
-  EXPECT_EQ(read_file(dir_ / "bars.png").substr(0, 4), "\x89PNG");
-  EXPECT_THROW(plot_metric_bars((dir_ / "bad.png").string(), "x", {"a", "b"}, {1.0}, {0.5}, {1.5}),
-               std::invalid_argument);
-  plot_battery_over_time((dir_ / "battery.png").string(), paper_recording(200));
-  EXPECT_EQ(read_file(dir_ / "battery.png").substr(0, 4), "\x89PNG");
-}
-
 TEST_F(RenderFiles, ReplayPageIsSelfContained) {
   const std::string html = replay_html(paper_recording(100));
   EXPECT_EQ(html.find(kViewerDataMarker), std::string::npos);

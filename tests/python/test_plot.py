@@ -2,6 +2,7 @@
 
 import csv
 import math
+import os
 import subprocess
 import sys
 
@@ -53,10 +54,12 @@ def read_csv(path):
 
 def test_numeric_key_gives_a_line_per_policy_with_bounded_bands(tmp_path):
     folder = sweep_folder(tmp_path, NUMERIC_SWEEP)
+    figures = folder / "plots"
+    drawn_by_sweep = sorted(p.name for p in figures.iterdir())
     result = run_cli("plot", folder)
-    assert "figures" in result.stdout
-    figures = folder / "figures"
-    for metric in endure._endure.SWEEP_PLOT_METRICS:
+    assert f"in {figures}" in result.stdout
+    assert sorted(p.name for p in figures.iterdir()) == drawn_by_sweep
+    for metric in endure.plot.SWEEP_METRICS:
         assert (figures / f"{metric}.png").stat().st_size > 1000
         assert (figures / f"{metric}.svg").read_text().lstrip().startswith("<?xml")
     data = endure.plot.figure_data(endure.plot.read_runs(folder), "treasures_delivered")
@@ -91,13 +94,14 @@ def test_units_in_axis_titles():
 
 def test_without_matplotlib_it_says_so_and_writes_the_data(tmp_path):
     folder = sweep_folder(tmp_path, NUMERIC_SWEEP)
+    out = tmp_path / "numbers"
     code = ("import sys; sys.modules['matplotlib'] = None\n"
             "import endure.plot\n"
-            f"sys.exit(endure.plot.main([{str(folder)!r}]))\n")
+            f"sys.exit(endure.plot.main([{str(folder)!r}, '--out', {str(out)!r}]))\n")
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert len([l for l in result.stdout.splitlines() if "matplotlib is not installed" in l]) == 1
-    written = sorted(p.suffix for p in (folder / "figures").iterdir())
+    written = sorted(p.suffix for p in out.iterdir())
     assert set(written) == {".csv"}
 
 
@@ -105,3 +109,68 @@ def test_bad_folder_is_an_input_error(tmp_path):
     result = run_cli("plot", tmp_path / "nothing", check=False)
     assert result.returncode == 2
     assert result.stderr.startswith("endure: error: ") and "runs.csv" in result.stderr
+
+
+def test_reproduce_draws_the_indices_per_run_length_and_each_configurations_battery(tmp_path):
+    out = tmp_path / "out"
+    run_cli("reproduce", "--seeds", "2", "--iterations", "60,80", "--jobs", "2", "--out", out)
+    plots = out / "plots"
+    for metric in endure._endure.PAPER_INDEX_METRICS:
+        for n in (60, 80):
+            assert (plots / f"{metric}_{n}.png").stat().st_size > 1000
+            assert (plots / f"{metric}_{n}.svg").exists()
+    traces = sorted(out.glob("battery_*.csv"))
+    assert traces, "reproduce writes a battery trace per configuration"
+    for trace in traces:
+        time_s, energy_pct, min_energy_pct = endure.plot.read_battery_csv(trace)
+        assert len(time_s) == 80 // 10 + 1 and time_s[0] == 0.0
+        assert len(energy_pct) == 5 and all(e[-1] < e[0] for e in energy_pct)
+        assert min_energy_pct > 0
+        assert (plots / f"{trace.stem}.png").stat().st_size > 1000
+        assert (plots / f"{trace.stem}.svg").exists()
+
+
+def test_a_recording_gives_its_battery_figure(tmp_path):
+    rec = tmp_path / "run.bin"
+    run_cli("run", "--iterations", "100", "--record", rec)
+    result = run_cli("plot", rec, "--out", tmp_path / "figs")
+    assert "2 figures and 1 data files" in result.stdout
+    time_s, energy_pct, _ = endure.plot.read_battery_csv(tmp_path / "figs" / "run_battery.csv")
+    recording = endure.read_recording(rec)
+    assert len(time_s) == recording.frame_count and len(energy_pct) == recording.robot_count
+    assert (tmp_path / "figs" / "run_battery.png").stat().st_size > 1000
+    assert run_cli("plot", rec, "--metric", "distance_m", check=False).returncode == 2
+
+
+def test_figures_write_through_a_link_and_never_replace_it(tmp_path):
+    target = tmp_path / "elsewhere.csv"
+    target.write_text("old")
+    link = tmp_path / "figs" / "run_battery.csv"
+    link.parent.mkdir()
+    link.symlink_to(target)
+    rec = tmp_path / "run.bin"
+    run_cli("run", "--iterations", "20", "--record", rec)
+    run_cli("plot", rec, "--out", link.parent)
+    assert link.is_symlink()
+    assert target.read_text().startswith("time_s,min_energy_pct")
+
+
+@pytest.mark.skipif(os.geteuid() != 0, reason="making a device node needs root")
+def test_a_full_device_gives_a_no_space_error_and_stays_a_device(tmp_path):
+    figs = tmp_path / "figs"
+    figs.mkdir()
+    full = figs / "run_battery.csv"
+    os.mknod(full, 0o600 | 0o020000, os.makedev(1, 7))  # /dev/full's numbers, in our folder
+    rec = tmp_path / "run.bin"
+    run_cli("run", "--iterations", "20", "--record", rec)
+    result = run_cli("plot", rec, "--out", figs, check=False)
+    assert result.returncode == 1
+    assert f"{full}: cannot write: No space left on device" in result.stderr
+    assert os.path.exists(full) and not full.is_file()
+
+
+def test_no_figures_leaves_the_drawing_for_later(tmp_path):
+    (tmp_path / "sweep.toml").write_text(NUMERIC_SWEEP.replace("seeds = 3", "seeds = 1"))
+    run_cli("sweep", tmp_path / "sweep.toml", "--out", tmp_path / "out", "--no-figures")
+    assert (tmp_path / "out" / "runs.csv").exists()
+    assert not (tmp_path / "out" / "plots").exists()

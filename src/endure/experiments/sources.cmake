@@ -7,7 +7,7 @@ list(APPEND ENDURE_SOURCES
   experiments/runner.cpp
   experiments/sweep.cpp
   experiments/reproduce.cpp
-  experiments/plots.cpp
+  experiments/battery_trace.cpp
   io/sweep_toml.cpp
   io/results_csv.cpp
   io/folder_lock.cpp

@@ -1,6 +1,6 @@
-// Pictures of runs with cairo: one frame of a recording as PNG or SVG, a video through the ffmpeg
-// command-line tool, and plots (a metric per configuration with confidence intervals, battery
-// levels over time). The state colours match the HTML viewer (replay_html.cpp).
+// Pictures of runs with cairo: one frame of a recording as PNG or SVG, and a video through the
+// ffmpeg command-line tool. The state colours match the HTML viewer (replay_html.cpp). Charts of
+// results are drawn with matplotlib by the Python package (python/endure/plot.py).
 #pragma once
 
 #include <cstdint>
@@ -57,22 +57,5 @@ bool ffmpeg_available();
 /// Throws std::runtime_error with an install hint if ffmpeg is missing or fails.
 void render_video(const Recording& recording, const std::string& path, const RenderOptions& options,
                   int fps = 30, std::size_t stride = 1);
-
-/// Bar chart of one metric per configuration with confidence-interval error bars
-/// (ci_low <= mean <= ci_high, in the metric's units); PNG or SVG by extension.
-void plot_metric_bars(const std::string& path, const std::string& title,
-                      const std::vector<std::string>& labels, const std::vector<double>& means,
-                      const std::vector<double>& ci_low, const std::vector<double>& ci_high);
-
-/// Battery level (%) of each robot over time (s): energy_pct[robot][sample] against time_s[sample];
-/// a dashed line at min_energy_pct (E_min) when it is positive. PNG or SVG by extension.
-void plot_battery_over_time(const std::string& path, const std::string& title,
-                            const std::vector<double>& time_s,
-                            const std::vector<std::vector<double>>& energy_pct,
-                            const std::vector<std::string>& labels = {},
-                            double min_energy_pct = 0.0);
-
-/// The battery of every robot of a recording over the run.
-void plot_battery_over_time(const std::string& path, const Recording& recording);
 
 }  // namespace endure
