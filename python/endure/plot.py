@@ -351,12 +351,10 @@ def draw_battery(plt, time_s, energy_pct, min_energy_pct, title):
 
 
 def _plot_battery(plt, stem, time_s, energy_pct, min_energy_pct, title, out_dir, formats):
-    csv_path = out_dir / f"{stem}.csv"
-    _write_atomically(csv_path, battery_csv(time_s, energy_pct, min_energy_pct).encode())
     if plt is None:
-        return [csv_path]
+        return []
     fig = draw_battery(plt, time_s, energy_pct, min_energy_pct, title)
-    return [csv_path] + _save(plt, fig, stem, out_dir, formats)
+    return _save(plt, fig, stem, out_dir, formats)
 
 
 def plot_recording(path, out_dir=None, formats=("png", "svg"), stream=sys.stdout):
@@ -370,9 +368,13 @@ def plot_recording(path, out_dir=None, formats=("png", "svg"), stream=sys.stdout
     out_dir.mkdir(parents=True, exist_ok=True)
     meta = recording.meta
     title = f"Battery over time: {meta['scenario']}, {meta['policy']}, seed {meta['seed']}"
-    return _plot_battery(plt, f"{path.stem}_battery", list(recording.time_s),
-                         [list(c) for c in recording.energy_pct.T], meta["min_energy_pct"],
-                         title, out_dir, formats)
+    stem = f"{path.stem}_battery"
+    time_s = list(recording.time_s)
+    energy_pct = [list(c) for c in recording.energy_pct.T]
+    csv_path = out_dir / f"{stem}.csv"
+    _write_atomically(csv_path, battery_csv(time_s, energy_pct, meta["min_energy_pct"]).encode())
+    return [csv_path] + _plot_battery(plt, stem, time_s, energy_pct, meta["min_energy_pct"],
+                                      title, out_dir, formats)
 
 
 def plot_folder(folder, out_dir=None, metrics=None, formats=("png", "svg"), stream=sys.stdout):
