@@ -34,7 +34,7 @@ TEST(Bench, MeasuresAWorkingSceneAndReportsConsistentNumbers) {
 TEST(Bench, BadOverridesAreInputErrors) {
   BenchRequest request;
   request.robots = 5;
-  request.overrides = {"safety.barrier_mode=\"sideways\""};
+  request.overrides = {"safety.barrier_solver=\"sideways\""};
   EXPECT_THROW(run_bench(request), InputError);
 }
 
@@ -108,7 +108,7 @@ TEST(BenchCli, RepeatReportsTheMedianRunAndTheRange) {
 
 TEST(BenchCli, TableNamesTheColumns) {
   const Cli r =
-      run_cli("bench --robots 5 --seconds 0 --set safety.barrier_mode=\\\"decentralized\\\"");
+      run_cli("bench --robots 5 --seconds 0 --set safety.barrier_solver=\\\"decentralized\\\"");
   ASSERT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("robot-steps/s"), std::string::npos);
   EXPECT_NE(r.out.find("decentralized"), std::string::npos);
@@ -136,7 +136,7 @@ TEST(BenchCli, AnUnknownPolicyIsReportedAgainstPolicy) {
 
 TEST(BenchCli, BadInputExitsTwo) {
   EXPECT_EQ(run_cli("bench --robots 1").exit_code, 2);
-  EXPECT_EQ(run_cli("bench --robots 5 --set safety.barrier_mode=\\\"sideways\\\"").exit_code, 2);
+  EXPECT_EQ(run_cli("bench --robots 5 --set safety.barrier_solver=\\\"sideways\\\"").exit_code, 2);
   EXPECT_EQ(run_cli("bench --robots 5 --policy nobody").exit_code, 2);
   EXPECT_EQ(run_cli("bench --robots 5 --repeat 0").exit_code, 2);
 }

@@ -193,6 +193,32 @@ TEST(LoadScenario, UnknownKeySuggestsTheClosestKnownKey) {
                 "policy.zzzzzzzzzzzz", "unknown key");
 }
 
+TEST(LoadScenario, AChoiceIsOneOfItsNames) {
+  expect_single(
+      parse_problems("[safety]\nbarrier_solver = \"fast\"\n"), "safety.barrier_solver",
+      "unknown name \"fast\"; expected one of \"dense\", \"clustered\", \"decentralized\"");
+  expect_single(parse_problems("[motion]\ncontroller = 3\n"), "motion.controller",
+                "\"si_position\", \"unicycle_position\"");
+  ScenarioDef d;
+  expect_single(set_problems(d, "motion.controller=pid"), "motion.controller",
+                "expected one of \"si_position\", \"unicycle_position\"");
+  apply_override(d, "safety.barrier_solver=dense");  // a bare word names a choice
+  EXPECT_EQ(d.safety.barrier_solver, BarrierSolver::kDense);
+  EXPECT_EQ(parse_scenario_toml("[safety]\nbarrier_solver = \"decentralized\"\n", "t")
+                .safety.barrier_solver,
+            BarrierSolver::kDecentralized);
+}
+
+TEST(LoadScenario, TheReplacedBarrierKeysNameTheirReplacement) {
+  expect_single(parse_problems("[safety]\nbarrier_mode = \"decentralized\"\n"),
+                "safety.barrier_mode", "replaced by safety.barrier_solver");
+  expect_single(parse_problems("[safety]\nbarrier_fast_paths = false\n"),
+                "safety.barrier_fast_paths", "replaced by safety.barrier_solver = \"dense\"");
+  ScenarioDef d;
+  expect_single(set_problems(d, "safety.barrier_mode=decentralized"), "safety.barrier_mode",
+                "replaced by safety.barrier_solver");
+}
+
 TEST(LoadScenario, UnknownKeyNamesItsLine) {
   const auto problems = parse_problems("seed = 3\n\n[comms]\ncomm_range = 2.0\n");
   ASSERT_EQ(problems.size(), 1u) << dump(problems);
@@ -265,7 +291,7 @@ TEST(ApplyOverride, SetsScalarsStringsAndBooleans) {
   EXPECT_EQ(d.robots.count, 20);
   EXPECT_EQ(d.dt_s, 0.05);
   EXPECT_EQ(d.policy.name, "greedy");
-  EXPECT_EQ(d.motion.controller, "unicycle_position");
+  EXPECT_EQ(d.motion.controller, Controller::kUnicyclePosition);
   EXPECT_FALSE(d.safety.barrier);
   EXPECT_EQ(d.seed, 42u);
   EXPECT_EQ(d.robots.params.max_speed_mps, 1.0);

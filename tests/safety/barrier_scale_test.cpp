@@ -200,8 +200,8 @@ TEST(PairRowCutoff, NoPairBeyondTheCutoffCanBind) {
 // Whole runs: the world after every iteration is bit-identical with the fast paths on and off.
 void expect_identical_runs(ScenarioDef def, const char* policy, int iterations) {
   ScenarioDef slow = def;
-  def.safety.barrier_fast_paths = true;
-  slow.safety.barrier_fast_paths = false;
+  def.safety.barrier_solver = BarrierSolver::kClustered;
+  slow.safety.barrier_solver = BarrierSolver::kDense;
   Simulation a(make_scenario(def), policy, 3), b(make_scenario(slow), policy, 3);
   for (int k = 0; k < iterations; ++k) {
     a.step();

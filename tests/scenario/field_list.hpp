@@ -60,6 +60,10 @@ class FieldLister {
     return out += "]";
   }
   static std::string text(const std::optional<double>& x) { return x ? text(*x) : "unset"; }
+  template <NamedEnum E>
+  static std::string text(E e) {
+    return "\"" + std::string(enum_name(e)) + "\"";
+  }
   template <class T>
   static std::string text(const std::vector<T>& xs) {
     std::string out = "[";
@@ -117,6 +121,15 @@ class FieldChanger {
   static void change(Vec2& v) { v.y += 0.03125; }
   static void change(Pose& p) { p.theta += 0.25; }
   static void change(std::optional<double>& x) { x = x ? *x + 1.0 : 0.75; }
+  template <NamedEnum E>
+  static void change(E& e) {  // the next choice
+    const auto& values = EnumNames<E>::values;
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (values[k].first == e) {
+        e = values[(k + 1) % values.size()].first;
+        return;
+      }
+  }
   template <class T>
   static void change(std::vector<T>& xs) {
     if (xs.empty()) {

@@ -54,8 +54,6 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
       {"empty name", [](ScenarioDef& d) { d.name.clear(); }, "name", "empty"},
       {"unknown profile", [](ScenarioDef& d) { d.robotarium_profile = "v3"; }, "robotarium_profile",
        "\"v3\""},
-      {"unknown controller", [](ScenarioDef& d) { d.motion.controller = "pid"; },
-       "motion.controller", "unknown name"},
       {"unknown policy", [](ScenarioDef& d) { d.policy.name = "random"; }, "policy.name",
        "\"energy-aware\", \"greedy\", \"cbaa\", \"centralized\""},
       {"empty arena x", [](ScenarioDef& d) { d.arena.x_max_m = d.arena.x_min_m; }, "arena.x_max_m",

@@ -4,7 +4,7 @@
 // disabled by default (docs/reliability.md, "Soak"):
 //   build/bin/test_sim --gtest_also_run_disabled_tests --gtest_filter='Soak.DISABLED_*'
 // ENDURE_SOAK_ITERATIONS overrides its length; ENDURE_SOAK_SET adds `--set` overrides
-// (semicolon-separated, e.g. "safety.barrier_mode=decentralized;comms.drop_probability=0.2").
+// (semicolon-separated, e.g. "safety.barrier_solver=decentralized;comms.drop_probability=0.2").
 #include <gtest/gtest.h>
 #include <malloc.h>
 

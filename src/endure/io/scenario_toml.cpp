@@ -120,6 +120,22 @@ std::string read_value(const toml::node& n, std::string& out) {
   return "";
 }
 
+template <NamedEnum E>
+std::string read_name(std::string_view name, E& out) {
+  if (const std::optional<E> e = enum_from_name<E>(name)) {
+    out = *e;
+    return "";
+  }
+  return "unknown name \"" + std::string(name) + "\"; expected one of " + enum_choices<E>();
+}
+
+template <NamedEnum E>
+std::string read_value(const toml::node& n, E& out) {
+  const auto* s = n.as_string();
+  if (!s) return expected("a string, one of " + enum_choices<E>(), n);
+  return read_name(s->get(), out);
+}
+
 std::string read_value(const toml::node& n, std::optional<double>& out) {
   double x = 0.0;
   std::string err = read_value(n, x);
@@ -218,8 +234,19 @@ class KnownKeys {
   std::vector<std::string> tables_;
 };
 
+/// Keys that were replaced, and what replaced them.
+constexpr std::array<std::pair<std::string_view, std::string_view>, 2> kReplacedKeys{{
+    {"safety.barrier_mode",
+     "safety.barrier_solver = \"dense\", \"clustered\" or \"decentralized\""},
+    {"safety.barrier_fast_paths",
+     "safety.barrier_solver = \"dense\" (false) or \"clustered\" (true)"},
+}};
+
 std::string unknown_key_message(const KnownKeys& known, std::string_view key,
                                 std::string_view prefix) {
+  const std::string full = std::string(prefix) + std::string(key);
+  for (const auto& [old_key, replacement] : kReplacedKeys)
+    if (full == old_key) return "unknown key; replaced by " + std::string(replacement);
   std::string message = "unknown key";
   if (auto best = known.closest(key))
     message += "; did you mean \"" + std::string(prefix) + *best + "\"?";
@@ -436,6 +463,14 @@ class Setter {
     else
       s = std::string(value_.raw);
   }
+  template <NamedEnum E>
+  void assign(E& e) {
+    // Bare words name a choice too: --set safety.barrier_solver=dense.
+    const toml::node* n = value_.node();
+    const std::string name = n && n->is_string() ? n->as_string()->get() : std::string(value_.raw);
+    const std::string err = read_name(name, e);
+    if (!err.empty()) ctx_.add(path(), err);
+  }
   template <class T>
   void assign(T& field_value) {
     const toml::node* n = value_.node();
@@ -602,6 +637,11 @@ std::string bracket(std::initializer_list<std::string> parts) {
   out += ']';
   return out;
 }
+template <NamedEnum E>
+std::string format_value(E e) {
+  return format_string(std::string(enum_name(e)));
+}
+
 std::string format_value(Vec2 v) {
   return bracket({format_double(v.x), format_double(v.y)});
 }

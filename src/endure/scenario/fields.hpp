@@ -6,7 +6,8 @@
 //   v.field(std::string_view key, T& value)          // T: bool, std::int64_t, std::uint64_t,
 //                                                    //    double, std::string, Vec2, Pose,
 //                                                    //    std::vector<Vec2>, std::vector<Pose>,
-//                                                    //    std::optional<double>
+//                                                    //    std::optional<double>, and
+//                                                    //    NamedEnum choices (scenario_def.hpp)
 //   v.table_array(std::string_view key, std::vector<E>& elements)  // E: an element type below;
 //                                                    // the visitor recurses with visit_fields(e,
 //                                                    v)
@@ -160,8 +161,7 @@ void visit_fields(D& d, V& v) {
   v.field("motion.controller", d.motion.controller);
 
   v.field("safety.barrier", d.safety.barrier);
-  v.field("safety.barrier_mode", d.safety.barrier_mode);
-  v.field("safety.barrier_fast_paths", d.safety.barrier_fast_paths);
+  v.field("safety.barrier_solver", d.safety.barrier_solver);
 
   v.field("policy.name", d.policy.name);
   v.field("policy.value_weight", d.policy.value_weight);

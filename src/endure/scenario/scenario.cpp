@@ -75,6 +75,11 @@ class Hasher {
     byte('s');
     bytes(s);
   }
+  /// A choice hashes as its name, as the string it is written as.
+  template <NamedEnum E>
+  void put(E e) {
+    put(std::string(enum_name(e)));
+  }
   void put(Vec2 v) {
     put(v.x);
     put(v.y);

@@ -4,9 +4,13 @@
 // def and Scenario (scenario.hpp) is the immutable, checked result the simulation runs on.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "endure/core/vec2.hpp"
@@ -115,19 +119,77 @@ struct CommsDef {
   std::int64_t record_horizon_hops = 0;
 };
 
+/// The nominal controller that drives each robot to its goal (robotarium-model.md §7).
+enum class Controller : std::uint8_t {
+  kSiPosition,        ///< "si_position": SI position controller, then si_to_uni dynamics
+  kUnicyclePosition,  ///< "unicycle_position": v1 CLF controller, v2 uni position controller
+};
+
+/// How the barrier certificate is solved (docs/architecture.md, "Barrier at scale").
+enum class BarrierSolver : std::uint8_t {
+  kDense,      ///< "dense": the reference's one QP over all robots
+  kClustered,  ///< "clustered": the same optimum; rows that cannot bind dropped, clusters apart
+  /// "decentralized": each robot filters its own command against its neighbours (a different
+  /// filter from the reference's)
+  kDecentralized,
+};
+
+/// The TOML names of a choice: EnumNames<E>::values pairs each enumerator with its name. The
+/// field list (fields.hpp) reads, writes and hashes such fields by name.
+template <class E>
+struct EnumNames;
+template <>
+struct EnumNames<Controller> {
+  static constexpr std::array<std::pair<Controller, std::string_view>, 2> values{
+      {{Controller::kSiPosition, "si_position"},
+       {Controller::kUnicyclePosition, "unicycle_position"}}};
+};
+template <>
+struct EnumNames<BarrierSolver> {
+  static constexpr std::array<std::pair<BarrierSolver, std::string_view>, 3> values{
+      {{BarrierSolver::kDense, "dense"},
+       {BarrierSolver::kClustered, "clustered"},
+       {BarrierSolver::kDecentralized, "decentralized"}}};
+};
+
+template <class E>
+concept NamedEnum = std::is_enum_v<E> && requires {
+  EnumNames<E>::values;
+};
+
+/// The TOML name of `e`.
+template <NamedEnum E>
+constexpr std::string_view enum_name(E e) {
+  for (const auto& [value, name] : EnumNames<E>::values)
+    if (value == e) return name;
+  return "?";
+}
+
+/// The enumerator named `name`, if any.
+template <NamedEnum E>
+constexpr std::optional<E> enum_from_name(std::string_view name) {
+  for (const auto& [value, n] : EnumNames<E>::values)
+    if (n == name) return value;
+  return std::nullopt;
+}
+
+/// The allowed names, quoted and comma-separated: "dense", "clustered", "decentralized".
+template <NamedEnum E>
+std::string enum_choices() {
+  std::string out;
+  for (const auto& [value, name] : EnumNames<E>::values)
+    out += (out.empty() ? "\"" : ", \"") + std::string(name) + "\"";
+  return out;
+}
+
 /// Motion and safety: Robotarium controllers and barrier certificate.
 struct MotionDef {
-  std::string controller = "si_position";  ///< "si_position" or "unicycle_position"
+  Controller controller = Controller::kSiPosition;
 };
 
 struct SafetyDef {
   bool barrier = true;  ///< unicycle barrier certificate with boundary on/off
-  /// "centralized": the reference's one QP over all robots (exact); "decentralized": each robot
-  /// filters its own command against its neighbours (docs/architecture.md, "Barrier at scale").
-  std::string barrier_mode = "centralized";
-  /// Exact fast paths for the centralized barrier: rows that provably cannot bind are dropped and
-  /// independent clusters solved apart. Same optimum; off solves the reference's single QP.
-  bool barrier_fast_paths = true;
+  BarrierSolver barrier_solver = BarrierSolver::kClustered;
 };
 
 /// Policy parameters. One table shared by all policies; each reads the keys it needs.

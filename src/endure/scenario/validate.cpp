@@ -42,8 +42,6 @@ constexpr std::size_t kMaxPolygonVertices = 10000;
 // convex corners are rounded by arcs of at most 45 degrees).
 constexpr std::size_t kMaxObstacleCorners = 2000;
 constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
-constexpr std::array<std::string_view, 2> kControllerNames = {"si_position", "unicycle_position"};
-constexpr std::array<std::string_view, 2> kBarrierModes = {"centralized", "decentralized"};
 
 /// Collects problems, all stamped with the same file name.
 class Problems {
@@ -518,8 +516,6 @@ std::vector<InputProblem> validate(const ScenarioDef& def, const std::string& fi
   validate_sites(def, problems);
   validate_obstacles(def.obstacles, problems);
   validate_comms(def.comms, problems);
-  require_one_of(problems, "motion.controller", def.motion.controller, kControllerNames);
-  require_one_of(problems, "safety.barrier_mode", def.safety.barrier_mode, kBarrierModes);
   validate_policy(def.policy, problems);
   validate_faults(def, problems);
   return problems.take();

@@ -23,7 +23,8 @@ RobotariumProfile profile_for(const ScenarioDef& def) {
 }
 
 BarrierOptions barrier_options_for(const SafetyDef& safety) {
-  return BarrierOptions{safety.barrier_fast_paths, safety.barrier_mode == "decentralized"};
+  return BarrierOptions{safety.barrier_solver == BarrierSolver::kClustered,
+                        safety.barrier_solver == BarrierSolver::kDecentralized};
 }
 
 }  // namespace
@@ -81,7 +82,7 @@ void track_goals(const Scenario& scenario, const WorldState& world, const PathPl
                  const RobotariumProfile& profile, std::span<const Heading> headings,
                  std::vector<Twist>& twists) {
   const RobotColumns& r = world.robots;
-  const bool unicycle = scenario.def().motion.controller == "unicycle_position";
+  const bool unicycle = scenario.def().motion.controller == Controller::kUnicyclePosition;
   for (std::size_t i = 0; i < r.size(); ++i) {
     const std::optional<Vec2> target = robot_target(scenario, world, i);
     if (!target) {

@@ -9,14 +9,13 @@
 
 #include "endure/core/vec2.hpp"
 #include "endure/motion/robotarium_profile.hpp"
+#include "endure/scenario/scenario_def.hpp"
 
 namespace endure {
 
-/// The nominal controller a trace runs, with the profile's library defaults (§7).
-enum class TraceController {
-  kSiPosition,       ///< "si_position": SI position controller, then si_to_uni dynamics
-  kUnicyclePosition  ///< "unicycle_position": v1 CLF controller, v2 uni position controller
-};
+/// The nominal controller a trace runs, with the profile's library defaults (§7): the
+/// scenario's Controller.
+using TraceController = Controller;
 
 /// The safety filter between controller and `step()` (§5).
 enum class TraceBarrier {
