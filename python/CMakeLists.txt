@@ -8,6 +8,7 @@ pybind11_add_module(endure_python MODULE NO_EXTRAS
   bind_scenario.cpp
   bind_simulation.cpp
   bind_sweep.cpp
+  bind_env.cpp
 )
 set_target_properties(endure_python PROPERTIES OUTPUT_NAME _endure
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/endure)
@@ -20,6 +21,7 @@ set(ENDURE_PYTHON_FILES
   _convert.py
   _recording.py
   _sweep.py
+  env.py
   plot.py
 )
 foreach(file ${ENDURE_PYTHON_FILES})

@@ -104,6 +104,7 @@ void init_module(py::module_& m) {
   bind_simulation(m);
   bind_recording(m);
   bind_sweep(m);
+  bind_env(m);
 }
 
 }  // namespace endure::python

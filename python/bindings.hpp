@@ -50,5 +50,6 @@ void bind_scenario(py::module_& m);
 void bind_simulation(py::module_& m);
 void bind_recording(py::module_& m);
 void bind_sweep(py::module_& m);
+void bind_env(py::module_& m);
 
 }  // namespace endure::python

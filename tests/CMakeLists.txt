@@ -12,7 +12,7 @@ function(endure_add_test module)
   gtest_discover_tests(test_${module} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${module})
 endfunction()
 
-foreach(module core scenario world motion safety energy comms policy sim metrics io experiments cli viewer install)
+foreach(module core scenario world motion safety energy comms policy sim metrics env io experiments cli viewer install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,7 +1,7 @@
 # The endure library. Each module lists its own sources in <module>/sources.cmake (explicitly,
 # never globbed); modules only include modules above them in docs/architecture.md.
 set(ENDURE_SOURCES "")
-foreach(module core scenario world motion safety energy comms policy sim metrics io experiments)
+foreach(module core scenario world motion safety energy comms policy sim metrics env io experiments)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${module}/sources.cmake OPTIONAL)
 endforeach()
 

@@ -9,6 +9,7 @@ set(ENDURE_PYTHON_TESTS
   test_examples.py
   test_plot.py
   test_install.py
+  test_env.py
 )
 foreach(suite ${ENDURE_PYTHON_TESTS})
   get_filename_component(name ${suite} NAME_WE)

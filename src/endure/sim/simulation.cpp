@@ -30,13 +30,21 @@ BarrierOptions barrier_options_for(const SafetyDef& safety) {
 }  // namespace
 
 Simulation::Simulation(Scenario scenario, std::string_view policy_name, std::uint64_t seed)
+    : Simulation(
+          std::move(scenario),
+          [policy_name](const PolicySetup& setup) {
+            return make_policy(policy_name, setup.scenario, setup.seed);
+          },
+          seed) {}
+
+Simulation::Simulation(Scenario scenario, const PolicyFactory& make, std::uint64_t seed)
     : scenario_(std::move(scenario)),
       profile_(profile_for(scenario_.def())),
       seed_(seed),
       world_(make_world(scenario_, seed)),
       planner_(scenario_.def().arena, scenario_.def().obstacles),
       barrier_(profile_, scenario_.def().obstacles, barrier_options_for(scenario_.def().safety)),
-      policy_(make_policy(policy_name, scenario_, seed)),
+      policy_(make(PolicySetup{scenario_, seed})),
       faults_(make_fault_schedule(scenario_, seed)) {
   const std::size_t n = world_.robots.size();
   commands_.resize(n);

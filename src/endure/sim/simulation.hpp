@@ -25,6 +25,9 @@ class Simulation {
  public:
   /// A run of `scenario` under policy `policy_name` with random streams keyed by `seed`.
   Simulation(Scenario scenario, std::string_view policy_name, std::uint64_t seed);
+  /// The same, with a policy made by `make` (one not in the policy table, e.g. a learning
+  /// environment's actions: env/foraging_env.hpp).
+  Simulation(Scenario scenario, const PolicyFactory& make, std::uint64_t seed);
 
   /// One iteration: faults, graph, decisions, goals, barrier, motion, energy, arrivals; then,
   /// in debug and sanitizer builds, every world invariant (world/invariants.hpp).

@@ -1,0 +1,3 @@
+endure_add_test(env
+  foraging_env_test.cpp
+)
