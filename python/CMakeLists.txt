@@ -9,6 +9,7 @@ pybind11_add_module(endure_python MODULE NO_EXTRAS
   bind_simulation.cpp
   bind_sweep.cpp
   bind_env.cpp
+  bind_policy.cpp
 )
 set_target_properties(endure_python PROPERTIES OUTPUT_NAME _endure
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/endure)
@@ -19,6 +20,7 @@ target_link_options(endure_python PRIVATE -Wl,--exclude-libs,ALL)
 set(ENDURE_PYTHON_FILES
   __init__.py
   _convert.py
+  _policy.py
   _recording.py
   _sweep.py
   env.py

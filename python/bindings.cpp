@@ -105,6 +105,7 @@ void init_module(py::module_& m) {
   bind_recording(m);
   bind_sweep(m);
   bind_env(m);
+  bind_policy(m);
 }
 
 }  // namespace endure::python

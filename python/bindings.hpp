@@ -51,5 +51,6 @@ void bind_simulation(py::module_& m);
 void bind_recording(py::module_& m);
 void bind_sweep(py::module_& m);
 void bind_env(py::module_& m);
+void bind_policy(py::module_& m);
 
 }  // namespace endure::python

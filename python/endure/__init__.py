@@ -14,13 +14,18 @@ Python API; docs/python.md is the guide.
 
 import json
 
-from . import _convert
+from . import _convert, _policy
+from ._policy import Commands, Policy, World, register_policy
 from ._endure import ROBOT_STATES, InputError, Scenario, __version__
 from . import _endure
 from ._recording import Recording, read_recording
 from ._sweep import reproduce, run_unit, sweep
 
 __all__ = [
+    "Commands",
+    "Policy",
+    "World",
+    "register_policy",
     "ROBOT_STATES",
     "InputError",
     "Recording",
@@ -40,8 +45,9 @@ def run(scenario=None, policy="energy-aware", seed=1, iterations=None, overrides
 
     scenario: None (the embedded paper scenario), a path to a scenario TOML file, or an
         endure.Scenario.
-    policy: "energy-aware", "greedy", "cbaa" or "centralized"; None keeps the scenario's
-        policy.name.
+    policy: "energy-aware", "greedy", "cbaa", "centralized" or another name in the policy
+        table, an endure.Policy subclass or instance (a policy written in Python); None keeps
+        the scenario's policy.name.
     seed: a whole number; None keeps the scenario's seed.
     iterations: iterations of 0.033 s; None keeps the scenario's.
     overrides: {key: value} (or ["key=value", ...]) applied first, as `--set` does.
@@ -50,13 +56,14 @@ def run(scenario=None, policy="energy-aware", seed=1, iterations=None, overrides
     --json`, and the same result key for key (json.loads of the CLI's output). Bad input raises
     endure.InputError with the CLI's message.
     """
-    text = _endure.run_json(
-        _convert.scenario_argument(scenario),
-        policy or "",
-        _convert.whole_number("seed", seed),
-        _convert.whole_number("iterations", iterations),
-        overrides,
-    )
+    with _policy.policy_for_run(policy) as name:
+        text = _endure.run_json(
+            _convert.scenario_argument(scenario),
+            name or "",
+            _convert.whole_number("seed", seed),
+            _convert.whole_number("iterations", iterations),
+            overrides,
+        )
     return json.loads(text)
 
 
@@ -89,13 +96,14 @@ class Simulation(_endure.Simulation):
     def __init__(self, scenario=None, policy="energy-aware", seed=1, overrides={},
                  record_every=None):
         """See help(endure.Simulation)."""
-        super().__init__(
-            _convert.scenario_argument(scenario),
-            policy or "",
-            _convert.whole_number("seed", seed),
-            overrides,
-            _convert.whole_number("record_every", record_every, none_means=0),
-        )
+        with _policy.policy_for_run(policy) as name:
+            super().__init__(
+                _convert.scenario_argument(scenario),
+                name or "",
+                _convert.whole_number("seed", seed),
+                overrides,
+                _convert.whole_number("record_every", record_every, none_means=0),
+            )
 
     def metrics(self):
         """The summary of the run so far: the dict endure.run() returns for this many

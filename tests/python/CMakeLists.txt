@@ -10,6 +10,7 @@ set(ENDURE_PYTHON_TESTS
   test_plot.py
   test_install.py
   test_env.py
+  test_policy.py
 )
 foreach(suite ${ENDURE_PYTHON_TESTS})
   get_filename_component(name ${suite} NAME_WE)
