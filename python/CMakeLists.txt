@@ -5,6 +5,7 @@
 pybind11_add_module(endure_python MODULE NO_EXTRAS
   bindings.cpp
   bind_recording.cpp
+  bind_rps.cpp
   bind_scenario.cpp
   bind_simulation.cpp
   bind_sweep.cpp
@@ -25,6 +26,18 @@ set(ENDURE_PYTHON_FILES
   _sweep.py
   env.py
   plot.py
+  rps/__init__.py
+  rps/robotarium.py
+  rps/robotarium_abc.py
+  rps/patch_creation/__init__.py
+  rps/patch_creation/gternal_patch.py
+  rps/utilities/__init__.py
+  rps/utilities/barrier_certificates.py
+  rps/utilities/controllers.py
+  rps/utilities/graph.py
+  rps/utilities/misc.py
+  rps/utilities/sensors.py
+  rps/utilities/transformations.py
 )
 foreach(file ${ENDURE_PYTHON_FILES})
   configure_file(endure/${file} ${CMAKE_BINARY_DIR}/python/endure/${file} COPYONLY)
@@ -37,5 +50,7 @@ set(ENDURE_PYTHON_INSTALL_DIR
   "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/${_site_dir_name}"
   CACHE STRING "Where `cmake --install` puts the endure package, relative to the prefix")
 install(TARGETS endure_python LIBRARY DESTINATION ${ENDURE_PYTHON_INSTALL_DIR}/endure)
-list(TRANSFORM ENDURE_PYTHON_FILES PREPEND endure/ OUTPUT_VARIABLE _files)
-install(FILES ${_files} DESTINATION ${ENDURE_PYTHON_INSTALL_DIR}/endure)
+foreach(file ${ENDURE_PYTHON_FILES})
+  get_filename_component(_dir ${file} DIRECTORY)
+  install(FILES endure/${file} DESTINATION ${ENDURE_PYTHON_INSTALL_DIR}/endure/${_dir})
+endforeach()

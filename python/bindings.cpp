@@ -106,6 +106,7 @@ void init_module(py::module_& m) {
   bind_sweep(m);
   bind_env(m);
   bind_policy(m);
+  bind_rps(m);
 }
 
 }  // namespace endure::python

@@ -52,5 +52,6 @@ void bind_recording(py::module_& m);
 void bind_sweep(py::module_& m);
 void bind_env(py::module_& m);
 void bind_policy(py::module_& m);
+void bind_rps(py::module_& m);
 
 }  // namespace endure::python

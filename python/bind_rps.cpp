@@ -1,0 +1,522 @@
+// endure._endure.rps: the numeric kernels behind the Robotarium drop-in packages endure.rps (V2)
+// and endure.rps_v1 (docs/rps.md). Arrays are in the Robotarium's layout, one column per robot:
+// poses 3 x N (x, y, theta), unicycle commands 2 x N (v, omega), SI points and velocities 2 x N.
+// Kinematics come from src/endure/motion, the barrier QP is solved exactly by the
+// Goldfarb-Idnani solver of src/endure/safety. Formulas keep the reference's operation order
+// (robotarium-model.md §2-§5) so that unconstrained answers match it to the last bit or two.
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <pybind11/numpy.h>
+
+#include "bindings.hpp"
+#include "endure/motion/robotarium.hpp"
+#include "endure/motion/robotarium_profile.hpp"
+#include "endure/safety/qp_solver.hpp"
+
+namespace endure::python {
+
+namespace {
+
+using Matrix = py::array_t<double, py::array::c_style | py::array::forcecast>;
+using OutMatrix = py::array_t<double, py::array::c_style>;
+
+// A 2-D float64 input of `rows` rows (any column count unless `cols` >= 0), as C-contiguous.
+Matrix as_matrix(const py::handle& object, py::ssize_t rows, const char* name,
+                 py::ssize_t cols = -1) {
+  Matrix m = Matrix::ensure(object);
+  if (!m) throw py::type_error(std::string(name) + ": expected a numeric array");
+  if (m.ndim() != 2 || m.shape(0) != rows || (cols >= 0 && m.shape(1) != cols)) {
+    std::string want = std::to_string(rows) + " x " + (cols >= 0 ? std::to_string(cols) : "N");
+    std::string got;
+    for (py::ssize_t d = 0; d < m.ndim(); ++d) got += (d ? " x " : "") + std::to_string(m.shape(d));
+    throw py::value_error(std::string(name) + ": expected a " + want + " array, got " +
+                          (got.empty() ? "a scalar" : got));
+  }
+  return m;
+}
+
+// An array the kernel writes into: float64, C-contiguous, writeable, of the given shape.
+double* writable(py::array& a, py::ssize_t rows, py::ssize_t cols, const char* name) {
+  if (!py::isinstance<py::array_t<double>>(a) || !(a.flags() & py::array::c_style) ||
+      !a.writeable() || a.ndim() != 2 || a.shape(0) != rows || a.shape(1) != cols)
+    throw py::value_error(std::string(name) + ": expected a writeable C-contiguous float64 " +
+                          std::to_string(rows) + " x " + std::to_string(cols) + " array");
+  return static_cast<double*>(a.mutable_data());
+}
+
+const RobotariumProfile& profile_of(bool v2) {
+  static const RobotariumProfile v1_profile = robotarium_v1();
+  static const RobotariumProfile v2_profile = robotarium_v2();
+  return v2 ? v2_profile : v1_profile;
+}
+
+// ---- The SI barrier QP (robotarium-model.md §5.1-§5.3) -----------------------------------------
+
+struct SiBarrier {
+  double safety_radius_m = 0.15;
+  double gain = 100.0;
+  // V2's octagon speed rows: the +x row's bound, then the other seven's.
+  bool octagon = false;
+  double first_bound_mps = 0.0;
+  double other_bound_mps = 0.0;
+  // Boundary rows [x_min, x_max, y_min, y_max], margin Ds/2 and gain 0.4 gamma.
+  bool boundary = false;
+  double box[4] = {0, 0, 0, 0};
+  // v1 writes the lower walls' distance as (-min - Ds/2) + p, V2 as (p - min) - Ds/2.
+  bool v1_order = false;
+};
+
+// One solver and row buffers for every call (the GIL serialises callers).
+struct BarrierWork {
+  QpSolver solver;
+  std::vector<double> a, b, g, x;
+};
+BarrierWork& work() {
+  static BarrierWork w;
+  return w;
+}
+
+double cube(double t) {
+  return std::pow(t, 3.0);  // numpy's h**3 on a float64 is C pow
+}
+
+// Solves min |u - u_hat|^2 s.t. the barrier's rows, over n robots' SI velocities. `points` and
+// `u` are interleaved (x0, y0, x1, y1, ...); u holds u_hat on entry and the answer on return
+// (the solver's last iterate when the QP is infeasible). Returns the solver's status.
+QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, double* u) {
+  BarrierWork& w = work();
+  const int vars = 2 * n;
+  const int pair_rows = n * (n - 1) / 2;
+  const int rows = pair_rows + (p.boundary ? 4 * n : 0) + (p.octagon ? 8 * n : 0);
+  w.a.assign(static_cast<size_t>(rows) * vars, 0.0);
+  w.b.assign(rows, 0.0);
+  w.g.resize(vars);
+  w.x.resize(vars);
+  int row = 0;
+  const auto at = [&](int r, int col) -> double& {
+    return w.a[static_cast<size_t>(r) * vars + col];
+  };
+  const double ds2 = p.safety_radius_m * p.safety_radius_m;
+  for (int i = 0; i + 1 < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double dx = points[2 * i] - points[2 * j];
+      const double dy = points[2 * i + 1] - points[2 * j + 1];
+      const double h = (dx * dx + dy * dy) - ds2;
+      at(row, 2 * i) = -2.0 * dx;
+      at(row, 2 * i + 1) = -2.0 * dy;
+      at(row, 2 * j) = 2.0 * dx;
+      at(row, 2 * j + 1) = 2.0 * dy;
+      w.b[row] = p.gain * cube(h);
+      ++row;
+    }
+  }
+  if (p.boundary) {
+    const double k = 0.4 * p.gain;
+    const double m = p.safety_radius_m / 2.0;
+    for (int r = 0; r < n; ++r) {
+      const double x = points[2 * r];
+      const double y = points[2 * r + 1];
+      const double low_y = p.v1_order ? (-p.box[2] - m) + y : (y - p.box[2]) - m;
+      const double low_x = p.v1_order ? (-p.box[0] - m) + x : (x - p.box[0]) - m;
+      at(row, 2 * r + 1) = 1.0;
+      w.b[row++] = k * cube((p.box[3] - m) - y);
+      at(row, 2 * r + 1) = -1.0;
+      w.b[row++] = k * cube(low_y);
+      at(row, 2 * r) = 1.0;
+      w.b[row++] = k * cube((p.box[1] - m) - x);
+      at(row, 2 * r) = -1.0;
+      w.b[row++] = k * cube(low_x);
+    }
+  }
+  if (p.octagon) {
+    const double s = 1.0 / std::sqrt(2.0);
+    const double normals[8][2] = {{1, 0}, {s, s}, {0, 1}, {-s, s},
+                                  {-1, 0}, {-s, -s}, {0, -1}, {s, -s}};
+    for (int r = 0; r < n; ++r) {
+      for (int k = 0; k < 8; ++k) {
+        at(row, 2 * r) = normals[k][0];
+        at(row, 2 * r + 1) = normals[k][1];
+        w.b[row++] = k == 0 ? p.first_bound_mps : p.other_bound_mps;
+      }
+    }
+  }
+  for (int v = 0; v < vars; ++v) w.g[v] = -u[v];
+  const DenseQp qp{vars, rows, {}, w.g, w.a, w.b};
+  const QpResult result = w.solver.solve_scaled_identity(1.0, qp, w.x);
+  for (int v = 0; v < vars; ++v) u[v] = w.x[v];
+  return result.status;
+}
+
+const char* status_name(QpStatus s) {
+  switch (s) {
+    case QpStatus::kOptimal:
+      return "optimal";
+    case QpStatus::kInfeasible:
+      return "infeasible";
+    case QpStatus::kIterationLimit:
+      return "iteration limit";
+    case QpStatus::kNotConvex:
+      return "not convex";
+  }
+  return "unknown";
+}
+
+SiBarrier si_barrier_of(double safety_radius, double gain, const py::object& octagon,
+                        const py::object& boundary, bool v1_order) {
+  SiBarrier p;
+  p.safety_radius_m = safety_radius;
+  p.gain = gain;
+  p.v1_order = v1_order;
+  if (!octagon.is_none()) {
+    const auto bounds = octagon.cast<std::pair<double, double>>();
+    p.octagon = true;
+    p.first_bound_mps = bounds.first;
+    p.other_bound_mps = bounds.second;
+  }
+  if (!boundary.is_none()) {
+    Matrix box = Matrix::ensure(boundary);
+    if (!box || box.size() != 4)
+      throw py::value_error("boundary_points: expected 4 numbers [x_min, x_max, y_min, y_max]");
+    p.boundary = true;
+    for (int k = 0; k < 4; ++k) p.box[k] = box.data()[k];
+  }
+  return p;
+}
+
+// v1: SI velocities whose norm exceeds `limit` are scaled down to it, in the caller's array
+// when it is a writeable float64 one (the reference's dxi[:, i] *= limit/norm).
+void prescale(py::array& dxi, double* u, int n, double limit) {
+  const bool in_place = py::isinstance<py::array_t<double>>(dxi) && dxi.writeable();
+  auto view = in_place ? std::optional(dxi.mutable_unchecked<double, 2>()) : std::nullopt;
+  for (int r = 0; r < n; ++r) {
+    const double norm = std::sqrt(u[2 * r] * u[2 * r] + u[2 * r + 1] * u[2 * r + 1]);
+    if (norm > limit) {
+      const double k = limit / norm;
+      u[2 * r] *= k;
+      u[2 * r + 1] *= k;
+      if (view) {
+        (*view)(0, r) = u[2 * r];
+        (*view)(1, r) = u[2 * r + 1];
+      }
+    }
+  }
+}
+
+// si_barrier(dxi, x, safety_radius, gain, octagon=None, boundary=None, prescale_limit=0,
+// v1_order=False) -> (2 x N velocities, status)
+py::tuple si_barrier(const py::object& dxi_object, const py::object& x_object,
+                     double safety_radius, double gain, const py::object& octagon,
+                     const py::object& boundary, double prescale_limit, bool v1_order) {
+  const Matrix dxi = as_matrix(dxi_object, 2, "dxi");
+  const int n = static_cast<int>(dxi.shape(1));
+  const Matrix x = as_matrix(x_object, 2, "x", n);
+  const SiBarrier p = si_barrier_of(safety_radius, gain, octagon, boundary, v1_order);
+  std::vector<double> points(2 * n), u(2 * n);
+  for (int r = 0; r < n; ++r) {
+    points[2 * r] = x.at(0, r);
+    points[2 * r + 1] = x.at(1, r);
+    u[2 * r] = dxi.at(0, r);
+    u[2 * r + 1] = dxi.at(1, r);
+  }
+  if (prescale_limit > 0.0) {
+    py::array caller = py::reinterpret_borrow<py::array>(dxi_object);
+    prescale(caller, u.data(), n, prescale_limit);
+  }
+  const QpStatus status = solve_si_barrier(p, n, points.data(), u.data());
+  OutMatrix out({py::ssize_t{2}, py::ssize_t{n}});
+  auto o = out.mutable_unchecked<2>();
+  for (int r = 0; r < n; ++r) {
+    o(0, r) = u[2 * r];
+    o(1, r) = u[2 * r + 1];
+  }
+  return py::make_tuple(out, status_name(status));
+}
+
+// uni_barrier(dxu, x, projection_distance, safety_radius, gain, v2, octagon=None, boundary=None,
+// obstacles=None, prescale_limit=0, omega_limit=0) -> (2 x N commands, status)
+// The unicycle wrapper: commands and poses to the look-ahead point, the SI barrier (with any
+// obstacle points as extra agents of zero nominal velocity), and back (§5.2, §6).
+py::tuple uni_barrier(const py::object& dxu_object, const py::object& x_object, double d,
+                      double safety_radius, double gain, bool v2, const py::object& octagon,
+                      const py::object& boundary, const py::object& obstacles,
+                      double prescale_limit, double omega_limit) {
+  const Matrix dxu = as_matrix(dxu_object, 2, "dxu");
+  const int n = static_cast<int>(dxu.shape(1));
+  const Matrix x = as_matrix(x_object, 3, "x", n);
+  int m = 0;
+  Matrix obs;
+  if (!obstacles.is_none()) {
+    obs = as_matrix(obstacles, 2, "obstacles");
+    m = static_cast<int>(obs.shape(1));
+  }
+  const SiBarrier p = si_barrier_of(safety_radius, gain, octagon, boundary, !v2);
+  const int total = n + m;
+  std::vector<double> points(2 * total), u(2 * total, 0.0);
+  for (int r = 0; r < n; ++r) {
+    const Pose pose{x.at(0, r), x.at(1, r), x.at(2, r)};
+    const Vec2 xi = uni_to_si_state(pose, d);
+    const Vec2 dxi = uni_to_si_velocity({dxu.at(0, r), dxu.at(1, r)}, pose.theta, d);
+    points[2 * r] = xi.x;
+    points[2 * r + 1] = xi.y;
+    u[2 * r] = dxi.x;
+    u[2 * r + 1] = dxi.y;
+  }
+  for (int k = 0; k < m; ++k) {
+    points[2 * (n + k)] = obs.at(0, k);
+    points[2 * (n + k) + 1] = obs.at(1, k);
+  }
+  if (prescale_limit > 0.0) {
+    for (int r = 0; r < total; ++r) {
+      const double norm = std::sqrt(u[2 * r] * u[2 * r] + u[2 * r + 1] * u[2 * r + 1]);
+      if (norm > prescale_limit) {
+        const double k = prescale_limit / norm;
+        u[2 * r] *= k;
+        u[2 * r + 1] *= k;
+      }
+    }
+  }
+  const QpStatus status = solve_si_barrier(p, total, points.data(), u.data());
+  OutMatrix out({py::ssize_t{2}, py::ssize_t{n}});
+  auto o = out.mutable_unchecked<2>();
+  const RobotariumVersion version = v2 ? RobotariumVersion::kV2 : RobotariumVersion::kV1;
+  for (int r = 0; r < n; ++r) {
+    const Twist t = si_to_uni_mapping({u[2 * r], u[2 * r + 1]}, x.at(2, r), d, omega_limit,
+                                      version);
+    o(0, r) = t.v;
+    o(1, r) = t.omega;
+  }
+  return py::make_tuple(out, status_name(status));
+}
+
+// qp(H, f, A, b) -> (x, status): minimise 0.5 x'Hx + f'x subject to A x <= b, exactly.
+py::tuple dense_qp(const py::object& h_object, const py::object& f_object,
+                   const py::object& a_object, const py::object& b_object) {
+  Matrix f = Matrix::ensure(f_object);
+  if (!f) throw py::type_error("f: expected a numeric array");
+  const auto n = static_cast<py::ssize_t>(f.size());
+  const Matrix h = as_matrix(h_object, n, "H", n);
+  Matrix b = Matrix::ensure(b_object);
+  if (!b) throw py::type_error("b: expected a numeric array");
+  const auto m = static_cast<py::ssize_t>(b.size());
+  const Matrix a = m > 0 ? as_matrix(a_object, m, "A", n) : Matrix();
+  QpSolver solver;
+  std::vector<double> x(n);
+  const DenseQp qp{static_cast<int>(n), static_cast<int>(m), {h.data(), static_cast<size_t>(n * n)},
+                   {f.data(), static_cast<size_t>(n)},
+                   {m > 0 ? a.data() : nullptr, static_cast<size_t>(m * n)},
+                   {b.data(), static_cast<size_t>(m)}};
+  const QpResult result = solver.solve(qp, x);
+  OutMatrix out(n);
+  for (py::ssize_t k = 0; k < n; ++k) out.mutable_at(k) = x[k];
+  return py::make_tuple(out, status_name(result.status));
+}
+
+// ---- Simulator step (robotarium-model.md §2-§4) ------------------------------------------------
+
+// Boundary, collision and actuator tests of `_validate` on pre-step poses and unthresholded
+// commands. Fills `outside` (per robot) and `pairs` (colliding i < j, flattened) and returns
+// whether any wheel command exceeds the limit.
+bool validate(const double* poses, const double* vel, int n, const RobotariumProfile& profile,
+              std::vector<std::uint8_t>& outside, std::vector<std::int32_t>& pairs) {
+  outside.assign(n, 0);
+  pairs.clear();
+  std::vector<Vec2> centres(n);
+  const double off = profile.collision_offset_m;
+  for (int r = 0; r < n; ++r) {
+    const double x = poses[r];
+    const double y = poses[n + r];
+    const double th = poses[2 * n + r];
+    outside[r] = x < profile.boundary_x_min_m || x > profile.boundary_x_max_m ||
+                 y < profile.boundary_y_min_m || y > profile.boundary_y_max_m;
+    centres[r] = {x + off * std::cos(th), y + off * std::sin(th)};
+  }
+  for (int i = 0; i + 1 < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double dx = centres[i].x - centres[j].x;
+      const double dy = centres[i].y - centres[j].y;
+      if (std::sqrt(dx * dx + dy * dy) <= profile.collision_diameter_m) {
+        pairs.push_back(i);
+        pairs.push_back(j);
+      }
+    }
+  }
+  bool actuator = false;
+  for (int r = 0; r < n && !actuator; ++r)
+    actuator = exceeds_wheel_limits({vel[r], vel[n + r]}, profile);
+  return actuator;
+}
+
+// Thresholds the commands in place and integrates the poses in place, as step() does.
+void integrate(double* poses, double* vel, int n, const RobotariumProfile& profile) {
+  std::vector<Pose> p(n);
+  std::vector<Twist> u(n);
+  for (int r = 0; r < n; ++r) {
+    p[r] = {poses[r], poses[n + r], poses[2 * n + r]};
+    u[r] = {vel[r], vel[n + r]};
+  }
+  step_unicycles(p, u, profile);
+  for (int r = 0; r < n; ++r) {
+    poses[r] = p[r].x;
+    poses[n + r] = p[r].y;
+    poses[2 * n + r] = p[r].theta;
+    const Twist t = threshold_twist(u[r], profile);
+    vel[r] = t.v;
+    vel[n + r] = t.omega;
+  }
+}
+
+// step(poses, velocities, v2, validate) -> (outside: uint8[N], pairs: int32[K, 2], actuator)
+// or None when not validating. poses and velocities are updated in place.
+py::object step(py::array& poses_array, py::array& velocities_array, bool v2, bool check) {
+  const auto n = poses_array.ndim() == 2 ? poses_array.shape(1) : 0;
+  double* poses = writable(poses_array, 3, n, "poses");
+  double* vel = writable(velocities_array, 2, n, "velocities");
+  const RobotariumProfile& profile = profile_of(v2);
+  py::object report = py::none();
+  if (check) {
+    std::vector<std::uint8_t> outside;
+    std::vector<std::int32_t> pairs;
+    const bool actuator = validate(poses, vel, static_cast<int>(n), profile, outside, pairs);
+    py::array_t<std::uint8_t> out_mask(n);
+    std::copy(outside.begin(), outside.end(), out_mask.mutable_data());
+    py::array_t<std::int32_t> out_pairs({static_cast<py::ssize_t>(pairs.size() / 2), py::ssize_t{2}});
+    std::copy(pairs.begin(), pairs.end(), out_pairs.mutable_data());
+    report = py::make_tuple(out_mask, out_pairs, actuator);
+  }
+  integrate(poses, vel, static_cast<int>(n), profile);
+  return report;
+}
+
+// step_v2(poses, velocities, velocities_old, validate) -> (outside_any, pairs, actuator) counts.
+// V2's step without per-robot detail: the three increments of its error dictionary.
+py::tuple step_v2(py::array& poses_array, py::array& velocities_array, py::array& old_array,
+                  bool check) {
+  const auto n = poses_array.ndim() == 2 ? poses_array.shape(1) : 0;
+  double* poses = writable(poses_array, 3, n, "poses");
+  double* vel = writable(velocities_array, 2, n, "velocities");
+  double* old = writable(old_array, 2, n, "velocities_old");
+  const RobotariumProfile& profile = profile_of(true);
+  int outside_any = 0, pair_count = 0, actuator = 0;
+  if (check) {
+    std::vector<std::uint8_t> outside;
+    std::vector<std::int32_t> pairs;
+    actuator = validate(poses, vel, static_cast<int>(n), profile, outside, pairs) ? 1 : 0;
+    for (auto o : outside) outside_any |= o;
+    pair_count = static_cast<int>(pairs.size() / 2);
+  }
+  integrate(poses, vel, static_cast<int>(n), profile);
+  std::copy(vel, vel + 2 * n, old);
+  return py::make_tuple(outside_any, pair_count, actuator);
+}
+
+// ---- V2 sensor models (robotarium.py simulate_*) -----------------------------------------------
+
+constexpr double kTwoPi = 2.0 * kPi;
+
+// Python's float modulo (numpy.mod): the result takes the divisor's sign.
+double floor_mod(double a, double b) {
+  double r = std::fmod(a, b);
+  if (r != 0.0) {
+    if ((b < 0.0) != (r < 0.0)) r += b;
+  } else {
+    r = std::copysign(0.0, b);
+  }
+  return r;
+}
+
+// sensors_v2(poses, velocities, velocities_old, noise, encoders, accelerations, gyros,
+// magnetic_fields, orientations): one step of encoder, IMU and compass readings from 12 N
+// standard normals drawn in the reference's order (encoders 2N, accelerometer 3N, gyro 3N,
+// magnetometer 3N, orientation N).
+void sensors_v2(const py::object& poses_object, const py::object& vel_object,
+                const py::object& old_object, const py::object& noise_object, py::array& enc_array,
+                py::array& acc_array, py::array& gyro_array, py::array& mag_array,
+                py::array& orient_array) {
+  const Matrix poses = as_matrix(poses_object, 3, "poses");
+  const auto n = poses.shape(1);
+  const Matrix vel = as_matrix(vel_object, 2, "velocities", n);
+  const Matrix old = as_matrix(old_object, 2, "velocities_old", n);
+  Matrix noise = Matrix::ensure(noise_object);
+  if (!noise || noise.size() != 12 * n) throw py::value_error("noise: expected 12 N normals");
+  double* enc = writable(enc_array, 2, n, "encoders");
+  double* acc = writable(acc_array, 3, n, "accelerations");
+  double* gyro = writable(gyro_array, 3, n, "gyros");
+  double* mag = writable(mag_array, 3, n, "magnetic_fields");
+  if (!py::isinstance<py::array_t<double>>(orient_array) || orient_array.size() != n ||
+      !orient_array.writeable() || !(orient_array.flags() & py::array::c_style))
+    throw py::value_error("orientations: expected a writeable float64 array of N");
+  double* orient = static_cast<double*>(orient_array.mutable_data());
+  const double* z = noise.data();
+  const RobotariumProfile& profile = profile_of(true);
+  const double dt = profile.dt_s;
+  const double counts_per_rev = 28.0, gear = 100.37, enc_std = 0.25;
+  const double imu[2] = {0.0594 - 0.00319, 0.0344628 - 0.0475};
+  const double acc_std[3] = {0.012929, 0.012127, 0.052979};
+  const double gyro_std[3] = {0.001663, 0.001216, 0.002372};
+  const double mag_std[3] = {3.275843, 2.365798, 5.232685};
+  const double mag_z = -39.8594, mag_xy = 6.0712, orient_std = 0.310830;
+  for (py::ssize_t r = 0; r < n; ++r) {
+    const double v = vel.at(0, r), w = vel.at(1, r);
+    const WheelSpeeds wheels = unicycle_to_wheels({v, w}, profile);
+    const double dxdd[2] = {wheels.left_radps, wheels.right_radps};
+    for (int k = 0; k < 2; ++k) {
+      double delta = dxdd[k] * dt * counts_per_rev * gear / kTwoPi;
+      const double counts = std::max(std::abs(delta), 1.0);
+      delta += enc_std * std::sqrt(counts) * z[k * n + r];
+      enc[k * n + r] += std::nearbyint(delta);
+    }
+    const double linear = (v - old.at(0, r)) / dt;
+    const double angular = (w - old.at(1, r)) / dt;
+    const double w2 = w * w;
+    const double body[3] = {((linear + -angular * imu[1]) + -w2 * imu[0]) + 0.0,
+                            ((0.0 + angular * imu[0]) + -w2 * imu[1]) + 0.0,
+                            ((0.0 + 0.0) + 0.0) + -9.81};
+    const double* za = z + 2 * n;
+    const double* zg = z + 5 * n;
+    const double* zm = z + 8 * n;
+    const double* zo = z + 11 * n;
+    const double th = poses.at(2, r);
+    const double field[3] = {mag_xy * std::cos(th), -mag_xy * std::sin(th), mag_z * 1.0};
+    for (int k = 0; k < 3; ++k) {
+      acc[k * n + r] = body[k] + acc_std[k] * za[k * n + r];
+      gyro[k * n + r] = (k == 2 ? w : 0.0) + gyro_std[k] * zg[k * n + r];
+      mag[k * n + r] = field[k] + mag_std[k] * zm[k * n + r];
+    }
+    orient[r] = floor_mod(th * (180.0 / kPi) + orient_std * zo[r], 360.0);
+  }
+}
+
+}  // namespace
+
+void bind_rps(py::module_& parent) {
+  py::module_ m = parent.def_submodule(
+      "rps", "Numeric kernels of the Robotarium drop-ins endure.rps and endure.rps_v1");
+  m.def("si_barrier", &si_barrier, py::arg("dxi"), py::arg("x"), py::arg("safety_radius"),
+        py::arg("gain"), py::arg("octagon") = py::none(), py::arg("boundary") = py::none(),
+        py::arg("prescale_limit") = 0.0, py::arg("v1_order") = false,
+        "SI barrier QP at its exact optimum: (2 x N velocities, status)");
+  m.def("uni_barrier", &uni_barrier, py::arg("dxu"), py::arg("x"),
+        py::arg("projection_distance"), py::arg("safety_radius"), py::arg("gain"),
+        py::arg("v2"), py::arg("octagon") = py::none(), py::arg("boundary") = py::none(),
+        py::arg("obstacles") = py::none(), py::arg("prescale_limit") = 0.0,
+        py::arg("omega_limit") = 0.0,
+        "Unicycle barrier through the look-ahead point: (2 x N commands, status)");
+  m.def("qp", &dense_qp, py::arg("H"), py::arg("f"), py::arg("A"), py::arg("b"),
+        "min 0.5 x'Hx + f'x s.t. A x <= b, exactly: (x, status)");
+  m.def("step", &step, py::arg("poses"), py::arg("velocities"), py::arg("v2"),
+        py::arg("validate"),
+        "One simulator step in place; with validate, (outside[N], pairs[K,2], actuator)");
+  m.def("step_v2", &step_v2, py::arg("poses"), py::arg("velocities"),
+        py::arg("velocities_old"), py::arg("validate"),
+        "V2 step in place: (any robot outside, colliding pairs, actuator exceeded)");
+  m.def("sensors_v2", &sensors_v2, py::arg("poses"), py::arg("velocities"),
+        py::arg("velocities_old"), py::arg("noise"), py::arg("encoders"),
+        py::arg("accelerations"), py::arg("gyros"), py::arg("magnetic_fields"),
+        py::arg("orientations"), "V2 encoder, IMU and compass readings of one step, in place");
+}
+
+}  // namespace endure::python

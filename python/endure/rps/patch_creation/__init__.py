@@ -1,0 +1,1 @@
+"""The GTernal robot drawing of endure.rps."""

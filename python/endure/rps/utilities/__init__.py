@@ -1,0 +1,1 @@
+"""Barrier certificates, controllers, mappings, graphs, sensors and helpers of endure.rps."""
