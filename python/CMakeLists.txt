@@ -38,6 +38,16 @@ set(ENDURE_PYTHON_FILES
   rps/utilities/misc.py
   rps/utilities/sensors.py
   rps/utilities/transformations.py
+  rps_v1/__init__.py
+  rps_v1/robotarium.py
+  rps_v1/robotarium_abc.py
+  rps_v1/utilities/__init__.py
+  rps_v1/utilities/barrier_certificates.py
+  rps_v1/utilities/barrier_certificates2.py
+  rps_v1/utilities/controllers.py
+  rps_v1/utilities/graph.py
+  rps_v1/utilities/misc.py
+  rps_v1/utilities/transformations.py
 )
 foreach(file ${ENDURE_PYTHON_FILES})
   configure_file(endure/${file} ${CMAKE_BINARY_DIR}/python/endure/${file} COPYONLY)

@@ -59,6 +59,8 @@ const RobotariumProfile& profile_of(bool v2) {
 struct SiBarrier {
   double safety_radius_m = 0.15;
   double gain = 100.0;
+  // v1's "...certificate2": pairs already closer than Ds use this gain instead (0: gain).
+  double unsafe_gain = 0.0;
   // V2's octagon speed rows: the +x row's bound, then the other seven's.
   bool octagon = false;
   double first_bound_mps = 0.0;
@@ -110,7 +112,8 @@ QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, doubl
       at(row, 2 * i + 1) = -2.0 * dy;
       at(row, 2 * j) = 2.0 * dx;
       at(row, 2 * j + 1) = 2.0 * dy;
-      w.b[row] = p.gain * cube(h);
+      const bool unsafe = p.unsafe_gain > 0.0 && !(h >= 0.0);
+      w.b[row] = (unsafe ? p.unsafe_gain : p.gain) * cube(h);
       ++row;
     }
   }
@@ -165,11 +168,12 @@ const char* status_name(QpStatus s) {
   return "unknown";
 }
 
-SiBarrier si_barrier_of(double safety_radius, double gain, const py::object& octagon,
-                        const py::object& boundary, bool v1_order) {
+SiBarrier si_barrier_of(double safety_radius, double gain, double unsafe_gain,
+                        const py::object& octagon, const py::object& boundary, bool v1_order) {
   SiBarrier p;
   p.safety_radius_m = safety_radius;
   p.gain = gain;
+  p.unsafe_gain = unsafe_gain;
   p.v1_order = v1_order;
   if (!octagon.is_none()) {
     const auto bounds = octagon.cast<std::pair<double, double>>();
@@ -207,14 +211,16 @@ void prescale(py::array& dxi, double* u, int n, double limit) {
 }
 
 // si_barrier(dxi, x, safety_radius, gain, octagon=None, boundary=None, prescale_limit=0,
-// v1_order=False) -> (2 x N velocities, status)
+// v1_order=False, unsafe_gain=0) -> (2 x N velocities, status)
 py::tuple si_barrier(const py::object& dxi_object, const py::object& x_object,
                      double safety_radius, double gain, const py::object& octagon,
-                     const py::object& boundary, double prescale_limit, bool v1_order) {
+                     const py::object& boundary, double prescale_limit, bool v1_order,
+                     double unsafe_gain) {
   const Matrix dxi = as_matrix(dxi_object, 2, "dxi");
   const int n = static_cast<int>(dxi.shape(1));
   const Matrix x = as_matrix(x_object, 2, "x", n);
-  const SiBarrier p = si_barrier_of(safety_radius, gain, octagon, boundary, v1_order);
+  const SiBarrier p =
+      si_barrier_of(safety_radius, gain, unsafe_gain, octagon, boundary, v1_order);
   std::vector<double> points(2 * n), u(2 * n);
   for (int r = 0; r < n; ++r) {
     points[2 * r] = x.at(0, r);
@@ -237,13 +243,13 @@ py::tuple si_barrier(const py::object& dxi_object, const py::object& x_object,
 }
 
 // uni_barrier(dxu, x, projection_distance, safety_radius, gain, v2, octagon=None, boundary=None,
-// obstacles=None, prescale_limit=0, omega_limit=0) -> (2 x N commands, status)
+// obstacles=None, prescale_limit=0, omega_limit=0, unsafe_gain=0) -> (2 x N commands, status)
 // The unicycle wrapper: commands and poses to the look-ahead point, the SI barrier (with any
 // obstacle points as extra agents of zero nominal velocity), and back (§5.2, §6).
 py::tuple uni_barrier(const py::object& dxu_object, const py::object& x_object, double d,
                       double safety_radius, double gain, bool v2, const py::object& octagon,
                       const py::object& boundary, const py::object& obstacles,
-                      double prescale_limit, double omega_limit) {
+                      double prescale_limit, double omega_limit, double unsafe_gain) {
   const Matrix dxu = as_matrix(dxu_object, 2, "dxu");
   const int n = static_cast<int>(dxu.shape(1));
   const Matrix x = as_matrix(x_object, 3, "x", n);
@@ -253,7 +259,7 @@ py::tuple uni_barrier(const py::object& dxu_object, const py::object& x_object, 
     obs = as_matrix(obstacles, 2, "obstacles");
     m = static_cast<int>(obs.shape(1));
   }
-  const SiBarrier p = si_barrier_of(safety_radius, gain, octagon, boundary, !v2);
+  const SiBarrier p = si_barrier_of(safety_radius, gain, unsafe_gain, octagon, boundary, !v2);
   const int total = n + m;
   std::vector<double> points(2 * total), u(2 * total, 0.0);
   for (int r = 0; r < n; ++r) {
@@ -498,12 +504,13 @@ void bind_rps(py::module_& parent) {
   m.def("si_barrier", &si_barrier, py::arg("dxi"), py::arg("x"), py::arg("safety_radius"),
         py::arg("gain"), py::arg("octagon") = py::none(), py::arg("boundary") = py::none(),
         py::arg("prescale_limit") = 0.0, py::arg("v1_order") = false,
+        py::arg("unsafe_gain") = 0.0,
         "SI barrier QP at its exact optimum: (2 x N velocities, status)");
   m.def("uni_barrier", &uni_barrier, py::arg("dxu"), py::arg("x"),
         py::arg("projection_distance"), py::arg("safety_radius"), py::arg("gain"),
         py::arg("v2"), py::arg("octagon") = py::none(), py::arg("boundary") = py::none(),
         py::arg("obstacles") = py::none(), py::arg("prescale_limit") = 0.0,
-        py::arg("omega_limit") = 0.0,
+        py::arg("omega_limit") = 0.0, py::arg("unsafe_gain") = 0.0,
         "Unicycle barrier through the look-ahead point: (2 x N commands, status)");
   m.def("qp", &dense_qp, py::arg("H"), py::arg("f"), py::arg("A"), py::arg("b"),
         "min 0.5 x'Hx + f'x s.t. A x <= b, exactly: (x, status)");
