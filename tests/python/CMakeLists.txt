@@ -11,6 +11,9 @@ set(ENDURE_PYTHON_TESTS
   test_install.py
   test_env.py
   test_policy.py
+  test_rps.py
+  test_rps_v1.py
+  test_rps_scripts.py
 )
 foreach(suite ${ENDURE_PYTHON_TESTS})
   get_filename_component(name ${suite} NAME_WE)
