@@ -4,8 +4,10 @@
 // Kinematics come from src/endure/motion, the barrier QP is solved exactly by the
 // Goldfarb-Idnani solver of src/endure/safety. Formulas keep the reference's operation order
 // (robotarium-model.md §2-§5) so that unconstrained answers match it to the last bit or two.
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -89,18 +91,30 @@ double cube(double t) {
 // Solves min |u - u_hat|^2 s.t. the barrier's rows, over n robots' SI velocities. `points` and
 // `u` are interleaved (x0, y0, x1, y1, ...); u holds u_hat on entry and the answer on return
 // (the solver's last iterate when the QP is infeasible). Returns the solver's status.
+//
+// With the octagon rows every feasible velocity is at most the octagon's circumradius, so a
+// pair or boundary row whose bound exceeds the most its left side can reach over that set is
+// slack at every feasible point: it is left out, which leaves the optimum unchanged and the
+// reference's row order among the rows kept. Without octagon rows (v1) every row is built.
 QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, double* u) {
   BarrierWork& w = work();
   const int vars = 2 * n;
-  const int pair_rows = n * (n - 1) / 2;
-  const int rows = pair_rows + (p.boundary ? 4 * n : 0) + (p.octagon ? 8 * n : 0);
-  w.a.assign(static_cast<size_t>(rows) * vars, 0.0);
-  w.b.assign(rows, 0.0);
+  const int most_rows = n * (n - 1) / 2 + (p.boundary ? 4 * n : 0) + (p.octagon ? 8 * n : 0);
+  w.a.resize(static_cast<size_t>(most_rows) * vars);
+  w.b.resize(most_rows);
   w.g.resize(vars);
   w.x.resize(vars);
+  // A hair above the circumradius, so rounding cannot drop a row that might bind.
+  const double speed_bound =
+      p.octagon ? std::max(p.first_bound_mps, p.other_bound_mps) / std::cos(kPi / 8.0) *
+                      (1.0 + 1e-9)
+                : std::numeric_limits<double>::infinity();
   int row = 0;
-  const auto at = [&](int r, int col) -> double& {
-    return w.a[static_cast<size_t>(r) * vars + col];
+  const auto new_row = [&](double bound) {
+    double* a = &w.a[static_cast<size_t>(row) * vars];
+    std::fill(a, a + vars, 0.0);
+    w.b[row++] = bound;
+    return a;
   };
   const double ds2 = p.safety_radius_m * p.safety_radius_m;
   for (int i = 0; i + 1 < n; ++i) {
@@ -108,13 +122,15 @@ QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, doubl
       const double dx = points[2 * i] - points[2 * j];
       const double dy = points[2 * i + 1] - points[2 * j + 1];
       const double h = (dx * dx + dy * dy) - ds2;
-      at(row, 2 * i) = -2.0 * dx;
-      at(row, 2 * i + 1) = -2.0 * dy;
-      at(row, 2 * j) = 2.0 * dx;
-      at(row, 2 * j + 1) = 2.0 * dy;
       const bool unsafe = p.unsafe_gain > 0.0 && !(h >= 0.0);
-      w.b[row] = (unsafe ? p.unsafe_gain : p.gain) * cube(h);
-      ++row;
+      const double bound = (unsafe ? p.unsafe_gain : p.gain) * cube(h);
+      // |-2 d'(u_i - u_j)| <= 4 |d| speed_bound
+      if (bound > 4.0 * std::sqrt(dx * dx + dy * dy) * speed_bound) continue;
+      double* a = new_row(bound);
+      a[2 * i] = -2.0 * dx;
+      a[2 * i + 1] = -2.0 * dy;
+      a[2 * j] = 2.0 * dx;
+      a[2 * j + 1] = 2.0 * dy;
     }
   }
   if (p.boundary) {
@@ -125,14 +141,14 @@ QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, doubl
       const double y = points[2 * r + 1];
       const double low_y = p.v1_order ? (-p.box[2] - m) + y : (y - p.box[2]) - m;
       const double low_x = p.v1_order ? (-p.box[0] - m) + x : (x - p.box[0]) - m;
-      at(row, 2 * r + 1) = 1.0;
-      w.b[row++] = k * cube((p.box[3] - m) - y);
-      at(row, 2 * r + 1) = -1.0;
-      w.b[row++] = k * cube(low_y);
-      at(row, 2 * r) = 1.0;
-      w.b[row++] = k * cube((p.box[1] - m) - x);
-      at(row, 2 * r) = -1.0;
-      w.b[row++] = k * cube(low_x);
+      const double walls[4][3] = {{1.0, 1.0, k * cube((p.box[3] - m) - y)},
+                                  {1.0, -1.0, k * cube(low_y)},
+                                  {0.0, 1.0, k * cube((p.box[1] - m) - x)},
+                                  {0.0, -1.0, k * cube(low_x)}};
+      for (const auto& wall : walls) {
+        if (wall[2] > speed_bound) continue;  // |u_x|, |u_y| <= speed_bound
+        new_row(wall[2])[2 * r + static_cast<int>(wall[0])] = wall[1];
+      }
     }
   }
   if (p.octagon) {
@@ -141,14 +157,16 @@ QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, doubl
                                   {-1, 0}, {-s, -s}, {0, -1}, {s, -s}};
     for (int r = 0; r < n; ++r) {
       for (int k = 0; k < 8; ++k) {
-        at(row, 2 * r) = normals[k][0];
-        at(row, 2 * r + 1) = normals[k][1];
-        w.b[row++] = k == 0 ? p.first_bound_mps : p.other_bound_mps;
+        double* a = new_row(k == 0 ? p.first_bound_mps : p.other_bound_mps);
+        a[2 * r] = normals[k][0];
+        a[2 * r + 1] = normals[k][1];
       }
     }
   }
   for (int v = 0; v < vars; ++v) w.g[v] = -u[v];
-  const DenseQp qp{vars, rows, {}, w.g, w.a, w.b};
+  const DenseQp qp{vars, row, {}, {w.g.data(), static_cast<size_t>(vars)},
+                   {w.a.data(), static_cast<size_t>(row) * vars},
+                   {w.b.data(), static_cast<size_t>(row)}};
   const QpResult result = w.solver.solve_scaled_identity(1.0, qp, w.x);
   for (int v = 0; v < vars; ++v) u[v] = w.x[v];
   return result.status;
@@ -319,6 +337,59 @@ py::tuple dense_qp(const py::object& h_object, const py::object& f_object,
   OutMatrix out(n);
   for (py::ssize_t k = 0; k < n; ++k) out.mutable_at(k) = x[k];
   return py::make_tuple(out, status_name(result.status));
+}
+
+// ---- Controllers and mappings (robotarium-model.md §6, §7) -------------------------------------
+
+// si_position_controller(states, goals, kx, ky, limit, v1) -> 2 x N: diag(kx, ky)(goals -
+// states), each column above `limit` scaled to it (v1 dx * (limit/|dx|), V2 limit dx / |dx|).
+OutMatrix si_position_controller(const py::object& states_object, const py::object& goals_object,
+                                 double kx, double ky, double limit, bool v1) {
+  const Matrix states = as_matrix(states_object, 2, "states");
+  const auto n = states.shape(1);
+  const Matrix goals = as_matrix(goals_object, 2, "poses", n);
+  OutMatrix out({py::ssize_t{2}, n});
+  auto o = out.mutable_unchecked<2>();
+  for (py::ssize_t r = 0; r < n; ++r) {
+    double dx = kx * (goals.at(0, r) - states.at(0, r));
+    double dy = ky * (goals.at(1, r) - states.at(1, r));
+    const double norm = std::sqrt(dx * dx + dy * dy);
+    if (norm > limit) {
+      if (v1) {
+        const double k = limit / norm;
+        dx *= k;
+        dy *= k;
+      } else {
+        dx = (limit * dx) / norm;
+        dy = (limit * dy) / norm;
+      }
+    }
+    o(0, r) = dx;
+    o(1, r) = dy;
+  }
+  return out;
+}
+
+// si_to_uni_dynamics(dxi, states, gain, limit, v1) -> 2 x N: v = gain (cos dx + sin dy),
+// omega = limit atan2(-sin dx + cos dy, .) / (pi/2), `.` being v (v1) or the bare projection.
+OutMatrix si_to_uni_dynamics(const py::object& dxi_object, const py::object& states_object,
+                             double gain, double limit, bool v1) {
+  const Matrix dxi = as_matrix(dxi_object, 2, "dxi");
+  const auto n = dxi.shape(1);
+  const Matrix states = as_matrix(states_object, 3, "states", n);
+  OutMatrix out({py::ssize_t{2}, n});
+  auto o = out.mutable_unchecked<2>();
+  for (py::ssize_t r = 0; r < n; ++r) {
+    const double c = std::cos(states.at(2, r));
+    const double s = std::sin(states.at(2, r));
+    const double dx = dxi.at(0, r), dy = dxi.at(1, r);
+    const double along = c * dx + s * dy;
+    const double across = (-s) * dx + c * dy;
+    const double v = gain * along;
+    o(0, r) = v;
+    o(1, r) = limit * std::atan2(across, v1 ? v : along) / (kPi / 2.0);
+  }
+  return out;
 }
 
 // ---- Simulator step (robotarium-model.md §2-§4) ------------------------------------------------
@@ -512,6 +583,12 @@ void bind_rps(py::module_& parent) {
         py::arg("obstacles") = py::none(), py::arg("prescale_limit") = 0.0,
         py::arg("omega_limit") = 0.0, py::arg("unsafe_gain") = 0.0,
         "Unicycle barrier through the look-ahead point: (2 x N commands, status)");
+  m.def("si_position_controller", &si_position_controller, py::arg("states"), py::arg("poses"),
+        py::arg("x_gain"), py::arg("y_gain"), py::arg("limit"), py::arg("v1"),
+        "SI position controller: 2 x N velocities");
+  m.def("si_to_uni_dynamics", &si_to_uni_dynamics, py::arg("dxi"), py::arg("states"),
+        py::arg("gain"), py::arg("limit"), py::arg("v1"),
+        "SI velocities to unicycle commands: 2 x N");
   m.def("qp", &dense_qp, py::arg("H"), py::arg("f"), py::arg("A"), py::arg("b"),
         "min 0.5 x'Hx + f'x s.t. A x <= b, exactly: (x, status)");
   m.def("step", &step, py::arg("poses"), py::arg("velocities"), py::arg("v2"),

@@ -3,6 +3,7 @@ reference's per-robot arithmetic."""
 
 import numpy as np
 
+from endure._endure import rps as _kernels
 from endure.rps.utilities.transformations import *  # noqa: F401,F403 (upstream re-exports them)
 from endure.rps.utilities.transformations import create_si_to_uni_dynamics, \
     create_si_to_uni_mapping
@@ -20,22 +21,25 @@ def create_si_position_controller(x_velocity_gain=0.8, y_velocity_gain=0.8,
         assert isinstance(value, (int, float)) and value > 0, f"{name} must be a positive number."
     assert isinstance(velocity_magnitude_limit, (int, float)) and velocity_magnitude_limit >= 0, \
         "velocity_magnitude_limit must be non-negative."
-    gains = np.diag([x_velocity_gain, y_velocity_gain])
-    limit = velocity_magnitude_limit
+    kx, ky, limit = float(x_velocity_gain), float(y_velocity_gain), float(velocity_magnitude_limit)
 
     def position_controller_si(states, poses):
         assert states.shape[0] == 2, "states must be 2xN."
         assert poses.shape[0] == 2, "poses must be 2xN."
         assert poses.shape[1] == states.shape[1], \
             "states and poses must have the same number of columns."
-        dx = gains @ (poses - states)
-        norms = np.linalg.norm(dx, axis=0)
-        over = norms > limit
-        if over.any():
-            dx[:, over] = limit * dx[:, over] / norms[over]
-        return dx
+        return _kernels.si_position_controller(states, poses, kx, ky, limit, False)
 
     return position_controller_si
+
+
+def _si_position_numpy(states, poses, x_velocity_gain, y_velocity_gain, limit):
+    """The SI position controller in numpy, as the kernel computes it (for the tests)."""
+    dx = np.diag([x_velocity_gain, y_velocity_gain]) @ (poses - states)
+    norms = np.linalg.norm(dx, axis=0)
+    over = norms > limit
+    dx[:, over] = limit * dx[:, over] / norms[over]
+    return dx
 
 
 def create_uni_position_controller(x_velocity_gain=0.8, y_velocity_gain=0.8,

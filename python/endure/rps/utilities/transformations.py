@@ -7,6 +7,8 @@ vectorised results equal it to the last bit.
 
 import numpy as np
 
+from endure._endure import rps as _kernels
+
 
 def _positive_number(value, name):
     assert isinstance(value, (int, float)) and value > 0, f"{name} must be a positive number."
@@ -27,21 +29,23 @@ def create_si_to_uni_dynamics(linear_velocity_gain=1, angular_velocity_limit=np.
     _positive_number(linear_velocity_gain, "linear_velocity_gain")
     assert isinstance(angular_velocity_limit, (int, float)) and angular_velocity_limit >= 0, \
         "angular_velocity_limit must be non-negative."
-    gain = linear_velocity_gain
-    limit = angular_velocity_limit
+    gain = float(linear_velocity_gain)
+    limit = float(angular_velocity_limit)
 
     def si_to_uni(dxi, states):
         _check_columns(dxi, 2, states, 3, "dxi", "states")
-        c = np.cos(states[2, :])
-        s = np.sin(states[2, :])
-        along = c * dxi[0, :] + s * dxi[1, :]
-        across = -s * dxi[0, :] + c * dxi[1, :]
-        dxu = np.empty((2, dxi.shape[1]))
-        dxu[0, :] = gain * along
-        dxu[1, :] = limit * np.arctan2(across, along) / (np.pi / 2)
-        return dxu
+        return _kernels.si_to_uni_dynamics(dxi, states, gain, limit, False)
 
     return si_to_uni
+
+
+def _si_to_uni_numpy(dxi, states, gain, limit):
+    """create_si_to_uni_dynamics in numpy, as the kernel computes it (for the tests)."""
+    c = np.cos(states[2, :])
+    s = np.sin(states[2, :])
+    along = c * dxi[0, :] + s * dxi[1, :]
+    across = -s * dxi[0, :] + c * dxi[1, :]
+    return np.vstack([gain * along, limit * np.arctan2(across, along) / (np.pi / 2)])
 
 
 def create_si_to_uni_dynamics_with_backwards_motion(linear_velocity_gain=1,

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from endure._endure import rps as _kernels
 from endure.rps_v1.utilities.transformations import *  # noqa: F401,F403 (upstream re-exports)
 from endure.rps_v1.utilities.transformations import create_si_to_uni_dynamics
 
@@ -41,18 +42,25 @@ def create_si_position_controller(x_velocity_gain=1, y_velocity_gain=1,
     _number(velocity_magnitude_limit, "the velocity magnitude limit (velocity_magnitude_limit)",
             name, positive=False)
 
+    kx, ky = float(x_velocity_gain), float(y_velocity_gain)
+    limit = float(velocity_magnitude_limit)
+
     def si_position_controller(xi, positions):
         _inputs(xi, 2, positions, 2, name)
-        dxi = np.zeros((2, xi.shape[1]))
-        dxi[0][:] = x_velocity_gain * (positions[0][:] - xi[0][:])
-        dxi[1][:] = y_velocity_gain * (positions[1][:] - xi[1][:])
-        norms = np.linalg.norm(dxi, axis=0)
-        over = norms > velocity_magnitude_limit
-        if over.any():
-            dxi[:, over] *= velocity_magnitude_limit / norms[over]
-        return dxi
+        return _kernels.si_position_controller(xi, positions, kx, ky, limit, True)
 
     return si_position_controller
+
+
+def _si_position_numpy(xi, positions, x_velocity_gain, y_velocity_gain, limit):
+    """The classic SI position controller in numpy, as the kernel computes it (for the tests)."""
+    dxi = np.zeros((2, xi.shape[1]))
+    dxi[0][:] = x_velocity_gain * (positions[0][:] - xi[0][:])
+    dxi[1][:] = y_velocity_gain * (positions[1][:] - xi[1][:])
+    norms = np.linalg.norm(dxi, axis=0)
+    over = norms > limit
+    dxi[:, over] *= limit / norms[over]
+    return dxi
 
 
 def create_clf_unicycle_position_controller(linear_velocity_gain=0.8, angular_velocity_gain=3):

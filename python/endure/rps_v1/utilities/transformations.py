@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from endure._endure import rps as _kernels
+
 
 def _number(value, name, function):
     assert isinstance(value, (int, float)), (f"In the function {function}, {name} must be an "
@@ -36,19 +38,23 @@ def create_si_to_uni_dynamics(linear_velocity_gain=1, angular_velocity_limit=np.
                                          f"(angular_velocity_limit) must not be negative. "
                                          f"Received {angular_velocity_limit!r}.")
 
+    gain, limit = float(linear_velocity_gain), float(angular_velocity_limit)
+
     def si_to_uni_dyn(dxi, poses):
         _check_array(dxi, 2, "the single integrator velocity inputs (dxi)", name)
         _check_array(poses, 3, "the current robot poses (poses)", name)
         _same_columns(dxi, poses, name)
-        c = np.cos(poses[2, :])
-        s = np.sin(poses[2, :])
-        dxu = np.zeros((2, dxi.shape[1]))
-        dxu[0, :] = linear_velocity_gain * (c * dxi[0, :] + s * dxi[1, :])
-        dxu[1, :] = angular_velocity_limit * np.arctan2(-s * dxi[0, :] + c * dxi[1, :],
-                                                        dxu[0, :]) / (np.pi / 2)
-        return dxu
+        return _kernels.si_to_uni_dynamics(dxi, poses, gain, limit, True)
 
     return si_to_uni_dyn
+
+
+def _si_to_uni_numpy(dxi, poses, gain, limit):
+    """create_si_to_uni_dynamics in numpy, as the kernel computes it (for the tests)."""
+    c = np.cos(poses[2, :])
+    s = np.sin(poses[2, :])
+    v = gain * (c * dxi[0, :] + s * dxi[1, :])
+    return np.vstack([v, limit * np.arctan2(-s * dxi[0, :] + c * dxi[1, :], v) / (np.pi / 2)])
 
 
 def create_si_to_uni_dynamics_with_backwards_motion(linear_velocity_gain=1,
