@@ -403,3 +403,30 @@ def test_abc_constants_are_upstreams():
     assert (a.TIME_STEP, a.BASE_LENGTH, a.WHEEL_RADIUS, a.MAX_WHEEL_VELOCITY) == \
         (0.033, 0.11, 0.016, 0.2 / 0.016)
     assert a.BOUNDARIES.tolist() == [-1.6, 1.6, -1.0, 1.0]
+
+
+def test_kernels_equal_their_numpy_references():
+    rng = np.random.default_rng(8)
+    states = rng.uniform(-1.5, 1.5, size=(3, 20))
+    goals = rng.uniform(-1.5, 1.5, size=(2, 20))
+    got = controllers.create_si_position_controller(0.7, 0.9, 0.15)(states[:2], goals)
+    np.testing.assert_array_equal(got, controllers._si_position_numpy(states[:2], goals, 0.7, 0.9,
+                                                                      0.15))
+    dxi = rng.uniform(-0.2, 0.2, size=(2, 20))
+    got = transformations.create_si_to_uni_dynamics(0.9, np.pi / 2)(dxi, states)
+    np.testing.assert_allclose(got, transformations._si_to_uni_numpy(dxi, states, 0.9, np.pi / 2),
+                               rtol=0, atol=1e-14)
+
+
+def test_rows_left_out_do_not_change_the_optimum():
+    # Robots spread over the arena: most pair and wall rows cannot bind and are not built.
+    rng = np.random.default_rng(21)
+    x = misc.generate_random_poses(30, spacing=0.25, width=3.0, height=1.8)
+    dxu = np.vstack([rng.uniform(-0.2, 0.2, 30), rng.uniform(-3, 3, 30)])
+    d = 0.03
+    u = bc.create_uni_barrier_certificate_with_boundary()(dxu, x)
+    uni_to_si, _ = transformations.create_uni_to_si_mapping(projection_distance=d)
+    _, points = transformations.create_si_to_uni_mapping(projection_distance=d)
+    A, b = si_rows(points(x), 0.12 + 2 * d, 150.0, 0.2, False, [-1.6, 1.6, -1.0, 1.0])
+    assert_kkt(uni_to_si(dxu, x).reshape(-1, order="F"), uni_to_si(u, x).reshape(-1, order="F"),
+               A, b, tol=1e-9)
