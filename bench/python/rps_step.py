@@ -3,9 +3,11 @@
 The loop is upstream's barrier example (robots swapping between antipodal points of an
 ellipse): get_poses, SI position controller, si_to_uni, unicycle barrier with boundary,
 set_velocities, step; no figure, not real time. CPU time per step, best of --repeats runs of
---steps steps after the drive-on phase. With --upstream DIR (a checkout of
+--steps steps after the drive-on phase; the barrier's share is that less the same loop's
+without the barrier. With --upstream DIR (a checkout of
 robotarium/robotarium_python_simulator, which needs cvxopt) the same loop runs on its `rps`
-too, in a child process so that the two packages never share an interpreter.
+too, in a child process so that the two packages never share an interpreter, with one BLAS
+thread (OPENBLAS_NUM_THREADS=1).
 
   PYTHONPATH=build/python python3 bench/python/rps_step.py [--version v2|v1] [--robots 10]
 """
@@ -50,32 +52,32 @@ def loop(prefix, version, n, steps, repeats):
     ids = np.arange(n)
     state = {"flag": 0}
 
-    def run(count):
+    def run(count, with_barrier=True):
         goal = ring[:, :n] if state["flag"] == 0 else ring[:, n:]
         for _ in range(count):
             x = r.get_poses()
             if np.linalg.norm(goal - x[:2, :], 1) < 0.03:
                 state["flag"] = 1 - state["flag"]
                 goal = ring[:, :n] if state["flag"] == 0 else ring[:, n:]
-            dxu = barrier(si_to_uni(control(x[:2, :], goal), x), x)
+            dxu = si_to_uni(control(x[:2, :], goal), x)
+            if with_barrier:
+                dxu = barrier(dxu, x)
             r.set_velocities(ids, dxu)
             r.step()
 
+    def best_of(with_barrier):
+        best = float("inf")
+        for _ in range(repeats):
+            start = time.process_time()
+            run(steps, with_barrier)
+            best = min(best, (time.process_time() - start) / steps)
+        return best
+
     run(20)  # warm-up
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.process_time()
-        run(steps)
-        best = min(best, (time.process_time() - start) / steps)
-    x = r.get_poses()
-    xi = x[:2, :]
-    dxu = si_to_uni(control(xi, ring[:, :n]), x)
-    start = time.process_time()
-    for _ in range(steps):
-        barrier(dxu, x)
-    barrier_s = (time.process_time() - start) / steps
-    r.step()
-    return {"step_us": best * 1e6, "barrier_us": barrier_s * 1e6}
+    step_s = best_of(True)
+    # The barrier's share: the same loop without it (the rest costs the same in any state).
+    rest_s = best_of(False)
+    return {"step_us": step_s * 1e6, "barrier_us": (step_s - rest_s) * 1e6}
 
 
 def main():
@@ -94,17 +96,18 @@ def main():
     prefix = "endure.rps" if args.version == "v2" else "endure.rps_v1"
     ours = loop(prefix, args.version, args.robots, args.steps, args.repeats)
     print(f"{prefix}: N={args.robots} {ours['step_us']:.1f} us per step "
-          f"(barrier alone {ours['barrier_us']:.1f} us)")
+          f"(of which the barrier {ours['barrier_us']:.1f} us)")
     if args.upstream:
         steps = max(50, args.steps // 20)
         child = subprocess.run(
             [sys.executable, __file__, "--version", args.version, "--robots", str(args.robots),
              "--steps", str(steps), "--repeats", str(min(args.repeats, 3)),
              "--child", os.path.abspath(args.upstream)],
-            capture_output=True, text=True, check=True)
+            capture_output=True, text=True, check=True,
+            env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
         theirs = json.loads(child.stdout.strip().splitlines()[-1])
         print(f"upstream rps: N={args.robots} {theirs['step_us']:.1f} us per step "
-              f"(barrier alone {theirs['barrier_us']:.1f} us), "
+              f"(of which the barrier {theirs['barrier_us']:.1f} us), "
               f"{theirs['step_us'] / ours['step_us']:.0f} x endure's")
 
 
