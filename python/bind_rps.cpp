@@ -105,10 +105,9 @@ QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, doubl
   w.g.resize(vars);
   w.x.resize(vars);
   // A hair above the circumradius, so rounding cannot drop a row that might bind.
-  const double speed_bound =
-      p.octagon ? std::max(p.first_bound_mps, p.other_bound_mps) / std::cos(kPi / 8.0) *
-                      (1.0 + 1e-9)
-                : std::numeric_limits<double>::infinity();
+  const double speed_bound = p.octagon ? std::max(p.first_bound_mps, p.other_bound_mps) /
+                                             std::cos(kPi / 8.0) * (1.0 + 1e-9)
+                                       : std::numeric_limits<double>::infinity();
   int row = 0;
   const auto new_row = [&](double bound) {
     double* a = &w.a[static_cast<size_t>(row) * vars];
@@ -153,7 +152,7 @@ QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, doubl
   }
   if (p.octagon) {
     const double s = 1.0 / std::sqrt(2.0);
-    const double normals[8][2] = {{1, 0}, {s, s}, {0, 1}, {-s, s},
+    const double normals[8][2] = {{1, 0},  {s, s},   {0, 1},  {-s, s},
                                   {-1, 0}, {-s, -s}, {0, -1}, {s, -s}};
     for (int r = 0; r < n; ++r) {
       for (int k = 0; k < 8; ++k) {
@@ -164,7 +163,10 @@ QpStatus solve_si_barrier(const SiBarrier& p, int n, const double* points, doubl
     }
   }
   for (int v = 0; v < vars; ++v) w.g[v] = -u[v];
-  const DenseQp qp{vars, row, {}, {w.g.data(), static_cast<size_t>(vars)},
+  const DenseQp qp{vars,
+                   row,
+                   {},
+                   {w.g.data(), static_cast<size_t>(vars)},
                    {w.a.data(), static_cast<size_t>(row) * vars},
                    {w.b.data(), static_cast<size_t>(row)}};
   const QpResult result = w.solver.solve_scaled_identity(1.0, qp, w.x);
@@ -230,15 +232,13 @@ void prescale(py::array& dxi, double* u, int n, double limit) {
 
 // si_barrier(dxi, x, safety_radius, gain, octagon=None, boundary=None, prescale_limit=0,
 // v1_order=False, unsafe_gain=0) -> (2 x N velocities, status)
-py::tuple si_barrier(const py::object& dxi_object, const py::object& x_object,
-                     double safety_radius, double gain, const py::object& octagon,
-                     const py::object& boundary, double prescale_limit, bool v1_order,
-                     double unsafe_gain) {
+py::tuple si_barrier(const py::object& dxi_object, const py::object& x_object, double safety_radius,
+                     double gain, const py::object& octagon, const py::object& boundary,
+                     double prescale_limit, bool v1_order, double unsafe_gain) {
   const Matrix dxi = as_matrix(dxi_object, 2, "dxi");
   const int n = static_cast<int>(dxi.shape(1));
   const Matrix x = as_matrix(x_object, 2, "x", n);
-  const SiBarrier p =
-      si_barrier_of(safety_radius, gain, unsafe_gain, octagon, boundary, v1_order);
+  const SiBarrier p = si_barrier_of(safety_radius, gain, unsafe_gain, octagon, boundary, v1_order);
   std::vector<double> points(2 * n), u(2 * n);
   for (int r = 0; r < n; ++r) {
     points[2 * r] = x.at(0, r);
@@ -308,8 +308,8 @@ py::tuple uni_barrier(const py::object& dxu_object, const py::object& x_object, 
   auto o = out.mutable_unchecked<2>();
   const RobotariumVersion version = v2 ? RobotariumVersion::kV2 : RobotariumVersion::kV1;
   for (int r = 0; r < n; ++r) {
-    const Twist t = si_to_uni_mapping({u[2 * r], u[2 * r + 1]}, x.at(2, r), d, omega_limit,
-                                      version);
+    const Twist t =
+        si_to_uni_mapping({u[2 * r], u[2 * r + 1]}, x.at(2, r), d, omega_limit, version);
     o(0, r) = t.v;
     o(1, r) = t.omega;
   }
@@ -329,7 +329,9 @@ py::tuple dense_qp(const py::object& h_object, const py::object& f_object,
   const Matrix a = m > 0 ? as_matrix(a_object, m, "A", n) : Matrix();
   QpSolver solver;
   std::vector<double> x(n);
-  const DenseQp qp{static_cast<int>(n), static_cast<int>(m), {h.data(), static_cast<size_t>(n * n)},
+  const DenseQp qp{static_cast<int>(n),
+                   static_cast<int>(m),
+                   {h.data(), static_cast<size_t>(n * n)},
                    {f.data(), static_cast<size_t>(n)},
                    {m > 0 ? a.data() : nullptr, static_cast<size_t>(m * n)},
                    {b.data(), static_cast<size_t>(m)}};
@@ -460,7 +462,8 @@ py::object step(py::array& poses_array, py::array& velocities_array, bool v2, bo
     const bool actuator = validate(poses, vel, static_cast<int>(n), profile, outside, pairs);
     py::array_t<std::uint8_t> out_mask(n);
     std::copy(outside.begin(), outside.end(), out_mask.mutable_data());
-    py::array_t<std::int32_t> out_pairs({static_cast<py::ssize_t>(pairs.size() / 2), py::ssize_t{2}});
+    py::array_t<std::int32_t> out_pairs(
+        {static_cast<py::ssize_t>(pairs.size() / 2), py::ssize_t{2}});
     std::copy(pairs.begin(), pairs.end(), out_pairs.mutable_data());
     report = py::make_tuple(out_mask, out_pairs, actuator);
   }
@@ -574,14 +577,12 @@ void bind_rps(py::module_& parent) {
       "rps", "Numeric kernels of the Robotarium drop-ins endure.rps and endure.rps_v1");
   m.def("si_barrier", &si_barrier, py::arg("dxi"), py::arg("x"), py::arg("safety_radius"),
         py::arg("gain"), py::arg("octagon") = py::none(), py::arg("boundary") = py::none(),
-        py::arg("prescale_limit") = 0.0, py::arg("v1_order") = false,
-        py::arg("unsafe_gain") = 0.0,
+        py::arg("prescale_limit") = 0.0, py::arg("v1_order") = false, py::arg("unsafe_gain") = 0.0,
         "SI barrier QP at its exact optimum: (2 x N velocities, status)");
-  m.def("uni_barrier", &uni_barrier, py::arg("dxu"), py::arg("x"),
-        py::arg("projection_distance"), py::arg("safety_radius"), py::arg("gain"),
-        py::arg("v2"), py::arg("octagon") = py::none(), py::arg("boundary") = py::none(),
-        py::arg("obstacles") = py::none(), py::arg("prescale_limit") = 0.0,
-        py::arg("omega_limit") = 0.0, py::arg("unsafe_gain") = 0.0,
+  m.def("uni_barrier", &uni_barrier, py::arg("dxu"), py::arg("x"), py::arg("projection_distance"),
+        py::arg("safety_radius"), py::arg("gain"), py::arg("v2"), py::arg("octagon") = py::none(),
+        py::arg("boundary") = py::none(), py::arg("obstacles") = py::none(),
+        py::arg("prescale_limit") = 0.0, py::arg("omega_limit") = 0.0, py::arg("unsafe_gain") = 0.0,
         "Unicycle barrier through the look-ahead point: (2 x N commands, status)");
   m.def("si_position_controller", &si_position_controller, py::arg("states"), py::arg("poses"),
         py::arg("x_gain"), py::arg("y_gain"), py::arg("limit"), py::arg("v1"),
@@ -591,16 +592,15 @@ void bind_rps(py::module_& parent) {
         "SI velocities to unicycle commands: 2 x N");
   m.def("qp", &dense_qp, py::arg("H"), py::arg("f"), py::arg("A"), py::arg("b"),
         "min 0.5 x'Hx + f'x s.t. A x <= b, exactly: (x, status)");
-  m.def("step", &step, py::arg("poses"), py::arg("velocities"), py::arg("v2"),
-        py::arg("validate"),
+  m.def("step", &step, py::arg("poses"), py::arg("velocities"), py::arg("v2"), py::arg("validate"),
         "One simulator step in place; with validate, (outside[N], pairs[K,2], actuator)");
-  m.def("step_v2", &step_v2, py::arg("poses"), py::arg("velocities"),
-        py::arg("velocities_old"), py::arg("validate"),
+  m.def("step_v2", &step_v2, py::arg("poses"), py::arg("velocities"), py::arg("velocities_old"),
+        py::arg("validate"),
         "V2 step in place: (any robot outside, colliding pairs, actuator exceeded)");
   m.def("sensors_v2", &sensors_v2, py::arg("poses"), py::arg("velocities"),
-        py::arg("velocities_old"), py::arg("noise"), py::arg("encoders"),
-        py::arg("accelerations"), py::arg("gyros"), py::arg("magnetic_fields"),
-        py::arg("orientations"), "V2 encoder, IMU and compass readings of one step, in place");
+        py::arg("velocities_old"), py::arg("noise"), py::arg("encoders"), py::arg("accelerations"),
+        py::arg("gyros"), py::arg("magnetic_fields"), py::arg("orientations"),
+        "V2 encoder, IMU and compass readings of one step, in place");
 }
 
 }  // namespace endure::python
