@@ -23,8 +23,15 @@ def test_cmake_install_into_a_prefix(tmp_path):
     env["PYTHONPATH"] = str(package_root)
     result = subprocess.run(
         [sys.executable, "-c", "import endure; print(endure.__file__); "
-         "print(endure.run(iterations=5)['policy'])"],
+         "print(endure.run(iterations=5)['policy']); "
+         "import endure.rps.robotarium, endure.rps.patch_creation.gternal_patch as g; "
+         "import endure.rps_v1.utilities.barrier_certificates as b; "
+         "print(g.__file__); print(b.__file__)"],
         capture_output=True, text=True, env=env, cwd=tmp_path, check=True)
-    installed_file, policy = result.stdout.split()
+    installed_file, policy, patch_file, barrier_file = result.stdout.split()
     assert installed_file.startswith(str(package_root))
     assert policy == "energy-aware"
+    # The Robotarium drop-ins keep their folders.
+    assert patch_file == str(package_root / "endure" / "rps" / "patch_creation" / "gternal_patch.py")
+    assert barrier_file == str(package_root / "endure" / "rps_v1" / "utilities" /
+                               "barrier_certificates.py")
