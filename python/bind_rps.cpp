@@ -512,25 +512,11 @@ double floor_mod(double a, double b) {
 // magnetic_fields, orientations): one step of encoder, IMU and compass readings from 12 N
 // standard normals drawn in the reference's order (encoders 2N, accelerometer 3N, gyro 3N,
 // magnetometer 3N, orientation N).
-void sensors_v2(const py::object& poses_object, const py::object& vel_object,
-                const py::object& old_object, const py::object& noise_object, py::array& enc_array,
-                py::array& acc_array, py::array& gyro_array, py::array& mag_array,
-                py::array& orient_array) {
-  const Matrix poses = as_matrix(poses_object, 3, "poses");
-  const auto n = poses.shape(1);
-  const Matrix vel = as_matrix(vel_object, 2, "velocities", n);
-  const Matrix old = as_matrix(old_object, 2, "velocities_old", n);
-  Matrix noise = Matrix::ensure(noise_object);
-  if (!noise || noise.size() != 12 * n) throw py::value_error("noise: expected 12 N normals");
-  double* enc = writable(enc_array, 2, n, "encoders");
-  double* acc = writable(acc_array, 3, n, "accelerations");
-  double* gyro = writable(gyro_array, 3, n, "gyros");
-  double* mag = writable(mag_array, 3, n, "magnetic_fields");
-  if (!py::isinstance<py::array_t<double>>(orient_array) || orient_array.size() != n ||
-      !orient_array.writeable() || !(orient_array.flags() & py::array::c_style))
-    throw py::value_error("orientations: expected a writeable float64 array of N");
-  double* orient = static_cast<double*>(orient_array.mutable_data());
-  const double* z = noise.data();
+// The readings of one step into enc (2 x n), acc, gyro, mag (3 x n) and orient (n), from the
+// thresholded commands `vel`, the previous ones `old`, the post-step poses and 12 n normals.
+void simulate_sensors(const double* poses, const double* vel, const double* old, const double* z,
+                      py::ssize_t n, double* enc, double* acc, double* gyro, double* mag,
+                      double* orient) {
   const RobotariumProfile& profile = profile_of(true);
   const double dt = profile.dt_s;
   const double counts_per_rev = 28.0, gear = 100.37, enc_std = 0.25;
@@ -539,8 +525,12 @@ void sensors_v2(const py::object& poses_object, const py::object& vel_object,
   const double gyro_std[3] = {0.001663, 0.001216, 0.002372};
   const double mag_std[3] = {3.275843, 2.365798, 5.232685};
   const double mag_z = -39.8594, mag_xy = 6.0712, orient_std = 0.310830;
+  const double* za = z + 2 * n;
+  const double* zg = z + 5 * n;
+  const double* zm = z + 8 * n;
+  const double* zo = z + 11 * n;
   for (py::ssize_t r = 0; r < n; ++r) {
-    const double v = vel.at(0, r), w = vel.at(1, r);
+    const double v = vel[r], w = vel[n + r];
     const WheelSpeeds wheels = unicycle_to_wheels({v, w}, profile);
     const double dxdd[2] = {wheels.left_radps, wheels.right_radps};
     for (int k = 0; k < 2; ++k) {
@@ -549,17 +539,13 @@ void sensors_v2(const py::object& poses_object, const py::object& vel_object,
       delta += enc_std * std::sqrt(counts) * z[k * n + r];
       enc[k * n + r] += std::nearbyint(delta);
     }
-    const double linear = (v - old.at(0, r)) / dt;
-    const double angular = (w - old.at(1, r)) / dt;
+    const double linear = (v - old[r]) / dt;
+    const double angular = (w - old[n + r]) / dt;
     const double w2 = w * w;
     const double body[3] = {((linear + -angular * imu[1]) + -w2 * imu[0]) + 0.0,
                             ((0.0 + angular * imu[0]) + -w2 * imu[1]) + 0.0,
                             ((0.0 + 0.0) + 0.0) + -9.81};
-    const double* za = z + 2 * n;
-    const double* zg = z + 5 * n;
-    const double* zm = z + 8 * n;
-    const double* zo = z + 11 * n;
-    const double th = poses.at(2, r);
+    const double th = poses[2 * n + r];
     const double field[3] = {mag_xy * std::cos(th), -mag_xy * std::sin(th), mag_z * 1.0};
     for (int k = 0; k < 3; ++k) {
       acc[k * n + r] = body[k] + acc_std[k] * za[k * n + r];
@@ -568,6 +554,60 @@ void sensors_v2(const py::object& poses_object, const py::object& vel_object,
     }
     orient[r] = floor_mod(th * (180.0 / kPi) + orient_std * zo[r], 360.0);
   }
+}
+
+double* writable_vector(py::array& a, py::ssize_t n, const char* name) {
+  if (!py::isinstance<py::array_t<double>>(a) || a.size() != n || !a.writeable() ||
+      !(a.flags() & py::array::c_style))
+    throw py::value_error(std::string(name) + ": expected a writeable float64 array of N");
+  return static_cast<double*>(a.mutable_data());
+}
+
+const double* normals(const Matrix& noise, py::ssize_t n) {
+  if (noise.size() != 12 * n) throw py::value_error("noise: expected 12 N normals");
+  return noise.data();
+}
+
+// sensors_v2(poses, velocities, velocities_old, noise, encoders, accelerations, gyros,
+// magnetic_fields, orientations): one step of encoder, IMU and compass readings from 12 N
+// standard normals drawn in the reference's order (encoders 2N, accelerometer 3N, gyro 3N,
+// magnetometer 3N, orientation N).
+void sensors_v2(const py::object& poses_object, const py::object& vel_object,
+                const py::object& old_object, const py::object& noise_object, py::array& enc_array,
+                py::array& acc_array, py::array& gyro_array, py::array& mag_array,
+                py::array& orient_array) {
+  const Matrix poses = as_matrix(poses_object, 3, "poses");
+  const auto n = poses.shape(1);
+  const Matrix vel = as_matrix(vel_object, 2, "velocities", n);
+  const Matrix old = as_matrix(old_object, 2, "velocities_old", n);
+  const Matrix noise = Matrix::ensure(noise_object);
+  if (!noise) throw py::type_error("noise: expected a numeric array");
+  simulate_sensors(poses.data(), vel.data(), old.data(), normals(noise, n), n,
+                   writable(enc_array, 2, n, "encoders"),
+                   writable(acc_array, 3, n, "accelerations"), writable(gyro_array, 3, n, "gyros"),
+                   writable(mag_array, 3, n, "magnetic_fields"),
+                   writable_vector(orient_array, n, "orientations"));
+}
+
+// step_sensors_v2(poses, velocities, velocities_old, validate, noise, encoders, accelerations,
+// gyros, magnetic_fields, orientations) -> step_v2's counts: the step, then the sensor models,
+// in one call (for a robotarium without distance sensors, whose draws would come between).
+py::tuple step_sensors_v2(py::array& poses_array, py::array& velocities_array, py::array& old_array,
+                          bool check, const py::object& noise_object, py::array& enc_array,
+                          py::array& acc_array, py::array& gyro_array, py::array& mag_array,
+                          py::array& orient_array) {
+  py::tuple counts = step_v2(poses_array, velocities_array, old_array, check);
+  const auto n = poses_array.shape(1);
+  const Matrix noise = Matrix::ensure(noise_object);
+  if (!noise) throw py::type_error("noise: expected a numeric array");
+  simulate_sensors(static_cast<const double*>(poses_array.data()),
+                   static_cast<const double*>(velocities_array.data()),
+                   static_cast<const double*>(old_array.data()), normals(noise, n), n,
+                   writable(enc_array, 2, n, "encoders"),
+                   writable(acc_array, 3, n, "accelerations"), writable(gyro_array, 3, n, "gyros"),
+                   writable(mag_array, 3, n, "magnetic_fields"),
+                   writable_vector(orient_array, n, "orientations"));
+  return counts;
 }
 
 }  // namespace
@@ -601,6 +641,10 @@ void bind_rps(py::module_& parent) {
         py::arg("velocities_old"), py::arg("noise"), py::arg("encoders"), py::arg("accelerations"),
         py::arg("gyros"), py::arg("magnetic_fields"), py::arg("orientations"),
         "V2 encoder, IMU and compass readings of one step, in place");
+  m.def("step_sensors_v2", &step_sensors_v2, py::arg("poses"), py::arg("velocities"),
+        py::arg("velocities_old"), py::arg("validate"), py::arg("noise"), py::arg("encoders"),
+        py::arg("accelerations"), py::arg("gyros"), py::arg("magnetic_fields"),
+        py::arg("orientations"), "step_v2 then sensors_v2, in one call");
 }
 
 }  // namespace endure::python

@@ -158,8 +158,16 @@ class Robotarium(ARobotarium):
         self._called_step_already = True
         self._checked_poses_already = False
 
-        outside, close, actuator = _kernels.step_v2(self._poses, self._velocities,
-                                                    self._velocities_old, not self.initializing)
+        n = self.number_of_robots
+        if self._distance_sensors_enabled:
+            outside, close, actuator = _kernels.step_v2(self._poses, self._velocities,
+                                                        self._velocities_old, not self.initializing)
+        else:
+            # No draws come between the step and the sensor models: one call for both.
+            outside, close, actuator = _kernels.step_sensors_v2(
+                self._poses, self._velocities, self._velocities_old, not self.initializing,
+                np.random.standard_normal(12 * n), self._encoders, self._accelerations,
+                self._gyros, self._magnetic_fields, self._orientations)
         if outside or close or actuator:
             errors = self._errors
             if outside:
@@ -180,10 +188,10 @@ class Robotarium(ARobotarium):
                 distance_sensor_dropout_prob=self.DISTANCE_SENSOR_DROPOUT_PROB,
                 distance_sensor_outlier_prob=self.DISTANCE_SENSOR_OUTLIER_PROB)
             self._distance_endpoints = self._calculate_endpoints(self._distances)
-        _kernels.sensors_v2(self._poses, self._velocities, self._velocities_old,
-                            np.random.standard_normal(12 * self.number_of_robots),
-                            self._encoders, self._accelerations, self._gyros,
-                            self._magnetic_fields, self._orientations)
+            _kernels.sensors_v2(self._poses, self._velocities, self._velocities_old,
+                                np.random.standard_normal(12 * n), self._encoders,
+                                self._accelerations, self._gyros, self._magnetic_fields,
+                                self._orientations)
 
         if self.show_figure:
             self._draw_robots()
