@@ -13,8 +13,9 @@ target_include_directories(endure PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/s
 # package passes no compile options to the programs that use it.
 target_link_libraries(endure PUBLIC $<BUILD_INTERFACE:endure_options> fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
-target_compile_definitions(endure PRIVATE ENDURE_VERSION="${PROJECT_VERSION}"
-  ENDURE_GIT_DESCRIBE="${ENDURE_GIT_DESCRIBE}")
+# Only the file that reports the version sees it, so a new commit rebuilds one file, not all.
+set_source_files_properties(metrics/run_metrics.cpp PROPERTIES COMPILE_DEFINITIONS
+  "ENDURE_VERSION=\"${PROJECT_VERSION}\";ENDURE_GIT_DESCRIBE=\"${ENDURE_GIT_DESCRIBE}\"")
 # Boost.Math (header-only) gives the Student-t distribution of experiments/stats.cpp.
 find_package(Boost 1.74 REQUIRED)
 # Header-only, so nothing of it is linked: an installed package does not need it.
