@@ -110,12 +110,16 @@ int reproduce(const ReproduceCliOptions& o) {
   const ReproduceReport report =
       build_reproduce_report(base.def(), records, options, command_line(o));
   if (!o.out_dir.empty()) {
-    std::filesystem::create_directories(o.out_dir);
-    const std::filesystem::path dir(o.out_dir);
+    // Staged whole, then moved into place: the folder appears complete or not at all.
+    StagedFolder out(o.out_dir);
+    const std::filesystem::path dir(out.path());
     write_file_atomically((dir / "runs.csv").string(), csv_text(report.runs));
     write_file_atomically((dir / "summary.json").string(), report.summary_json);
     write_file_atomically((dir / "tables.md").string(), report.tables_markdown);
     write_battery_traces(base.def(), o, dir);
+    out.commit();
+    // The figures are drawn from the complete folder; they are optional (drawn later by
+    // `endure plot` if this fails).
     if (!o.no_figures) draw_result_figures(o.out_dir, "reproduce");
   }
   std::cout << report.tables_markdown;

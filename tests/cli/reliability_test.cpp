@@ -224,6 +224,56 @@ TEST_F(CliReliability, ASignalInTheWritePhaseRemovesTheTemporaryFiles) {
   EXPECT_TRUE(fs::is_fifo(fs::symlink_status(out / "summary.json")));
 }
 
+TEST_F(CliReliability, ReproduceOutOnAFullDiskLeavesNoFolder) {
+  const fs::path out = dir_ / "new" / "results";
+  const CliResult r = run_shell(
+      "trap '' XFSZ; ulimit -f 2; exec $ENDURE reproduce --seeds 1 "
+      "--iterations 10 --out " +
+          out.string() + " >/dev/null",
+      dir_);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "new"));
+  EXPECT_TRUE(temporaries().empty());
+}
+
+TEST_F(CliReliability, ReproduceOutAppearsWholeOrNotAtAllOnASignal) {
+  // SIGINT as soon as anything is staged: either the signal arrived while writing (nothing may
+  // be left) or the write had already finished (the folder must then be complete).
+  const fs::path out = dir_ / "new" / "results";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const int null_fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(null_fd, 1);
+    ::dup2(null_fd, 2);
+    ::execl(ENDURE_CLI, ENDURE_CLI, "reproduce", "--seeds", "1", "--iterations", "10,20",
+            "--no-figures", "--out", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(kCommandTimeoutS);
+  int status = 0;
+  bool exited = false;
+  while (temporaries().empty() && std::chrono::steady_clock::now() < deadline && !exited) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+    exited = ::waitpid(child, &status, WNOHANG) == child;
+  }
+  if (!exited) {
+    ::kill(child, SIGINT);
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+  }
+  EXPECT_EQ(temporaries(), std::vector<std::string>{});
+  if (WIFSIGNALED(status)) {
+    EXPECT_EQ(WTERMSIG(status), SIGINT);
+    EXPECT_FALSE(fs::exists(dir_ / "new"));
+  } else {
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+    for (const char* name : {"runs.csv", "summary.json", "tables.md", "battery_baseline.csv",
+                             "battery_no-connectivity.csv"})
+      EXPECT_TRUE(fs::is_regular_file(out / name)) << name;
+  }
+}
+
 TEST_F(CliReliability, SpecialFilesAsInputAreRefusedNamingThem) {
   const fs::path fifo = dir_ / "in.fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);

@@ -309,5 +309,81 @@ TEST_F(AtomicFileTest, ASignalRemovesTheRegisteredTemporaryPaths) {
   EXPECT_EQ(registered_temp_path_count(), 0);
 }
 
+TEST_F(AtomicFileTest, AStagedFolderAppearsOnlyAtCommit) {
+  const fs::path out = dir_ / "new" / "results";
+  {
+    StagedFolder staged(out.string());
+    fs::create_directories(fs::path(staged.path()) / "plots" / "10");
+    std::ofstream(fs::path(staged.path()) / "plots" / "10" / "a.png") << "png";
+    write_file_atomically((fs::path(staged.path()) / "runs.csv").string(), "csv");
+    EXPECT_FALSE(fs::exists(out));
+    staged.commit();
+  }
+  EXPECT_EQ(read(out / "runs.csv"), "csv");
+  EXPECT_EQ(read(out / "plots" / "10" / "a.png"), "png");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out.parent_path()), {}), 1);
+  {
+    StagedFolder abandoned((dir_ / "other" / "results").string());
+    std::ofstream(fs::path(abandoned.path()) / "runs.csv") << "half";
+  }
+  EXPECT_EQ(entries(), 1u);  // no "other", no staging folder
+}
+
+TEST_F(AtomicFileTest, AStagedFolderReplacesItsEntriesInAnExistingFolder) {
+  const fs::path out = dir_ / "results";
+  fs::create_directories(out / "plots" / "10");
+  std::ofstream(out / "plots" / "10" / "old.png") << "old";
+  std::ofstream(out / "runs.csv") << "old csv";
+  std::ofstream(out / "notes.md") << "mine";
+  {
+    StagedFolder staged(out.string());
+    fs::create_directories(fs::path(staged.path()) / "plots" / "20");
+    std::ofstream(fs::path(staged.path()) / "plots" / "20" / "new.png") << "new";
+    std::ofstream(fs::path(staged.path()) / "runs.csv") << "new csv";
+    staged.commit();
+  }
+  EXPECT_EQ(read(out / "runs.csv"), "new csv");
+  EXPECT_EQ(read(out / "plots" / "20" / "new.png"), "new");
+  EXPECT_FALSE(fs::exists(out / "plots" / "10"));
+  EXPECT_EQ(read(out / "notes.md"), "mine");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 3);
+  EXPECT_EQ(entries(), 1u);
+}
+
+TEST_F(AtomicFileTest, AStagedFolderNeverReplacesAPipe) {
+  const fs::path out = dir_ / "results";
+  fs::create_directories(out);
+  ASSERT_EQ(::mkfifo((out / "runs.csv").c_str(), 0600), 0);
+  std::ofstream(out / "tables.md") << "old";
+  StagedFolder staged(out.string());
+  std::ofstream(fs::path(staged.path()) / "tables.md") << "new";
+  std::ofstream(fs::path(staged.path()) / "runs.csv") << "new";
+  EXPECT_THROW(staged.commit(), std::runtime_error);
+  EXPECT_TRUE(fs::is_fifo(fs::symlink_status(out / "runs.csv")));
+  EXPECT_EQ(read(out / "tables.md"), "old");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), {}), 2);
+}
+
+TEST_F(AtomicFileTest, ASignalRemovesAStagedFolderWithEverythingInIt) {
+  const fs::path out = dir_ / "new" / "results";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    install_temp_cleanup_handlers();
+    StagedFolder staged(out.string());
+    const fs::path deep = fs::path(staged.path()) / "plots" / "10" / "deeper";
+    fs::create_directories(deep);
+    for (int i = 0; i < 300; ++i)  // more entries than one getdents64 buffer holds
+      std::ofstream(deep / ("file-with-a-long-name-" + std::to_string(i) + ".png")) << i;
+    std::ofstream(fs::path(staged.path()) / "runs.csv") << "half";
+    ::raise(SIGINT);
+    ::_exit(0);  // not reached: the handler dies of the signal
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) << status;
+  EXPECT_EQ(entries(), 0u);  // no staging folder, no created parent
+}
+
 }  // namespace
 }  // namespace endure

@@ -53,4 +53,29 @@ struct FolderFile {
 /// (io/temp_cleanup.hpp).
 void write_folder_atomically(const std::string& dir, const std::vector<FolderFile>& files);
 
+/// A folder of any shape (subfolders, files written by other code) built in a staging folder
+/// and moved into `dir` by commit(), so it appears whole or not at all. A missing `dir` is
+/// staged as a sibling `.NAME.tmp.XXXXXX` (missing parents are created, and removed again on
+/// failure) and renamed into place; an existing folder gets a `.stage.tmp.XXXXXX` inside it
+/// whose entries replace their namesakes only once every one is complete (an entry whose
+/// namesake is neither a regular file nor a folder fails commit() before any rename). Without
+/// commit(), and on SIGINT/SIGTERM/SIGHUP, the staging folder is removed with its contents.
+class StagedFolder {
+ public:
+  explicit StagedFolder(const std::string& dir);
+  ~StagedFolder();
+  StagedFolder(const StagedFolder&) = delete;
+  StagedFolder& operator=(const StagedFolder&) = delete;
+
+  /// The staging folder: write everything here.
+  const std::string& path() const;
+  /// fsyncs the staged files and moves them into place. Throws naming `dir` on failure.
+  void commit();
+
+  struct State;
+
+ private:
+  std::unique_ptr<State> state_;
+};
+
 }  // namespace endure

@@ -13,9 +13,11 @@ void install_temp_cleanup_handlers();
 
 /// Registers `path` for removal on a signal while the guard lives. Holds at most 64 paths of
 /// at most 4095 bytes at a time; beyond that a path is simply not registered (best effort).
+/// A folder registered with `whole_tree` is removed with everything in it (at most 16 levels
+/// deep), for staging folders whose files are not registered one by one.
 class TempPathGuard {
  public:
-  TempPathGuard(const std::string& path, bool is_directory);
+  TempPathGuard(const std::string& path, bool is_directory, bool whole_tree = false);
   ~TempPathGuard();
   TempPathGuard(const TempPathGuard&) = delete;
   TempPathGuard& operator=(const TempPathGuard&) = delete;
