@@ -156,5 +156,41 @@ TEST(World, PlacementTilesDealRobotsToTilesInIndexOrder) {
   EXPECT_LT(in_dealt_tile, n / 3);
 }
 
+TEST(World, APlacementThatFailsNamesTheScenarioFileAndKey) {
+  // An obstacle over the whole placement box, the sites outside it: validation passes, but no
+  // robot can be placed.
+  ScenarioDef def = paper_scenario_def();
+  def.obstacles.polygons = {{{{-1.3, -0.8}, {1.3, -0.8}, {1.3, 0.8}, {-1.3, 0.8}}}};
+  def.sites.treasures = {{{1.5, 0.9}, 1.0, 0.0}};
+  def.sites.bins = {{{-1.5, 0.9}}};
+  def.sites.stations = {{{1.5, -0.9}}};
+  const Scenario scenario = make_scenario(def, "blocked.toml");
+  try {
+    make_world(scenario, 1);
+    FAIL() << "placed robots inside an obstacle";
+  } catch (const InputError& e) {
+    ASSERT_EQ(e.problems().size(), 1u);
+    EXPECT_EQ(e.problems()[0].file, "blocked.toml");
+    EXPECT_EQ(e.problems()[0].key, "robots.count");
+    EXPECT_NE(e.problems()[0].message.find("cannot place 5 robots"), std::string::npos);
+  }
+}
+
+TEST(World, RandomPlacementKeepsTheSpacingFromEveryRobot) {
+  // The placement compares a candidate with nearby robots only; the poses must be those of
+  // comparing it with every robot: at least the spacing from all, and a team that fills the
+  // arena about as densely as rejection sampling allows.
+  ScenarioDef def = paper_scenario_def();
+  def.robots.count = 40;
+  def.robots.min_spacing_m = 0.15;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const WorldState w = make_world(make_scenario(def), seed);
+    for (std::size_t i = 0; i < w.robots.size(); ++i)
+      for (std::size_t j = i + 1; j < w.robots.size(); ++j)
+        ASSERT_GE(distance(w.robots.pose[i].position(), w.robots.pose[j].position()), 0.15)
+            << "seed " << seed << ", robots " << i << " and " << j;
+  }
+}
+
 }  // namespace
 }  // namespace endure

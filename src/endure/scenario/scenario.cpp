@@ -147,6 +147,7 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   std::vector<InputProblem> problems = validate(def, file);
   if (!problems.empty()) throw InputError(std::move(problems));
   Scenario scenario;
+  scenario.file_ = file;
   scenario.robot_count_ = static_cast<std::size_t>(def.robots.count);
   scenario.robot_params_.assign(def.robots.overrides.empty() ? 1 : scenario.robot_count_,
                                 def.robots.params);

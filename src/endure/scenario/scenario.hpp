@@ -45,6 +45,8 @@ class Scenario {
   std::uint64_t hash() const { return hash_; }
   /// hash() as 16 lower-case hex digits.
   std::string hash_hex() const;
+  /// The file the def came from, as given to make_scenario() (for messages; not hashed).
+  const std::string& file() const { return file_; }
 
  private:
   friend Scenario make_scenario(ScenarioDef def, const std::string& file);
@@ -63,6 +65,7 @@ class Scenario {
   SpatialGrid station_grid_{1.0};
   SpatialGrid treasure_grid_{1.0};
   std::uint64_t hash_ = 0;
+  std::string file_;
 };
 
 /// Validates `def` and freezes it. Throws InputError (naming `file`) if validate() finds problems.

@@ -1,7 +1,12 @@
 #include "endure/world/world_state.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
 
 #include "endure/core/errors.hpp"
 #include "endure/core/geometry.hpp"
@@ -42,6 +47,45 @@ bool inside_obstacle(Vec2 p, const ObstaclesDef& obstacles, double margin_m) {
   return false;
 }
 
+// The robots placed so far, in square cells of the spacing, so a candidate is compared with the
+// robots near it only: the same answer as comparing it with every robot, in O(1) per candidate.
+class PlacedRobots {
+ public:
+  explicit PlacedRobots(double spacing_m) : spacing_m_(spacing_m) {}
+
+  /// True if every placed robot is at least the spacing from p (always, for a spacing of 0).
+  bool clear_of_all(Vec2 p, const std::vector<Pose>& poses) const {
+    if (!(spacing_m_ > 0.0)) return true;
+    const std::int64_t cx = cell(p.x);
+    const std::int64_t cy = cell(p.y);
+    // Two cells either way: a pair closer than the spacing is at most one cell apart, plus one
+    // for the rounding of the division.
+    for (std::int64_t y = cy - 2; y <= cy + 2; ++y)
+      for (std::int64_t x = cx - 2; x <= cx + 2; ++x) {
+        const auto it = cells_.find(key(x, y));
+        if (it == cells_.end()) continue;
+        for (const std::size_t k : it->second)
+          if (norm_sq(poses[k].position() - p) < spacing_m_ * spacing_m_) return false;
+      }
+    return true;
+  }
+
+  void add(Vec2 p, std::size_t k) {
+    if (spacing_m_ > 0.0) cells_[key(cell(p.x), cell(p.y))].push_back(k);
+  }
+
+ private:
+  std::int64_t cell(double v) const {
+    return static_cast<std::int64_t>(std::floor(v / spacing_m_));
+  }
+  static std::uint64_t key(std::int64_t x, std::int64_t y) {
+    return (static_cast<std::uint64_t>(x) << 32) ^ static_cast<std::uint64_t>(y & 0xffffffff);
+  }
+
+  double spacing_m_;
+  std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
+};
+
 // Rejection sampling as the Robotarium's generate_initial_conditions does (robotarium-model.md §9),
 // inside the arena shrunk like its default 2.5 x 1.5 box in the 3.2 x 2 arena, and clear of
 // obstacles. Headings uniform in [-pi, pi). With placement tiles, each tile's robots are drawn
@@ -62,6 +106,7 @@ std::vector<Pose> random_initial_poses(const Scenario& scenario, std::uint64_t s
   Rng rng(seed, RngPurpose::kInitialPoses);
   std::vector<Pose> poses;
   poses.reserve(n);
+  PlacedRobots placed(spacing);
   for (std::size_t t = 0; t < tiles; ++t) {
     const std::size_t end = (t + 1) * n / tiles;  // tile t gets robots t n / tiles .. end - 1
     const double x0 =
@@ -76,15 +121,16 @@ std::vector<Pose> random_initial_poses(const Scenario& scenario, std::uint64_t s
     for (std::size_t tries = 0; poses.size() < end && tries < max_candidates; ++tries) {
       const Vec2 p{rng.uniform(x_lo, x_hi), rng.uniform(y_lo, y_hi)};
       if (inside_obstacle(p, def.obstacles, clearance)) continue;
-      const bool clear = std::all_of(poses.begin(), poses.end(), [&](const Pose& q) {
-        return norm_sq(q.position() - p) >= spacing * spacing;
-      });
-      if (clear) poses.push_back({p.x, p.y, 0.0});
+      if (!placed.clear_of_all(p, poses)) continue;
+      placed.add(p, poses.size());
+      poses.push_back({p.x, p.y, 0.0});
     }
     if (poses.size() < end)
-      throw InputError("", "robots.count",
-                       "cannot place " + std::to_string(n) + " robots at least " +
-                           std::to_string(spacing) + " m apart in the arena");
+      throw InputError(scenario.file(), "robots.count",
+                       fmt::format("cannot place {} robots at least {} m apart and clear of the "
+                                   "obstacles in the arena{}; lower robots.min_spacing_m or give "
+                                   "robots.initial_poses",
+                                   n, spacing, tiled ? "'s placement tiles" : ""));
   }
   for (auto& pose : poses) pose.theta = rng.uniform(-kPi, kPi);
   return poses;
