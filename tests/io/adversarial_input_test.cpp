@@ -159,7 +159,7 @@ TEST(AdversarialTrace, TheBarrierIsRefusedForMoreRobotsThanItCanSolveInTime) {
   };
   const std::string message = problems_of(
       [&] { parse_trace_input(input(kMaxTraceBarrierRobots + 1, "unicycle_with_boundary"), "t"); });
-  EXPECT_NE(message.find("t: initial_poses: has 101 robots; with the barrier at most 100"),
+  EXPECT_NE(message.find("t: initial_poses: has 1001 robots; with the barrier at most 1000"),
             std::string::npos)
       << message;
   EXPECT_NO_THROW(parse_trace_input(input(kMaxTraceBarrierRobots, "unicycle_with_boundary"), "t"));

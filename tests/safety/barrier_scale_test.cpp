@@ -107,6 +107,48 @@ TEST_P(FastPath, DecentralisedBarrierKeepsEveryPairRowItCovers) {
   EXPECT_GT(binding, 0);  // some pair rows were tight: the check was not vacuous
 }
 
+TEST_P(FastPath, AClusterAboveTheCapIsSolvedAsTheDecentralisedBarrierWould) {
+  // 200 robots 0.2 m apart form one cluster of more than kMaxClusterRobots; each has fewer than
+  // kCappedClusterNeighbours others within the cutoff, so every robot keeps all its rows and the
+  // answer is the decentralised barrier's, bit for bit.
+  const RobotariumProfile profile = profile_named(GetParam());
+  int capped = 0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Crowd c = crowd(200, 0.2, seed);
+    UnicycleBarrier clustered(profile, {}, BarrierOptions{true, false});
+    UnicycleBarrier decentralized(profile, {}, BarrierOptions{true, true});
+    BarrierStats a_stats, b_stats;
+    std::vector<Twist> a = c.nominal, b = c.nominal;
+    const bool a_ok = clustered.filter(c.poses, a, a_stats, c.fixed);
+    const bool b_ok = decentralized.filter(c.poses, b, b_stats, c.fixed);
+    EXPECT_EQ(a_ok, b_ok) << "seed " << seed;
+    capped += a_stats.capped_clusters > 0 ? 1 : 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].v, b[i].v) << "seed " << seed << " robot " << i;
+      EXPECT_EQ(a[i].omega, b[i].omega) << "seed " << seed << " robot " << i;
+    }
+  }
+  EXPECT_EQ(capped, 5);
+}
+
+TEST_P(FastPath, AStackedCrowdCostsAtMostTheNeighbourCapPerRobot) {
+  // 300 robots within 0.3 m of each other: every pair is within the cutoff. Each robot's QP keeps
+  // the rows of its kCappedClusterNeighbours nearest only, so the rows built grow with the team,
+  // not with its square (one exact QP would hold 44,850 pair rows per solve).
+  const RobotariumProfile profile = profile_named(GetParam());
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> at(-0.15, 0.15), heading(-kPi, kPi);
+  std::vector<Pose> poses;
+  for (int i = 0; i < 300; ++i) poses.push_back({at(rng), at(rng), heading(rng)});
+  std::vector<Twist> twists(poses.size(), Twist{0.1, 0.0});
+  UnicycleBarrier barrier(profile, {}, BarrierOptions{true, false});
+  BarrierStats stats;
+  barrier.filter(poses, twists, stats);
+  EXPECT_EQ(stats.capped_clusters, stats.rebuilds + 1);
+  EXPECT_LE(stats.pair_rows, (stats.rebuilds + 1) * 300 * kCappedClusterNeighbours);
+  for (const Twist& t : twists) EXPECT_TRUE(std::isfinite(t.v) && std::isfinite(t.omega));
+}
+
 // The fast paths take their candidate pairs from the step's near pairs when those reach the cutoff
 // plus both look-ahead offsets, and sweep their own grid otherwise: the answer and the work are the
 // same bit for bit either way. Lists from 0.45 to 0.6 m reach the cutoff (about 0.43 m for v1)

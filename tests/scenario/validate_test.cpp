@@ -294,7 +294,19 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
          d.robots.count = 500;
          d.robots.min_spacing_m = 0.01;
        },
-       "robots.count", "it holds at most 84"},
+       "robots.count", "it holds at most 221"},
+      {"one robot more than a square of the safety distance each",
+       [](ScenarioDef& d) {
+         d.robots.count = 222;
+         d.robots.min_spacing_m = 0.0;
+       },
+       "robots.count", "222 robots do not fit"},
+      {"a communication range that makes every robot of a large team a neighbour",
+       [](ScenarioDef& d) {
+         d = scaled_paper_scenario_def(20000);
+         d.comms.comm_range_m = 1e6;
+       },
+       "comms.comm_range_m", "pairs of the 20000 robots neighbours in this arena; the limit"},
       {"outage starting before the run",
        [](ScenarioDef& d) {
          d.faults.station_outages = {{0, -1.0, 10.0}};
@@ -309,6 +321,18 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
         << c.what << ": expected " << c.key << ": ..." << c.message << "...; got\n"
         << dump(problems);
   }
+}
+
+TEST(Validate, TeamsUpToTheDensityAndCommunicationLimitsAreAccepted) {
+  ScenarioDef dense = paper_scenario_def();
+  dense.robots.count = 221;  // one robot per 0.17 m x 0.17 m square of the paper arena
+  dense.robots.min_spacing_m = 0.0;
+  EXPECT_TRUE(validate(dense).empty()) << dump(validate(dense));
+  ScenarioDef everyone = paper_scenario_def();
+  everyone.comms.comm_range_m = 1e9;  // a small team may all hear each other
+  EXPECT_TRUE(validate(everyone).empty()) << dump(validate(everyone));
+  ScenarioDef large = scaled_paper_scenario_def(20000);  // the paper's density, range 1 m
+  EXPECT_TRUE(validate(large).empty()) << dump(validate(large));
 }
 
 TEST(Validate, SimplePolygonsOfEveryShapeAreAccepted) {

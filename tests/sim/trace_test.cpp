@@ -145,6 +145,28 @@ TEST(Trace, BarrierKeepsAHeadOnPairApart) {
   }
 }
 
+TEST(Trace, TheBarrierTakesTheLargestAcceptedTeamStackedOnOnePoint) {
+  // kMaxTraceBarrierRobots robots within 2 cm of each other: every pair is a candidate row.
+  // One exact QP over them would hold about 500,000 rows of 2000 variables (8 GB); the
+  // clustered barrier solves them robot by robot, each against its nearest neighbours.
+  std::string poses = "[", goals = "[";
+  for (std::size_t i = 0; i < kMaxTraceBarrierRobots; ++i) {
+    const double a = 0.001 * static_cast<double>(i);
+    poses += (i ? ", [" : "[") + std::to_string(0.01 * std::cos(a * 7.0)) + ", " +
+             std::to_string(0.01 * std::sin(a * 11.0)) + ", " + std::to_string(a) + "]";
+    goals += (i ? ", [" : "[") + std::to_string(1.2 * std::cos(a * 6.0)) + ", " +
+             std::to_string(0.7 * std::sin(a * 6.0)) + "]";
+  }
+  const TraceInput input = parse_trace_input(
+      R"({"profile": "v2", "controller": "si_position", "barrier": "unicycle_with_boundary", "iterations": 2, "initial_poses": )" +
+          poses + "], \"goals\": " + goals + "]}",
+      "in.json");
+  const std::string csv = trace_csv(input);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
+            static_cast<std::ptrdiff_t>(1 + 2 * kMaxTraceBarrierRobots));
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+}
+
 TEST(TraceInput, ParsesEveryKey) {
   const TraceInput in = parse_trace_input(
       R"({"profile": "v2", "iterations": 7, "controller": "unicycle_position",

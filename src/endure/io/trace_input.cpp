@@ -227,7 +227,7 @@ TraceInput parse_trace_input(std::string_view json_text, const std::string& file
     problems.add("initial_poses",
                  "has " + std::to_string(pose_count) + " robots; with the barrier at most " +
                      std::to_string(kMaxTraceBarrierRobots) +
-                     " are supported (its solve grows faster than the cube of the team)");
+                     " are supported (its candidate pairs grow with the square of a crowded team)");
   if (pose_count > 0 && goal_count > 0 && pose_count != goal_count) {
     problems.add("goals", "has " + std::to_string(goal_count) + " entries but initial_poses has " +
                               std::to_string(pose_count) + " (one goal per robot)");

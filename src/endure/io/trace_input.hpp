@@ -14,9 +14,10 @@ namespace endure {
 inline constexpr std::int64_t kMaxTraceIterations = 10'000'000;
 /// Largest accepted number of robots (the Robotarium itself allows 50).
 inline constexpr std::size_t kMaxTraceRobots = 10'000;
-/// Largest accepted number of robots with the barrier on: its solve grows faster than the cube
-/// of the team (3 iterations: 0.35 s of CPU at 100 robots, 8.5 s at 200; docs/reliability.md).
-inline constexpr std::size_t kMaxTraceBarrierRobots = 100;
+/// Largest accepted number of robots with the barrier on: its candidate pairs grow with the
+/// square of a crowded team (3 iterations of 1000 robots: 0.5 s, 32 MB on a grid; 3000 robots
+/// on the same grid: 3.9 s, 220 MB; docs/reliability.md).
+inline constexpr std::size_t kMaxTraceBarrierRobots = 1000;
 /// Inputs above this size are refused before parsing (10,000 robots take about 1 MB).
 inline constexpr std::size_t kMaxTraceFileBytes = 16u * 1024u * 1024u;
 

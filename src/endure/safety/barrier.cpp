@@ -99,6 +99,7 @@ bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twist
     return true;
   }
   bool ok = true;
+  capped_failure_ = false;
   if (options_.decentralized) {
     ok = solve_decentralized(stats);
   } else if (options_.fast_paths && n_robots_ >= kFastPathMinRobots) {
@@ -107,15 +108,15 @@ bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twist
     ok = solve_dense(stats);
   }
   ++stats.solves;
+  if (!ok || capped_failure_) ++stats.failures;
   if (!ok) {
-    ++stats.failures;
     if (profile_.zero_on_qp_failure && !options_.decentralized) {
       std::fill(twists.begin(), twists.end(), Twist{});
       return false;
     }
   }
   map_back(twists);
-  return ok;
+  return ok && !capped_failure_;
 }
 
 void UnicycleBarrier::prepare(std::span<const Pose> poses, std::span<const Twist> twists,
@@ -223,6 +224,7 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
   double speed_bound = largest_speed();  // u_ holds u_hat before any solve
   bool ok = true;
   for (int relaxation = 0;; ++relaxation) {
+    capped_failure_ = false;
     collect_pairs(pair_row_cutoff_m(gain, ds, speed_bound));
     // Clusters: robots linked by a pair row. A fixed robot links nobody (its velocity is 0).
     for (const std::int32_t i : free_) cluster_[i] = i;
@@ -254,6 +256,10 @@ bool UnicycleBarrier::solve_clustered(BarrierStats& stats) {
         u_[2 * members[0]] = u_hat_[2 * members[0]];
         u_[2 * members[0] + 1] = u_hat_[2 * members[0] + 1];
         ++stats.subproblems;
+      } else if (options_.max_cluster_robots > 0 &&
+                 members.size() > static_cast<std::size_t>(options_.max_cluster_robots)) {
+        ++stats.capped_clusters;
+        ok = solve_capped_cluster(members, pairs, stats) && ok;
       } else {
         ok = solve_qp(members, pairs, stats) && ok;
       }
@@ -379,6 +385,57 @@ bool UnicycleBarrier::solve_decentralized(BarrierStats& stats) {
     ++stats.rebuilds;
   }
   return ok;
+}
+
+bool UnicycleBarrier::solve_capped_cluster(std::span<const std::int32_t> members,
+                                           std::span<const RobotPair> pairs, BarrierStats& stats) {
+  // Each member's pairs (CSR over the members), ascending in the other robot: pairs come in
+  // (i, j) order.
+  if (local_.size() != static_cast<std::size_t>(n_robots_)) local_.assign(n_robots_, -1);
+  for (std::size_t k = 0; k < members.size(); ++k)
+    local_[members[k]] = static_cast<std::int32_t>(k);
+  pair_offsets_.assign(members.size() + 1, 0);
+  const auto member_of = [&](std::int32_t robot) { return fixed_[robot] ? -1 : local_[robot]; };
+  for (const RobotPair& p : pairs)
+    for (const std::int32_t r : {p.i, p.j})
+      if (member_of(r) >= 0) ++pair_offsets_[member_of(r) + 1];
+  for (std::size_t k = 0; k < members.size(); ++k) pair_offsets_[k + 1] += pair_offsets_[k];
+  member_pairs_.resize(static_cast<std::size_t>(pair_offsets_.back()));
+  cursor_.assign(pair_offsets_.begin(), pair_offsets_.end() - 1);
+  for (const RobotPair& p : pairs)
+    for (const std::int32_t r : {p.i, p.j})
+      if (member_of(r) >= 0) member_pairs_[cursor_[member_of(r)]++] = p;
+  for (std::size_t k = 0; k < members.size(); ++k) {
+    const std::int32_t i = members[k];
+    nearest_.assign(member_pairs_.begin() + pair_offsets_[k],
+                    member_pairs_.begin() + pair_offsets_[k + 1]);
+    if (nearest_.size() > static_cast<std::size_t>(kCappedClusterNeighbours)) {
+      const auto other = [i](const RobotPair& p) { return p.i == i ? p.j : p.i; };
+      const auto closer = [&](const RobotPair& a, const RobotPair& b) {
+        const double da = norm_sq(point_[other(a)] - point_[i]);
+        const double db = norm_sq(point_[other(b)] - point_[i]);
+        return da < db || (da == db && other(a) < other(b));
+      };
+      std::nth_element(nearest_.begin(), nearest_.begin() + kCappedClusterNeighbours - 1,
+                       nearest_.end(), closer);
+      nearest_.resize(kCappedClusterNeighbours);
+      std::sort(nearest_.begin(), nearest_.end(),
+                [&](const RobotPair& a, const RobotPair& b) { return other(a) < other(b); });
+    }
+    const std::int32_t self[1] = {i};
+    if (nearest_.empty() && nominal_is_feasible(i)) {
+      u_[2 * i] = u_hat_[2 * i];
+      u_[2 * i + 1] = u_hat_[2 * i + 1];
+      ++stats.subproblems;
+    } else if (!solve_qp(self, nearest_, stats)) {
+      // As in the decentralised barrier, a failure stops (v2) or keeps the last iterate of
+      // (v1) this robot only; the team is not stopped for one robot of a crowd.
+      capped_failure_ = true;
+      if (profile_.zero_on_qp_failure) u_[2 * i] = u_[2 * i + 1] = 0.0;
+    }
+  }
+  for (const std::int32_t i : members) local_[i] = -1;
+  return true;
 }
 
 bool UnicycleBarrier::solve_qp(std::span<const std::int32_t> robots,

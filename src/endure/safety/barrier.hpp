@@ -27,7 +27,15 @@ struct BarrierStats {
   std::int64_t rebuilds = 0;     ///< fast path: a pair-row cutoff proved too short and was widened
   std::int64_t rows_rechecked =
       0;  ///< fast path: the speed bound broke, but every dropped row held
+  std::int64_t capped_clusters = 0;  ///< fast path: clusters above max_cluster_robots
 };
+
+/// Robots of the largest cluster the exact fast path solves as one QP. A cluster that crowding
+/// makes larger is solved robot by robot instead, as the decentralised barrier does, each robot
+/// against its kCappedClusterNeighbours nearest (docs/architecture.md, "Barrier at scale").
+inline constexpr int kMaxClusterRobots = 64;
+/// Pair rows each robot of an oversized cluster keeps: those of its nearest neighbours.
+inline constexpr int kCappedClusterNeighbours = 16;
 
 /// How the barrier is solved (docs/architecture.md, "Barrier at scale").
 struct BarrierOptions {
@@ -38,6 +46,9 @@ struct BarrierOptions {
   /// takes half of each pair row (the whole row against a robot that cannot move). A different
   /// filter, not the reference's: see docs/architecture.md for what it keeps and loses.
   bool decentralized = false;
+  /// Fast path: clusters of more robots than this are solved robot by robot against their
+  /// nearest neighbours (0: never; every cluster is one exact QP, whatever it costs).
+  int max_cluster_robots = kMaxClusterRobots;
 };
 
 /// The pair-row cutoff (m) for a speed bound: with every SI speed at most `speed_bound_mps`, a pair
@@ -98,6 +109,10 @@ class UnicycleBarrier {
   bool solve_dense(BarrierStats& stats);
   bool solve_clustered(BarrierStats& stats);
   bool solve_decentralized(BarrierStats& stats);
+  // One oversized cluster, robot by robot: each robot's QP holds its own rows and its half of
+  // the pair rows with its kCappedClusterNeighbours nearest members (ties: lower index).
+  bool solve_capped_cluster(std::span<const std::int32_t> members, std::span<const RobotPair> pairs,
+                            BarrierStats& stats);
   // Candidate pairs within `cutoff_m` into pairs_, ascending by (i, j) (the reference's row
   // order): from near_ when it covers the cutoff, else from the grid, with the same result.
   void collect_pairs(double cutoff_m);
@@ -129,6 +144,7 @@ class UnicycleBarrier {
   QpSolver solver_;
   SpatialGrid grid_;
   bool grid_built_ = false;          // grid_ holds this filter() call's points
+  bool capped_failure_ = false;      // a robot's QP of an oversized cluster failed this call
   const NearPairs* near_ = nullptr;  // the candidate pairs of this filter() call, if any
   int n_robots_ = 0;
   int vars_ = 0;  // variables of the QP being built: 2 per robot in it
@@ -143,6 +159,8 @@ class UnicycleBarrier {
   std::vector<std::int32_t> pair_offsets_;  // decentralised: CSR of each robot's pairs
   std::vector<std::int32_t> cursor_;
   std::vector<std::int32_t> counts_;  // counting-sort scratch
+  std::vector<std::int32_t> local_;   // capped cluster: index of each robot among the members
+  std::vector<RobotPair> nearest_;    // capped cluster: one robot's kept pairs
   std::vector<std::int32_t> index_buffer_;
   std::vector<RobotPair> pair_buffer_;
   std::vector<int> var_;  // first QP variable of each robot in the QP being built, -1 otherwise

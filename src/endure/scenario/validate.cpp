@@ -41,6 +41,8 @@ constexpr std::size_t kMaxPolygonVertices = 10000;
 // (docs/reliability.md). Counted as kDiscSides per disc and vertices + 8 per polygon (its
 // convex corners are rounded by arcs of at most 45 degrees).
 constexpr std::size_t kMaxObstacleCorners = 2000;
+/// Pairs of robots within the communication range (validate_comm_pairs()).
+constexpr double kMaxCommPairs = 1e7;
 constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
 
 /// Collects problems, all stamped with the same file name.
@@ -327,11 +329,11 @@ void validate_spacing(const ScenarioDef& d, Problems& p) {
                                       "; lower it or give initial_poses");
 }
 
-/// Robots the arena holds at the barrier's safety distance Ds: discs of diameter Ds covering at
-/// most 30% of it, the bound random placement uses. A denser team makes every robot a neighbour
-/// of many and the work per iteration grows with the square of the density (paper arena,
-/// min_spacing_m = 0: 0.02 s per iteration at 80 robots, 0.3 s at 160, over 1.5 s at 320, and
-/// 10,000 robots ran out of memory), so it is refused before any work.
+/// Robots the arena holds at the barrier's safety distance Ds: one per square of side Ds (221
+/// in the paper arena). The barrier's cost is bounded by the team size whatever the crowding
+/// (oversized clusters are solved robot by robot), but the pairs within the communication
+/// range, and the policies' messages over them, grow with the density, so a denser team is
+/// refused before any work.
 void validate_density(const ScenarioDef& d, Problems& p) {
   const RobotsDef& r = d.robots;
   if (!arena_is_usable(d.arena) || r.count < 1 || r.count > kMaxRobots) return;
@@ -341,11 +343,31 @@ void validate_density(const ScenarioDef& d, Problems& p) {
   const double ds = robotarium_profile(d.robotarium_profile).barrier_safety_radius_m;
   const double width = d.arena.x_max_m - d.arena.x_min_m;
   const double height = d.arena.y_max_m - d.arena.y_min_m;
-  const auto most = static_cast<std::int64_t>(0.3 * width * height / (kPi * 0.25 * ds * ds));
+  const auto most = static_cast<std::int64_t>(width * height / (ds * ds));
   if (r.count > most)
-    p.add("robots.count", fmt::format("{} robots do not fit the {} m x {} m arena: at the safety "
-                                      "distance of {} m it holds at most {}; enlarge the arena",
+    p.add("robots.count", fmt::format("{} robots do not fit the {} m x {} m arena: at one robot "
+                                      "per square of the safety distance ({} m) it holds at most "
+                                      "{}; enlarge the arena",
                                       r.count, width, height, ds, most));
+}
+
+/// Pairs of robots within the communication range for a team spread evenly over the arena
+/// (every pair once the range spans it): each iteration finds them, and the communication
+/// graph, the collision count and the barrier start from them. A range that makes too many
+/// neighbours is refused before any work.
+void validate_comm_pairs(const ScenarioDef& d, Problems& p) {
+  const double range = d.comms.comm_range_m;
+  if (!arena_is_usable(d.arena) || d.robots.count < 2 || d.robots.count > kMaxRobots ||
+      !(range > 0.0) || !std::isfinite(range))
+    return;
+  const double area = (d.arena.x_max_m - d.arena.x_min_m) * (d.arena.y_max_m - d.arena.y_min_m);
+  const auto n = static_cast<double>(d.robots.count);
+  const double pairs = 0.5 * n * (n - 1.0) * std::min(1.0, kPi * range * range / area);
+  if (pairs > kMaxCommPairs)
+    p.add("comms.comm_range_m",
+          fmt::format("a range of {} m makes about {:.2g} pairs of the {} robots neighbours in "
+                      "this arena; the limit is {:.0g}: lower the range",
+                      range, pairs, d.robots.count, kMaxCommPairs));
 }
 
 void validate_robots(const ScenarioDef& d, Problems& p) {
@@ -516,6 +538,7 @@ std::vector<InputProblem> validate(const ScenarioDef& def, const std::string& fi
   validate_sites(def, problems);
   validate_obstacles(def.obstacles, problems);
   validate_comms(def.comms, problems);
+  validate_comm_pairs(def, problems);
   validate_policy(def.policy, problems);
   validate_faults(def, problems);
   return problems.take();

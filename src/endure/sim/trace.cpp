@@ -50,7 +50,9 @@ void run_trace(const TraceInput& input, std::ostream& csv) {
   const RobotariumProfile& profile = input.profile;
   std::vector<Pose> poses = input.initial_poses;
   std::vector<Twist> commands(poses.size());
-  UnicycleBarrier barrier(profile);
+  // The exact fast path: the reference's optimum, at a cost that grows with the team, not its
+  // cube (oversized clusters are solved robot by robot, safety/barrier.hpp).
+  UnicycleBarrier barrier(profile, {}, BarrierOptions{true, false});
   BarrierStats stats;
   const bool filtered = input.barrier == TraceBarrier::kUnicycleWithBoundary;
   csv << "iteration,robot,x,y,theta\n";
