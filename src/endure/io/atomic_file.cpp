@@ -116,6 +116,24 @@ int write_all(int fd, std::string_view data) {
   return err;
 }
 
+/// Holds SIGINT, SIGTERM and SIGHUP back while a temporary path is created and registered for
+/// cleanup, so a signal cannot arrive between the two and leave the path behind.
+class CleanupSignalsHeld {
+ public:
+  CleanupSignalsHeld() {
+    sigset_t held;
+    sigemptyset(&held);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, sig);
+    ::pthread_sigmask(SIG_BLOCK, &held, &previous_);
+  }
+  ~CleanupSignalsHeld() { ::pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
+  CleanupSignalsHeld(const CleanupSignalsHeld&) = delete;
+  CleanupSignalsHeld& operator=(const CleanupSignalsHeld&) = delete;
+
+ private:
+  sigset_t previous_;
+};
+
 void sync_directory(const std::string& dir) {
   // Best effort: some file systems refuse fsync on directories; the data is already renamed.
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -165,6 +183,7 @@ struct AtomicFileWriter::State {
             .string();
     std::vector<char> name(pattern.begin(), pattern.end());
     name.push_back('\0');
+    const CleanupSignalsHeld held;
     fd = ::mkstemp(name.data());
     if (fd < 0) fail(requested, "cannot create a temporary file in " + dir, errno);
     tmp = name.data();
@@ -280,6 +299,7 @@ void write_new_folder(const std::string& requested, const std::string& dir,
       (fs::path(parent) / ("." + fs::path(dir).filename().string() + ".tmp.XXXXXX")).string();
   std::vector<char> name(pattern.begin(), pattern.end());
   name.push_back('\0');
+  std::optional<CleanupSignalsHeld> held(std::in_place);
   if (::mkdtemp(name.data()) == nullptr) {
     const int err = errno;
     remove_created();
@@ -287,6 +307,7 @@ void write_new_folder(const std::string& requested, const std::string& dir,
   }
   const std::string tmp_dir = name.data();
   TempPathGuard dir_guard(tmp_dir, true);
+  held.reset();
   ::chmod(tmp_dir.c_str(), 0755);
   std::vector<std::string> written;
   std::vector<std::unique_ptr<TempPathGuard>> guards;
@@ -390,6 +411,8 @@ StagedFolder::StagedFolder(const std::string& dir) : state_(std::make_unique<Sta
     throw InputError(dir, "", "exists and is not a folder; give a folder name");
   s.dir = target.path;
   s.merge = target.kind == TargetKind::kDirectory;
+  // From the first folder created to the staging folder's registration, no cleanup signal.
+  const CleanupSignalsHeld held;
   std::string pattern;
   if (s.merge) {
     pattern = (fs::path(s.dir) / ".stage.tmp.XXXXXX").string();
