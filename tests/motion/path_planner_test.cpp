@@ -273,5 +273,96 @@ TEST(PathPlanner, ArenaWallsCloseGapsNarrowerThanTheClearance) {
   EXPECT_GT(path.size(), 2u);
 }
 
+// A random field: discs (some overlapping once inflated), rectangles, triangles of either
+// orientation and an L, inside the paper arena.
+ObstaclesDef random_field(std::uint64_t seed, int discs, int polygons) {
+  Rng rng(seed, RngPurpose::kInitialPoses, 1);
+  ObstaclesDef obs;
+  obs.clearance_m = rng.uniform(0.0, 0.1);
+  for (int k = 0; k < discs; ++k)
+    obs.discs.push_back(
+        {{rng.uniform(-1.4, 1.4), rng.uniform(-0.8, 0.8)}, rng.uniform(0.02, 0.15)});
+  for (int k = 0; k < polygons; ++k) {
+    const Vec2 c{rng.uniform(-1.3, 1.3), rng.uniform(-0.7, 0.7)};
+    const double w = rng.uniform(0.05, 0.3), h = rng.uniform(0.05, 0.3);
+    switch (k % 3) {
+      case 0:
+        obs.polygons.push_back(rect(c.x - w, c.y - h, c.x + w, c.y + h));
+        break;
+      case 1:
+        obs.polygons.push_back({{{c.x, c.y}, {c.x + w, c.y + 0.3 * h}, {c.x + 0.2 * w, c.y + h}}});
+        break;
+      default:
+        obs.polygons.push_back({{{c.x, c.y},
+                                 {c.x + w, c.y},
+                                 {c.x + w, c.y + 0.3 * h},
+                                 {c.x + 0.3 * w, c.y + 0.3 * h},
+                                 {c.x + 0.3 * w, c.y + h},
+                                 {c.x, c.y + h}}});
+    }
+  }
+  return obs;
+}
+
+TEST(PathPlanner, TheSparseMethodFindsTheReferencesPaths) {
+  int around = 0;  // queries whose path bends around a corner
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    const ObstaclesDef obs =
+        random_field(seed, 4 + static_cast<int>(seed % 5) * 4, static_cast<int>(seed % 4));
+    const PathPlanner reference(ArenaDef{}, obs, {}, PathPlanner::Method::kReference);
+    const auto sites = random_free_points(reference, 4, seed + 100);
+    const PathPlanner sparse(ArenaDef{}, obs, sites);
+    const PathPlanner sparse_plain(ArenaDef{}, obs);
+    ASSERT_EQ(sparse.vertex_count(), reference.vertex_count());
+    const auto pts = random_free_points(reference, 30, seed);
+    for (std::size_t k = 0; k < pts.size(); ++k) {
+      const Vec2 s = pts[k];
+      std::vector<Vec2> goals = sites;
+      goals.push_back(pts[(k + 1) % pts.size()]);
+      goals.push_back({s.x + 0.1, s.y - 1.7});  // often blocked or outside: moved or refused
+      for (const Vec2 g : goals) {
+        const double want = reference.path_length_m(s, g);
+        for (const PathPlanner* planner : {&sparse, &sparse_plain}) {
+          const double got = planner->path_length_m(s, g);
+          if (std::isinf(want)) {
+            EXPECT_TRUE(std::isinf(got)) << "seed " << seed << " query " << k;
+            continue;
+          }
+          EXPECT_NEAR(got, want, 1e-9 * (1.0 + want)) << "seed " << seed << " query " << k;
+          const auto path = planner->shortest_path(s, g);
+          EXPECT_NEAR(polyline_length(path), got, 1e-9 * (1.0 + want));
+          for (std::size_t i = 1; i < path.size(); ++i)
+            EXPECT_TRUE(reference.segment_is_free(path[i - 1], path[i]) ||
+                        !reference.is_free(path[i - 1]) || !reference.is_free(path[i]))
+                << "seed " << seed << " query " << k << " leg " << i;
+        }
+        around += reference.shortest_path(s, g).size() > 2 ? 1 : 0;
+      }
+      // The grid's visibility and freedom tests are the plain ones.
+      const Vec2 q = pts[(k + 7) % pts.size()];
+      EXPECT_EQ(sparse.segment_is_free(s, q), reference.segment_is_free(s, q));
+      const Vec2 m = 0.5 * (s + q);
+      EXPECT_EQ(sparse.is_free(m), reference.is_free(m));
+    }
+  }
+  EXPECT_GT(around, 500);  // most queries went around obstacles: the comparison was not vacuous
+}
+
+TEST(PathPlanner, TheSparseGraphKeepsOnlyTangentPairs) {
+  // 300 small discs on a grid: the full graph would test 4800^2 / 2 pairs and keep most of the
+  // visible ones; the tangent pairs are a few per pair of discs that see each other.
+  ObstaclesDef obs;
+  for (int k = 0; k < 300; ++k)
+    obs.discs.push_back({{-9.0 + 0.9 * (k % 20), -7.0 + 0.9 * (k / 20)}, 0.05});
+  obs.clearance_m = 0.05;
+  const ArenaDef arena{-10.0, 10.0, -10.0, 10.0};
+  const PathPlanner planner(arena, obs);
+  ASSERT_EQ(planner.vertex_count(), 4800u);
+  EXPECT_LT(planner.edge_count(), 300u * 300u);
+  const double len = planner.path_length_m({-9.45, -7.0}, {8.55, 5.6});
+  EXPECT_GE(len, distance(Vec2{-9.45, -7.0}, Vec2{8.55, 5.6}));
+  EXPECT_LT(len, 1.01 * distance(Vec2{-9.45, -7.0}, Vec2{8.55, 5.6}));
+}
+
 }  // namespace
 }  // namespace endure

@@ -276,13 +276,23 @@ TEST(Validate, ReportsEveryKindOfProblemWithItsKeyPath) {
        "obstacles.polygons[0].vertices_m", "has 10001 vertices; the limit is 10000"},
       {"more obstacle corners than the path planner can take",
        [](ScenarioDef& d) {
-         d.arena = {-10.0, 10.0, -10.0, 10.0};
-         for (int k = 0; k < 126; ++k)
-           d.obstacles.discs.push_back({{-9.0 + 0.5 * (k % 30), 5.0 + 0.5 * (k / 30)}, 0.05});
+         d.arena = {-100.0, 100.0, -100.0, 100.0};
+         for (int k = 0; k < 2000; ++k)
+           d.obstacles.discs.push_back({{-90.0 + 2.0 * (k % 90), 5.0 + 2.0 * (k / 90)}, 0.05});
        },
        "obstacles",
-       "about 2016 corners (16 per disc, vertices + 8 per polygon); the path "
-       "planner's limit is 2000"},
+       "about 32000 corners (16 per disc, vertices + 8 per polygon), the largest 16; the path "
+       "planner's work, corners^2 x the largest, is about 1.6e+10, over its limit of 1e+10"},
+      {"a polygon too large for the path planner",
+       [](ScenarioDef& d) {
+         d.arena = {-100.0, 100.0, -100.0, 100.0};
+         std::vector<Vec2> ring;
+         for (int k = 0; k < 3000; ++k)
+           ring.push_back({50.0 + 2.0 * std::cos(2.0 * M_PI * k / 3000.0),
+                           50.0 + 2.0 * std::sin(2.0 * M_PI * k / 3000.0)});
+         d.obstacles.polygons = {{ring}};
+       },
+       "obstacles", "the largest 3008; the path planner's work"},
       {"a dense team at no spacing",
        [](ScenarioDef& d) {
          d.robots.count = 10000;
@@ -333,6 +343,11 @@ TEST(Validate, TeamsUpToTheDensityAndCommunicationLimitsAreAccepted) {
   EXPECT_TRUE(validate(everyone).empty()) << dump(validate(everyone));
   ScenarioDef large = scaled_paper_scenario_def(20000);  // the paper's density, range 1 m
   EXPECT_TRUE(validate(large).empty()) << dump(validate(large));
+  ScenarioDef field = paper_scenario_def();  // 1000 small discs: the planner's largest field
+  field.arena = {-20.0, 20.0, -13.0, 13.0};
+  for (int k = 0; k < 1000; ++k)
+    field.obstacles.discs.push_back({{-19.5 + (k % 40), -12.0 + (k / 40)}, 0.05});
+  EXPECT_TRUE(validate(field).empty()) << dump(validate(field));
 }
 
 TEST(Validate, SimplePolygonsOfEveryShapeAreAccepted) {

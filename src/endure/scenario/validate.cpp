@@ -40,7 +40,10 @@ constexpr std::size_t kMaxPolygonVertices = 10000;
 // the square, all before the first iteration: 1600 corners took 7 s of CPU, 3200 took 47 s
 // (docs/reliability.md). Counted as kDiscSides per disc and vertices + 8 per polygon (its
 // convex corners are rounded by arcs of at most 45 degrees).
-constexpr std::size_t kMaxObstacleCorners = 2000;
+/// The path planner's set-up work, corners^2 x the largest obstacle's corners
+/// (validate_obstacles()): 1000 discs (16,000 corners) take 8 s, a polygon of 2000 vertices 29 s
+/// (docs/reliability.md).
+constexpr double kMaxPlannerWork = 1e10;
 /// Pairs of robots within the communication range (validate_comm_pairs()).
 constexpr double kMaxCommPairs = 1e7;
 constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
@@ -442,12 +445,23 @@ std::optional<std::string> self_intersection(const std::vector<Vec2>& v) {
 
 void validate_obstacles(const ObstaclesDef& o, Problems& p) {
   require_non_negative(p, "obstacles.clearance_m", o.clearance_m);
+  // The path planner tests the tangent pairs of corners, each against the shapes along it:
+  // about corners^2 x the largest shape's corners of work.
+  std::size_t largest = o.discs.empty() ? 0 : static_cast<std::size_t>(PathPlanner::kDiscSides);
   std::size_t corners = o.discs.size() * static_cast<std::size_t>(PathPlanner::kDiscSides);
-  for (const auto& polygon : o.polygons) corners += polygon.vertices_m.size() + 8;
-  if (corners > kMaxObstacleCorners)
-    p.add("obstacles", fmt::format("the obstacles have about {} corners ({} per disc, vertices + 8 "
-                                   "per polygon); the path planner's limit is {}",
-                                   corners, PathPlanner::kDiscSides, kMaxObstacleCorners));
+  for (const auto& polygon : o.polygons) {
+    corners += polygon.vertices_m.size() + 8;
+    largest = std::max(largest, polygon.vertices_m.size() + 8);
+  }
+  const double work =
+      static_cast<double>(corners) * static_cast<double>(corners) * static_cast<double>(largest);
+  if (work > kMaxPlannerWork)
+    p.add("obstacles",
+          fmt::format("the obstacles have about {} corners ({} per disc, vertices + 8 per "
+                      "polygon), the largest {}; the path planner's work, corners^2 x the "
+                      "largest, is about {:.2g}, over its limit of {:.0g} (about 1000 discs, or "
+                      "one polygon of 2000 vertices)",
+                      corners, PathPlanner::kDiscSides, largest, work, kMaxPlannerWork));
   for (std::size_t i = 0; i < o.discs.size(); ++i)
     require_positive(p, indexed("obstacles.discs", i) + ".radius_m", o.discs[i].radius_m);
   for (std::size_t i = 0; i < o.polygons.size(); ++i) {
