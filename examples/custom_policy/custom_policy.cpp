@@ -70,7 +70,7 @@ class NearestFreeAgent final : public endure::Agent {
  private:
   /// Whether a fresh record of another robot claims `site` with a better bid (ties: lower id).
   static bool outbid(const endure::AgentView& view, endure::TreasureId site, double bid) {
-    for (const endure::Gossip::Entry& e : view.heard) {
+    for (const endure::HeardRecord& e : view.heard) {
       const endure::RobotRecord& r = e.record;
       if (static_cast<std::size_t>(e.about) == view.self || r.claim != site) continue;
       if (r.stamp < view.iteration - kFreshIterations) continue;

@@ -1,4 +1,4 @@
 endure_add_test(comms
   comm_graph_test.cpp
-  gossip_test.cpp
+  message_network_test.cpp
 )

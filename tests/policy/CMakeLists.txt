@@ -10,4 +10,5 @@ endure_add_test(policy
   faults_test.cpp
   record_horizon_test.cpp
   registry_test.cpp
+  robot_records_test.cpp
 )

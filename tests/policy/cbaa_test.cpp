@@ -198,9 +198,10 @@ Outcome decide_only_run(std::int64_t record_horizon_hops) {
 TEST(Cbaa, ADecideOnlyRunKeepsTheOutcomeOfTheDenseLists) {
   // Pinned to the outcome of the dense lists (every agent held an entry for every site and
   // scored every site): the sparse lists and the scoring within energy reach change nothing
-  // (message_bytes aside: a message carries only the entries its sender holds).
+  // (message_bytes aside: a message carries only the entries its sender holds). Lists travel
+  // over the one message network: loss stream i for sender i, and no message without an entry.
   const Outcome out = decide_only_run(0);
-  EXPECT_EQ(fmt::format("{:016x}", out.hash), "22ecedc11e807b0f");
+  EXPECT_EQ(fmt::format("{:016x}", out.hash), "903b8b31e188e7be");
   // The run reaches every path: epochs (pick-ups), deliveries and recharges.
   EXPECT_GT(out.pickups, 2);
   EXPECT_GT(out.deliveries, 0);

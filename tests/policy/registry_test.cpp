@@ -67,7 +67,7 @@ class RecordingAgent final : public Agent {
   Command decide(const AgentView& view, RobotRecord& broadcast) override {
     ++decisions_;
     heard_max_ = std::max(heard_max_, view.heard.size());
-    for (const Gossip::Entry& e : view.heard)
+    for (const HeardRecord& e : view.heard)
       if (static_cast<std::size_t>(e.about) != view.self && e.record.stamp >= view.iteration)
         ++from_the_future_;  // others' records are at least one iteration old
     broadcast.bid_utility = static_cast<double>(view.self);

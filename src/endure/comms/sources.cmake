@@ -1,5 +1,4 @@
 # Sources of the comms module, listed explicitly.
 list(APPEND ENDURE_SOURCES
   comms/comm_graph.cpp
-  comms/gossip.cpp
 )

@@ -10,10 +10,12 @@ namespace endure {
 
 AgentPolicy::AgentPolicy(std::string name, const PolicySetup& setup, const AgentFactory& make_agent)
     : name_(std::move(name)),
-      gossip_(setup.scenario.robot_count(), setup.scenario.def().comms, setup.seed),
+      network_(setup.scenario.robot_count(), setup.scenario.def().comms, setup.seed),
       rounds_per_iteration_(setup.scenario.def().comms.rounds_per_iteration) {
   agents_.reserve(setup.scenario.robot_count());
+  books_.reserve(setup.scenario.robot_count());
   for (std::size_t i = 0; i < setup.scenario.robot_count(); ++i) {
+    books_.emplace_back(i);
     agents_.push_back(make_agent(setup, i));
     if (!agents_.back()) throw std::invalid_argument("policy " + name_ + ": factory made no agent");
   }
@@ -29,7 +31,7 @@ void AgentPolicy::decide(const PolicyView& view, std::vector<Command>& commands)
                                view.scenario,
                                view.planner,
                                own,
-                               gossip_.records_of(i),
+                               books_[i].records(),
                                view.graph.neighbors_of(i)};
     RobotRecord broadcast;
     broadcast.stamp = view.world.iteration;
@@ -41,17 +43,20 @@ void AgentPolicy::decide(const PolicyView& view, std::vector<Command>& commands)
       broadcast.charge_to_pct = own.task.charge_to_pct;
     }
     commands[i] = agents_[i]->decide(agent_view, broadcast);
-    gossip_.publish(i, broadcast);
+    books_[i].publish(broadcast);
   }
   for (std::int64_t round = 0; round < rounds_per_iteration_; ++round)
-    gossip_.exchange_round(view.graph);
+    network_.exchange_round(
+        view.graph, r.alive,
+        [&](std::size_t k, std::vector<SentRecord>& out) { books_[k].collect_fresh(out); },
+        [&](std::size_t to, std::span<const SentRecord> m) { books_[to].learn(m); });
 }
 
 PolicyCounters AgentPolicy::counters() const {
-  PolicyCounters total{{"messages_sent", static_cast<double>(gossip_.messages_sent())},
-                       {"message_bytes", static_cast<double>(gossip_.bytes_sent())},
-                       {"messages_dropped", static_cast<double>(gossip_.messages_dropped())},
-                       {"exchange_rounds", static_cast<double>(gossip_.rounds())}};
+  PolicyCounters total{{"messages_sent", static_cast<double>(network_.messages_sent())},
+                       {"message_bytes", static_cast<double>(network_.bytes_sent())},
+                       {"messages_dropped", static_cast<double>(network_.messages_dropped())},
+                       {"exchange_rounds", static_cast<double>(network_.rounds())}};
   for (const auto& agent : agents_)
     for (const auto& [key, value] : agent->counters()) total[key] += value;
   return total;

@@ -5,8 +5,8 @@
 //
 // AgentPolicy hosts one agent per robot. Each iteration, every alive robot's agent decides and
 // fills the record its robot broadcasts; then the records travel comms.rounds_per_iteration
-// exchange rounds over the graph (comms/gossip.hpp: hop by hop, with loss, delay and the record
-// horizon), so what an agent hears at iteration t was written at t-1 or before.
+// exchange rounds over the graph (comms/message_network.hpp: hop by hop, with loss, delay and the
+// record horizon), so what an agent hears at iteration t was written at t-1 or before.
 #pragma once
 
 #include <cstdint>
@@ -16,9 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "endure/comms/gossip.hpp"
+#include "endure/comms/message_network.hpp"
 #include "endure/core/vec2.hpp"
 #include "endure/policy/policy.hpp"
+#include "endure/policy/robot_records.hpp"
 #include "endure/world/world_state.hpp"
 
 namespace endure {
@@ -41,7 +42,7 @@ struct AgentView {
   OwnRobot own;
   /// The freshest record it holds of each robot it has heard of, by robot id, its own
   /// included (RobotRecord::stamp says when its writer wrote it).
-  std::span<const Gossip::Entry> heard;
+  std::span<const HeardRecord> heard;
   /// The robots within communication range now, ascending.
   std::span<const std::int32_t> neighbours;
 };
@@ -72,7 +73,8 @@ class AgentPolicy final : public Policy {
 
  private:
   std::string name_;
-  Gossip gossip_;
+  MessageNetwork<SentRecord> network_;
+  std::vector<RecordBook> books_;  ///< what each robot has heard
   std::vector<std::unique_ptr<Agent>> agents_;
   std::int64_t rounds_per_iteration_;
 };

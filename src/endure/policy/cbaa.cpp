@@ -12,11 +12,9 @@
 //     kCbaaStaleIterations counts as no bid, so a dead or cut-off winner does not block a site.
 //     A cut-off robot therefore assigns itself; on reconnection the merge keeps one winner and
 //     the loser re-bids.
-// Messages go only along the communication graph's edges, one hop per round,
-// comms.rounds_per_iteration rounds per iteration: every agent sends its list to each
-// neighbour in an iteration's first round, and in later rounds only if its list changed. A list
-// sent in round r arrives after comms.delay_rounds more rounds (possibly in a later iteration),
-// as in comms/gossip.hpp; a receiver that died meanwhile gets nothing.
+// Lists travel over the message network (comms/message_network.hpp: one hop per round, loss,
+// delay, horizon), comms.rounds_per_iteration rounds per iteration: every agent sends its
+// list to each neighbour in an iteration's first round, and in later rounds only if it changed.
 //
 // Sparse lists. A site nobody has bid on has the default entry (epoch 0, no winner), and merging
 // a default entry never changes one, so an agent stores only the entries it has heard, sorted by
@@ -25,9 +23,7 @@
 // changes. With a record horizon H each entry counts the edges it has crossed since its writer
 // (the bidder, or the winner releasing it) wrote it and is relayed only while that count is below
 // H, and entries unrefreshed for kCbaaForgetIterations are forgotten: what an agent holds and
-// sends is then bounded by the bids written within H hops in the last 2 s. Messages are
-// delivered receiver by receiver (in sender order, so the outcome is the same as sender by
-// sender): a receiver's list is fetched from memory once per round.
+// sends is then bounded by the bids written within H hops in the last 2 s.
 #include "endure/policy/cbaa.hpp"
 
 #include <algorithm>
@@ -106,14 +102,9 @@ bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now, bool keep
 }  // namespace
 
 CbaaPolicy::CbaaPolicy(const Scenario& scenario, std::uint64_t seed)
-    : record_horizon_hops_(scenario.def().comms.record_horizon_hops),
-      drop_probability_(scenario.def().comms.drop_probability),
-      delay_rounds_(scenario.def().comms.delay_rounds) {
-  const std::size_t n = scenario.robot_count();
-  agents_.reserve(n);
-  for (std::size_t i = 0; i < n; ++i)
-    agents_.emplace_back(Rng(seed, RngPurpose::kMessageDrop, n + i));
-}
+    : agents_(scenario.robot_count()),
+      network_(scenario.robot_count(), scenario.def().comms, seed),
+      record_horizon_hops_(scenario.def().comms.record_horizon_hops) {}
 
 const CbaaEntry& CbaaPolicy::belief(std::size_t i, std::size_t j) const {
   const std::vector<CbaaHeldEntry>& list = agents_[i].list;
@@ -226,88 +217,22 @@ bool CbaaPolicy::bundle_phase(std::size_t i, std::int64_t now) {
 }
 
 void CbaaPolicy::consensus_round(const PolicyView& view) {
-  const RobotColumns& r = view.world.robots;
-  const std::size_t n = agents_.size();
-  // Synchronous round: every sender's list as it stood at the start of the round, the hop to
-  // the receiver counted, entries at the horizon held back.
-  outbox_.clear();
-  outbox_begin_.assign(n + 1, 0);
-  sends_.assign(n, 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    outbox_begin_[k] = outbox_.size();
-    if (!r.alive[k] || !agents_[k].changed) continue;
-    sends_[k] = 1;
-    agents_[k].changed = false;
-    agents_[k].sent_claim = agents_[k].claim;
-    for (const CbaaHeldEntry& e : agents_[k].list) {
-      if (record_horizon_hops_ > 0 && e.entry.hops >= record_horizon_hops_) continue;
-      outbox_.push_back(e);
-      ++outbox_.back().entry.hops;
-    }
-  }
-  outbox_begin_[n] = outbox_.size();
-  const auto message_of = [&](std::size_t k) {
-    return std::span<const CbaaHeldEntry>(outbox_.data() + outbox_begin_[k],
-                                          outbox_begin_[k + 1] - outbox_begin_[k]);
-  };
-  // Sending, in sender order (each sender's loss stream is drawn in its neighbour order). A
-  // message delivered at once is marked on the receiver's side of the edge.
-  const CommGraph& graph = view.graph;
-  arrives_.assign(graph.neighbors.size(), 0);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (!sends_[k]) continue;
-    const std::span<const CbaaHeldEntry> message = message_of(k);
-    const std::int64_t bytes =
-        kMessageHeaderBytes + static_cast<std::int64_t>(message.size()) * CbaaHeldEntry::kWireBytes;
-    for (std::int32_t to32 : graph.neighbors_of(k)) {
-      const auto to = static_cast<std::size_t>(to32);
-      if (!r.alive[to]) continue;
-      ++messages_sent_;
-      message_bytes_ += bytes;
-      if (drop_probability_ > 0.0 && agents_[k].drop.bernoulli(drop_probability_)) {
-        ++messages_dropped_;
-        continue;
-      }
-      if (delay_rounds_ > 0) {
-        in_flight_.push_back({exchange_rounds_ + 1 + delay_rounds_, to32,
-                              std::vector<CbaaHeldEntry>(message.begin(), message.end())});
-        continue;
-      }
-      const std::span<const std::int32_t> from = graph.neighbors_of(to);
-      const auto slot = std::lower_bound(from.begin(), from.end(), static_cast<std::int32_t>(k));
-      arrives_[static_cast<std::size_t>(graph.offsets[to]) +
-               static_cast<std::size_t>(slot - from.begin())] = 1;
-    }
-  }
-  // Receiving, receiver by receiver: each takes its messages in ascending sender order, as if
-  // delivered while sending, but its list is fetched from memory once per round, not once per
-  // message (the lists are scattered over the heap and the neighbours' ids over the swarm).
-  if (delay_rounds_ == 0) {
-    for (std::size_t to = 0; to < n; ++to) {
-      const std::span<const std::int32_t> from = graph.neighbors_of(to);
-      const auto first = static_cast<std::size_t>(graph.offsets[to]);
-      for (std::size_t m = 0; m < from.size(); ++m)
-        if (arrives_[first + m]) deliver(view, to, message_of(static_cast<std::size_t>(from[m])));
-    }
-  }
-  ++exchange_rounds_;
-  // Delayed lists due this round, in the order they were sent.
-  std::size_t keep = 0;
-  for (std::size_t m = 0; m < in_flight_.size(); ++m) {
-    InFlight& f = in_flight_[m];
-    if (f.deliver_round <= exchange_rounds_)
-      deliver(view, static_cast<std::size_t>(f.to), f.entries);
-    else if (keep++ != m)
-      in_flight_[keep - 1] = std::move(f);
-  }
-  in_flight_.resize(keep);
+  // An agent sends its list when it changed since it last sent it.
+  const std::int64_t now = view.world.iteration;
+  network_.exchange_round(
+      view.graph, view.world.robots.alive,
+      [&](std::size_t k, std::vector<CbaaHeldEntry>& out) {
+        Agent& a = agents_[k];
+        if (!a.changed) return;
+        a.changed = false;
+        a.sent_claim = a.claim;
+        out.insert(out.end(), a.list.begin(), a.list.end());
+      },
+      [&](std::size_t to, std::span<const CbaaHeldEntry> entries) { deliver(to, entries, now); });
 }
 
-void CbaaPolicy::deliver(const PolicyView& view, std::size_t to,
-                         std::span<const CbaaHeldEntry> entries) {
-  if (!view.world.robots.alive[to]) return;
+void CbaaPolicy::deliver(std::size_t to, std::span<const CbaaHeldEntry> entries, std::int64_t now) {
   Agent& receiver = agents_[to];
-  const std::int64_t now = view.world.iteration;
   const bool keep_shortest = record_horizon_hops_ > 0;
   // Both lists ascend by site: merge the entries the receiver holds in place, collect the rest.
   additions_.clear();
@@ -367,10 +292,10 @@ void CbaaPolicy::decide(const PolicyView& view, std::vector<Command>& commands) 
 }
 
 PolicyCounters CbaaPolicy::counters() const {
-  return {{"messages_sent", static_cast<double>(messages_sent_)},
-          {"message_bytes", static_cast<double>(message_bytes_)},
-          {"messages_dropped", static_cast<double>(messages_dropped_)},
-          {"exchange_rounds", static_cast<double>(exchange_rounds_)},
+  return {{"messages_sent", static_cast<double>(network_.messages_sent())},
+          {"message_bytes", static_cast<double>(network_.bytes_sent())},
+          {"messages_dropped", static_cast<double>(network_.messages_dropped())},
+          {"exchange_rounds", static_cast<double>(network_.rounds())},
           {"auction_rounds", static_cast<double>(auction_rounds_)},
           {"claim_changes", static_cast<double>(claim_changes_)},
           {"self_assignments", static_cast<double>(self_assignments_)},

@@ -15,8 +15,8 @@
 #include <span>
 #include <vector>
 
+#include "endure/comms/message_network.hpp"
 #include "endure/core/ids.hpp"
-#include "endure/core/rng.hpp"
 #include "endure/policy/energy_planning.hpp"
 #include "endure/policy/policy.hpp"
 
@@ -57,11 +57,12 @@ struct CbaaHeldEntry {
   static constexpr std::int64_t kWireBytes = 36;
 };
 
+inline std::int32_t& message_hops(CbaaHeldEntry& sent) {
+  return sent.entry.hops;
+}
+
 class CbaaPolicy final : public Policy {
  public:
-  /// Bytes a message takes on the wire besides its entries (sender and entry count).
-  static constexpr std::int64_t kMessageHeaderBytes = 8;
-
   CbaaPolicy(const Scenario& scenario, std::uint64_t seed);
   std::string_view name() const override { return "cbaa"; }
   void decide(const PolicyView& view, std::vector<Command>& commands) override;
@@ -76,7 +77,6 @@ class CbaaPolicy final : public Policy {
 
  private:
   struct Agent {
-    explicit Agent(Rng drop_stream) : drop(drop_stream) {}
     std::vector<CbaaHeldEntry> list;      ///< y and z: the entries heard, by ascending site
     std::vector<std::int32_t> near;       ///< sites within energy reach this iteration, ascending
     std::vector<TreasureOption> options;  ///< this iteration's bids c_ij and feasibility, as near
@@ -84,7 +84,6 @@ class CbaaPolicy final : public Policy {
     TreasureId sent_claim;                ///< its claim when it last sent its list
     bool bidding = false;                 ///< idle (or heading to its claim) and not charging
     bool changed = true;                  ///< list changed since it last sent it
-    Rng drop;                             ///< message loss stream (comms.drop_probability)
   };
 
   void start_iteration(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
@@ -93,31 +92,14 @@ class CbaaPolicy final : public Policy {
   void give_up_claim(std::size_t i, std::int64_t now);
   void forget_before(std::int64_t stamp);
 
-  /// A list on its way to a neighbour: comms.delay_rounds extra rounds in transit.
-  struct InFlight {
-    std::int64_t deliver_round;
-    std::int32_t to;
-    std::vector<CbaaHeldEntry> entries;
-  };
-  void deliver(const PolicyView& view, std::size_t to, std::span<const CbaaHeldEntry> entries);
+  void deliver(std::size_t to, std::span<const CbaaHeldEntry> entries, std::int64_t now);
 
   std::vector<Agent> agents_;
+  MessageNetwork<CbaaHeldEntry> network_;
   std::int64_t record_horizon_hops_ = 0;
-  std::vector<CbaaHeldEntry> outbox_;  ///< scratch: this round's messages, sender by sender
-  std::vector<std::size_t>
-      outbox_begin_;                   ///< scratch: sender k's entries start at [k], end at [k+1]
-  std::vector<std::uint8_t> sends_;    ///< scratch: whether robot k sends this round
-  std::vector<std::uint8_t> arrives_;  ///< scratch: per graph edge, receiver side: a message came
   std::vector<CbaaHeldEntry> additions_;  ///< scratch: entries new to a receiver
   std::vector<CbaaHeldEntry> merged_;     ///< scratch: a receiver's list with the additions
   std::vector<std::uint8_t> allowed_;     ///< scratch: the options a bid may take
-  std::vector<InFlight> in_flight_;       ///< delayed lists, in sending order
-  double drop_probability_ = 0.0;
-  std::int64_t delay_rounds_ = 0;
-  std::int64_t messages_sent_ = 0;
-  std::int64_t messages_dropped_ = 0;
-  std::int64_t message_bytes_ = 0;
-  std::int64_t exchange_rounds_ = 0;
   std::int64_t auction_rounds_ = 0;
   std::int64_t claim_changes_ = 0;
   std::int64_t self_assignments_ = 0;

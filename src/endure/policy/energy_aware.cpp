@@ -1,6 +1,6 @@
 // Design note. The policy object only hosts the robots' agents and the message network; every
 // decision of robot i reads robot i's own columns of the world (its own state), the immutable
-// scenario (the static map) and gossip_.known(i, *) (what reached it over the graph), never
+// scenario (the static map) and books_[i].known(*) (what reached it over the graph), never
 // another robot's columns. The world view is used beyond that only to count metrics
 // (deadlocks resolved), which robots cannot know and which change no decision.
 //
@@ -52,13 +52,6 @@ bool beats(double utility_a, std::size_t id_a, double utility_b, std::size_t id_
   return utility_a > utility_b || (utility_a == utility_b && id_a < id_b);
 }
 
-// Calls f(k, record) for each record robot i holds of another robot k, in ascending k.
-template <class F>
-void for_each_other(const Gossip& gossip, std::size_t i, F&& f) {
-  for (const Gossip::Entry& e : gossip.records_of(i))
-    if (static_cast<std::size_t>(e.about) != i) f(static_cast<std::size_t>(e.about), e.record);
-}
-
 bool is_fresh(const RobotRecord& rec, std::int64_t now) {
   return rec.stamp >= 0 && now - rec.stamp <= kStaleRecordIterations;
 }
@@ -93,15 +86,17 @@ Vec2 sidestep_goal(Vec2 p, double away_rad, double noise_rad, double reach_m,
 }  // namespace
 
 EnergyAwarePolicy::EnergyAwarePolicy(const Scenario& scenario, std::uint64_t seed)
-    : gossip_(scenario.robot_count(), scenario.def().comms, seed) {
+    : network_(scenario.robot_count(), scenario.def().comms, seed) {
   const std::size_t n = scenario.robot_count();
   agents_.reserve(n);
+  books_.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) books_.emplace_back(i);
   for (std::size_t i = 0; i < n; ++i)
     agents_.emplace_back(Rng(seed, RngPurpose::kDeadlockNoise, i));
 }
 
 bool EnergyAwarePolicy::fresh(std::size_t i, std::size_t k, std::int64_t now) const {
-  return is_fresh(gossip_.known(i, k), now);
+  return is_fresh(books_[i].known(k), now);
 }
 
 std::int64_t EnergyAwarePolicy::option_slot(const Agent& a, TreasureId j) {
@@ -162,10 +157,10 @@ const std::vector<double>& EnergyAwarePolicy::expected_waits(const PolicyView& v
   const Agent& a = agents_[i];
   station_wait_.assign(station_count(view, a), 0.0);
   bool hears_anyone = false;
-  for_each_other(gossip_, i, [&](std::size_t, const RobotRecord& rec) {
+  for_each_other(books_[i], i, [&](std::size_t, const RobotRecord& rec) {
     hears_anyone = hears_anyone || is_fresh(rec, now);
   });
-  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+  for_each_other(books_[i], i, [&](std::size_t k, const RobotRecord& rec) {
     if (rec.stamp < 0 || (hears_anyone && !is_fresh(rec, now))) return;
     if (!rec.station.valid() || rec.state == RobotState::kDead) return;
     const std::int64_t slot = station_slot(a, rec.station);
@@ -218,7 +213,7 @@ StationId EnergyAwarePolicy::home_station(const PolicyView& view, std::size_t i)
         travel_energy_pct(params, view.planner.path_length_m(p, pad), speed, def.dt_s, false);
     if (travel_pct + def.policy.min_energy_pct > view.world.robots.energy_pct[i]) continue;
     double residents = 0.0;
-    for_each_other(gossip_, i, [&](std::size_t, const RobotRecord& rec) {
+    for_each_other(books_[i], i, [&](std::size_t, const RobotRecord& rec) {
       if (is_believed_alive(rec) &&
           (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM))
         residents += 1.0;
@@ -253,7 +248,7 @@ Vec2 EnergyAwarePolicy::park_spot(const PolicyView& view, std::size_t i, Station
     const std::size_t k_spot = (i + n) % kParkSpotsPerStation;
     const double spot = bearing(park_position(view.scenario, s, k_spot));
     double clearance = kPi;
-    for_each_other(gossip_, i, [&](std::size_t, const RobotRecord& rec) {
+    for_each_other(books_[i], i, [&](std::size_t, const RobotRecord& rec) {
       if (is_fresh(rec, now) && rec.station == s && rec.state != RobotState::kDead &&
           rec.state != RobotState::kCharging)
         clearance = std::min(clearance, apart_rad(spot, bearing(rec.position_m)));
@@ -279,7 +274,7 @@ RechargeInputs EnergyAwarePolicy::recharge_inputs(const PolicyView& view, std::s
   in.rank = 0;
   // A station is busy if another robot, by a fresh record, is bound for it.
   station_busy_.assign(station_count(view, a), 0);
-  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+  for_each_other(books_[i], i, [&](std::size_t k, const RobotRecord& rec) {
     const std::int64_t slot = rec.station.valid() ? station_slot(a, rec.station) : -1;
     if (is_fresh(rec, now) && slot >= 0) station_busy_[static_cast<std::size_t>(slot)] = 1;
     if (!is_believed_alive(rec)) return;
@@ -418,7 +413,7 @@ void EnergyAwarePolicy::give_way_en_route(const PolicyView& view, std::size_t i,
     return;
   const std::int64_t now = view.world.iteration;
   bool lower_bound_there = false;
-  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+  for_each_other(books_[i], i, [&](std::size_t k, const RobotRecord& rec) {
     lower_bound_there =
         lower_bound_there ||
         (is_fresh(rec, now) && rec.station == s && rec.state != RobotState::kDead &&
@@ -475,7 +470,7 @@ void EnergyAwarePolicy::yield_station(const PolicyView& view, std::size_t i,
   const double remaining_iterations = std::max(0.0, task.charge_to_pct - r.energy_pct[i]) / net;
   const std::int64_t now = view.world.iteration;
   const Vec2 pad = def.sites.stations[task.station.index()].position_m;
-  for (const Gossip::Entry& e : gossip_.records_of(i)) {
+  for (const HeardRecord& e : books_[i].records()) {
     const auto k = static_cast<std::size_t>(e.about);
     const RobotRecord& rec = e.record;
     if (k == i || !is_fresh(rec, now) || rec.station != task.station ||
@@ -516,7 +511,7 @@ std::int32_t EnergyAwarePolicy::closest_unheard(const PolicyView& view, std::siz
   bool hears_anyone = false;
   std::int32_t closest = -1;
   double closest_m = std::numeric_limits<double>::infinity();
-  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+  for_each_other(books_[i], i, [&](std::size_t k, const RobotRecord& rec) {
     if (is_fresh(rec, now)) {
       hears_anyone = true;
       return;
@@ -548,7 +543,7 @@ bool EnergyAwarePolicy::auction_step(const PolicyView& view, std::size_t i) {
   std::vector<std::uint8_t>& allowed = a.allowed;
   allowed.assign(treasures, 1);
   bool heard_anyone = false;
-  for_each_other(gossip_, i, [&](std::size_t k, const RobotRecord& rec) {
+  for_each_other(books_[i], i, [&](std::size_t k, const RobotRecord& rec) {
     if (!is_fresh(rec, now)) return;
     heard_anyone = true;
     if (!rec.claim.valid() || rec.state == RobotState::kDead) return;
@@ -596,7 +591,7 @@ void EnergyAwarePolicy::detect_deadlock(const PolicyView& view, std::size_t i,
   near.clear();
   for (std::int32_t k32 : view.graph.neighbors_of(i)) {
     const auto k = static_cast<std::size_t>(k32);
-    const RobotRecord& rec = gossip_.known(i, k);
+    const RobotRecord& rec = books_[i].known(k);
     if (!is_fresh(rec, now) || !is_moving(rec.state) ||
         distance(p, rec.position_m) >= def.policy.deadlock_distance_m)
       continue;
@@ -663,7 +658,7 @@ void EnergyAwarePolicy::maintain_connectivity(const PolicyView& view, std::size_
   }
   if (closest < 0) return;
   a.reconnect_target = closest;
-  const Vec2 goal = gossip_.known(i, static_cast<std::size_t>(closest)).position_m;
+  const Vec2 goal = books_[i].known(static_cast<std::size_t>(closest)).position_m;
   const double drive_iterations = travel_iterations(view.planner.path_length_m(p, goal),
                                                     cruise_speed_mps(view.scenario, i), def.dt_s);
   a.reconnect_deadline = now + static_cast<std::int64_t>(std::ceil(
@@ -710,7 +705,7 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
     initialized_ = true;
   }
   if (view.scenario.def().comms.record_horizon_hops > 0)
-    gossip_.forget_before(view.world.iteration - kForgetIterations);
+    for (RecordBook& book : books_) book.forget_before(view.world.iteration - kForgetIterations);
   // (1) Own bookkeeping and the recharging planner, on last iteration's knowledge.
   for (std::size_t i = 0; i < n; ++i) {
     if (!r.alive[i]) continue;
@@ -727,22 +722,26 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
       rec.charge_to_pct = commands[i].charge_to_pct;
       rec.state = RobotState::kGoToCharger;
     }
-    gossip_.publish(i, rec);
+    books_[i].publish(rec);
   }
   // A re-bid on the same options and the same claims heard returns the claim it returned
   // before, so an agent re-bids only when it has heard a claim, bid or state change, or a robot
   // it did not hear fresh before (same results, far fewer passes over its records).
-  gossip_.watch_claims(std::max<std::int64_t>(0, view.world.iteration - kStaleRecordIterations));
+  for (RecordBook& book : books_)
+    book.watch_claims(std::max<std::int64_t>(0, view.world.iteration - kStaleRecordIterations));
   for (std::int64_t round = 0; round < view.scenario.def().comms.rounds_per_iteration; ++round) {
-    gossip_.exchange_round(view.graph);
+    network_.exchange_round(
+        view.graph, r.alive,
+        [&](std::size_t k, std::vector<SentRecord>& out) { books_[k].collect_fresh(out); },
+        [&](std::size_t to, std::span<const SentRecord> m) { books_[to].learn(m); });
     bool changed = false;
     for (std::size_t i = 0; i < n; ++i) {
       if (!r.alive[i] || commands[i].kind == Command::Kind::kCharge) continue;
-      if (!gossip_.take_claim_news(i)) continue;
+      if (!books_[i].take_claim_news()) continue;
       if (auction_step(view, i)) {
         changed = true;
         RobotRecord rec = own_record(view, i);
-        gossip_.publish(i, rec);
+        books_[i].publish(rec);
       }
     }
     if (changed) ++auction_rounds_;
@@ -764,10 +763,10 @@ void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& com
 }
 
 PolicyCounters EnergyAwarePolicy::counters() const {
-  return {{"messages_sent", static_cast<double>(gossip_.messages_sent())},
-          {"message_bytes", static_cast<double>(gossip_.bytes_sent())},
-          {"messages_dropped", static_cast<double>(gossip_.messages_dropped())},
-          {"exchange_rounds", static_cast<double>(gossip_.rounds())},
+  return {{"messages_sent", static_cast<double>(network_.messages_sent())},
+          {"message_bytes", static_cast<double>(network_.bytes_sent())},
+          {"messages_dropped", static_cast<double>(network_.messages_dropped())},
+          {"exchange_rounds", static_cast<double>(network_.rounds())},
           {"auction_rounds", static_cast<double>(auction_rounds_)},
           {"claim_changes", static_cast<double>(claim_changes_)},
           {"self_assignments", static_cast<double>(self_assignments_)},

@@ -2,16 +2,17 @@
 // planner (Algorithm 1), the utility-based distributed auction with consensus (eq. 2,
 // Algorithm 2), deadlock detection and escape (Sec. 2.3) and connectivity maintenance
 // (Sec. 2.4). Each robot runs its own agent that sees only its own state, the static map and
-// the records that reached it over the communication graph (comms/gossip.hpp).
+// the records that reached it over the communication graph (policy/robot_records.hpp).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
-#include "endure/comms/gossip.hpp"
+#include "endure/comms/message_network.hpp"
 #include "endure/core/rng.hpp"
 #include "endure/policy/energy_planning.hpp"
 #include "endure/policy/policy.hpp"
+#include "endure/policy/robot_records.hpp"
 
 namespace endure {
 
@@ -37,7 +38,7 @@ class EnergyAwarePolicy final : public Policy {
   PolicyCounters counters() const override;
 
   /// What robot i knows of robot k (for tests and recordings).
-  const RobotRecord& known(std::size_t i, std::size_t k) const { return gossip_.known(i, k); }
+  const RobotRecord& known(std::size_t i, std::size_t k) const { return books_[i].known(k); }
 
  private:
   /// A robot too close to an agent's robot, and the iteration it came too close.
@@ -111,7 +112,8 @@ class EnergyAwarePolicy final : public Policy {
   };
 
   bool initialized_ = false;
-  Gossip gossip_;
+  MessageNetwork<SentRecord> network_;
+  std::vector<RecordBook> books_;  ///< what each robot knows of the others
   std::vector<Agent> agents_;
   std::vector<PendingDeadlock> pending_;
   std::vector<std::pair<std::int32_t, std::int32_t>> detections_;

@@ -5,6 +5,7 @@ list(APPEND ENDURE_SOURCES
   policy/greedy_baseline.cpp
   policy/registry.cpp
   policy/agent.cpp
+  policy/robot_records.cpp
   policy/hungarian.cpp
   policy/cbaa.cpp
   policy/centralized.cpp

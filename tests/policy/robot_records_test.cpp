@@ -1,16 +1,55 @@
-// Gossip: records move one hop per exchange round, cut-off robots keep what they last heard,
-// loss and delay behave as configured, messages and bytes are counted, and with a record horizon
-// a record goes no farther than the horizon and old records can be forgotten.
-#include "endure/comms/gossip.hpp"
+// Records over the message network: records move one hop per exchange round, cut-off robots
+// keep what they last heard, loss and delay behave as configured, messages and bytes are
+// counted, and with a record horizon a record goes no farther than the horizon and old records
+// can be forgotten.
+#include "endure/policy/robot_records.hpp"
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
 #include "endure/comms/comm_graph.hpp"
+#include "endure/comms/message_network.hpp"
 
 namespace endure {
 namespace {
+
+// Every robot's book and the network between them, all robots alive.
+class Team {
+ public:
+  Team(std::size_t n, const CommsDef& comms, std::uint64_t seed)
+      : network_(n, comms, seed), alive_(n, 1) {
+    for (std::size_t i = 0; i < n; ++i) books_.emplace_back(i);
+  }
+  void publish(std::size_t i, const RobotRecord& rec) { books_[i].publish(rec); }
+  void forget_before(std::int64_t stamp) {
+    for (RecordBook& b : books_) b.forget_before(stamp);
+  }
+  void watch_claims(std::int64_t stamp) {
+    for (RecordBook& b : books_) b.watch_claims(stamp);
+  }
+  bool take_claim_news(std::size_t i) { return books_[i].take_claim_news(); }
+  // One round; returns the messages it sent.
+  std::int64_t exchange_round(const CommGraph& graph) {
+    const std::int64_t before = network_.messages_sent();
+    network_.exchange_round(
+        graph, alive_,
+        [&](std::size_t k, std::vector<SentRecord>& out) { books_[k].collect_fresh(out); },
+        [&](std::size_t to, std::span<const SentRecord> m) { books_[to].learn(m); });
+    return network_.messages_sent() - before;
+  }
+  const RobotRecord& known(std::size_t i, std::size_t k) const { return books_[i].known(k); }
+  std::span<const HeardRecord> records_of(std::size_t i) const { return books_[i].records(); }
+  std::int64_t messages_sent() const { return network_.messages_sent(); }
+  std::int64_t messages_dropped() const { return network_.messages_dropped(); }
+  std::int64_t bytes_sent() const { return network_.bytes_sent(); }
+  std::int64_t rounds() const { return network_.rounds(); }
+
+ private:
+  MessageNetwork<SentRecord> network_;
+  std::vector<RecordBook> books_;
+  std::vector<std::uint8_t> alive_;
+};
 
 // Robots on the x axis at the given positions, all alive, with comm range `range_m`.
 CommGraph line_graph(const std::vector<double>& xs, double range_m) {
@@ -31,9 +70,9 @@ RobotRecord record_at(std::int64_t stamp, double x) {
 // A chain 0 - 1 - 2 - 3, 0.5 m apart, range 0.6 m: robot 3 is three hops from robot 0.
 const std::vector<double> kChain = {0.0, 0.5, 1.0, 1.5};
 
-TEST(Gossip, ARecordCrossesThreeHopsInExactlyThreeRounds) {
+TEST(RobotRecords, ARecordCrossesThreeHopsInExactlyThreeRounds) {
   const CommGraph graph = line_graph(kChain, 0.6);
-  Gossip gossip(4, CommsDef{}, 1);
+  Team gossip(4, CommsDef{}, 1);
   gossip.publish(0, record_at(7, 0.0));
   for (std::size_t round = 1; round <= 3; ++round) {
     gossip.exchange_round(graph);
@@ -47,8 +86,8 @@ TEST(Gossip, ARecordCrossesThreeHopsInExactlyThreeRounds) {
   EXPECT_EQ(gossip.rounds(), 3);
 }
 
-TEST(Gossip, ACutOffRobotKeepsTheLastRecordItHeard) {
-  Gossip gossip(4, CommsDef{}, 1);
+TEST(RobotRecords, ACutOffRobotKeepsTheLastRecordItHeard) {
+  Team gossip(4, CommsDef{}, 1);
   const CommGraph chain = line_graph(kChain, 0.6);
   gossip.publish(0, record_at(7, 0.0));
   for (int round = 0; round < 3; ++round) gossip.exchange_round(chain);
@@ -62,10 +101,10 @@ TEST(Gossip, ACutOffRobotKeepsTheLastRecordItHeard) {
   EXPECT_EQ(gossip.known(3, 0).position_m.x, 0.0);
 }
 
-TEST(Gossip, WithDropProbabilityOneNothingIsDelivered) {
+TEST(RobotRecords, WithDropProbabilityOneNothingIsDelivered) {
   CommsDef comms;
   comms.drop_probability = 1.0;
-  Gossip gossip(4, comms, 1);
+  Team gossip(4, comms, 1);
   const CommGraph graph = line_graph(kChain, 0.6);
   for (std::size_t i = 0; i < 4; ++i) gossip.publish(i, record_at(3, static_cast<double>(i)));
   for (int round = 0; round < 5; ++round) gossip.exchange_round(graph);
@@ -79,10 +118,10 @@ TEST(Gossip, WithDropProbabilityOneNothingIsDelivered) {
   EXPECT_EQ(gossip.messages_dropped(), gossip.messages_sent());
 }
 
-TEST(Gossip, DelayRoundsHoldAMessageInTransit) {
+TEST(RobotRecords, DelayRoundsHoldAMessageInTransit) {
   CommsDef comms;
   comms.delay_rounds = 2;
-  Gossip gossip(2, comms, 1);
+  Team gossip(2, comms, 1);
   const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
   gossip.publish(0, record_at(4, 0.0));
   gossip.exchange_round(graph);
@@ -93,12 +132,12 @@ TEST(Gossip, DelayRoundsHoldAMessageInTransit) {
   EXPECT_EQ(gossip.known(1, 0).stamp, 4);
 }
 
-TEST(Gossip, CountsOneMessagePerNeighbourAndBytesPerRecordUntilQuiet) {
+TEST(RobotRecords, CountsOneMessagePerNeighbourAndBytesPerRecordUntilQuiet) {
   // Chain 0 - 1 - 2; everyone publishes at once.
   const CommGraph graph = line_graph({0.0, 0.5, 1.0}, 0.6);
-  Gossip gossip(3, CommsDef{}, 1);
+  Team gossip(3, CommsDef{}, 1);
   for (std::size_t i = 0; i < 3; ++i) gossip.publish(i, record_at(1, static_cast<double>(i)));
-  constexpr std::int64_t kHeader = 8, kRec = RobotRecord::kWireBytes;
+  constexpr std::int64_t kHeader = kMessageHeaderBytes, kRec = SentRecord::kWireBytes;
   // Round 1: 0->1, 1->0, 1->2, 2->1, one own record each.
   EXPECT_EQ(gossip.exchange_round(graph), 4);
   EXPECT_EQ(gossip.bytes_sent(), 4 * (kHeader + kRec));
@@ -115,21 +154,21 @@ TEST(Gossip, CountsOneMessagePerNeighbourAndBytesPerRecordUntilQuiet) {
     for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(gossip.known(i, k).stamp, 1);
 }
 
-TEST(Gossip, RecordsCarryTheNumberOfEdgesTheyCrossed) {
+TEST(RobotRecords, RecordsCarryTheNumberOfEdgesTheyCrossed) {
   const CommGraph graph = line_graph(kChain, 0.6);
-  Gossip gossip(4, CommsDef{}, 1);
+  Team gossip(4, CommsDef{}, 1);
   gossip.publish(0, record_at(7, 0.0));
   for (int round = 0; round < 3; ++round) gossip.exchange_round(graph);
   for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(gossip.known(k, 0).hops, static_cast<int>(k));
 }
 
-TEST(Gossip, ARecordTravelsNoFartherThanTheHorizon) {
+TEST(RobotRecords, ARecordTravelsNoFartherThanTheHorizon) {
   // Horizon 2 on the chain 0 - 1 - 2 - 3: robots 1 and 2 hear robot 0, robot 3 never does,
   // however many rounds run, while robot 3's own record reaches robot 1 (two hops).
   CommsDef comms;
   comms.record_horizon_hops = 2;
   const CommGraph graph = line_graph(kChain, 0.6);
-  Gossip gossip(4, comms, 1);
+  Team gossip(4, comms, 1);
   for (std::size_t i = 0; i < 4; ++i) gossip.publish(i, record_at(7, static_cast<double>(i)));
   for (int round = 0; round < 10; ++round) gossip.exchange_round(graph);
   EXPECT_EQ(gossip.known(1, 0).stamp, 7);
@@ -148,21 +187,21 @@ TEST(Gossip, ARecordTravelsNoFartherThanTheHorizon) {
   EXPECT_EQ(gossip.known(3, 0).stamp, -1);
 }
 
-TEST(Gossip, RecordsAreHeldInRobotOrder) {
+TEST(RobotRecords, RecordsAreHeldInRobotOrder) {
   const CommGraph graph = line_graph({0.0, 0.5, 1.0}, 0.6);
-  Gossip gossip(3, CommsDef{}, 1);
+  Team gossip(3, CommsDef{}, 1);
   gossip.publish(2, record_at(1, 1.0));
   gossip.publish(1, record_at(1, 0.5));
   for (int round = 0; round < 3; ++round) gossip.exchange_round(graph);
   gossip.publish(0, record_at(2, 0.0));  // its own record arrives last, goes first
-  const std::vector<Gossip::Entry>& held = gossip.records_of(0);
+  const std::span<const HeardRecord> held = gossip.records_of(0);
   ASSERT_EQ(held.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(held[k].about, static_cast<std::int32_t>(k));
 }
 
-TEST(Gossip, ForgetBeforeDropsOldRecordsOfOthersButNotOwnRecord) {
+TEST(RobotRecords, ForgetBeforeDropsOldRecordsOfOthersButNotOwnRecord) {
   const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
-  Gossip gossip(2, CommsDef{}, 1);
+  Team gossip(2, CommsDef{}, 1);
   gossip.publish(0, record_at(3, 0.0));
   gossip.publish(1, record_at(5, 0.5));
   gossip.exchange_round(graph);
@@ -176,12 +215,12 @@ TEST(Gossip, ForgetBeforeDropsOldRecordsOfOthersButNotOwnRecord) {
   EXPECT_EQ(gossip.known(1, 0).stamp, 6);
 }
 
-TEST(Gossip, ClaimNewsComesOnlyWithAClaimBidOrStateChangeOrANewlyFreshRobot) {
+TEST(RobotRecords, ClaimNewsComesOnlyWithAClaimBidOrStateChangeOrANewlyFreshRobot) {
   // Robot 1 hears robot 0 over one edge. A fresher record that only moved brings no news; one
   // with another claim, bid or state does, and so does one that makes robot 0 fresh again
   // (stamped at or after the watched stamp where the held one was before it).
   const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
-  Gossip gossip(2, CommsDef{}, 1);
+  Team gossip(2, CommsDef{}, 1);
   gossip.watch_claims(0);
   EXPECT_TRUE(gossip.take_claim_news(1));  // everyone starts with news
   EXPECT_FALSE(gossip.take_claim_news(1));

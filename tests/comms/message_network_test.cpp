@@ -1,0 +1,165 @@
+// The message network, on a plain item type: one hop per round, receivers take messages in
+// ascending sender order, no message without an item, loss per sender, delay, the hop horizon,
+// dead receivers, and the message and byte counters.
+#include "endure/comms/message_network.hpp"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "endure/comms/comm_graph.hpp"
+
+namespace endure {
+namespace {
+
+// A token: who wrote it and the edges it has crossed.
+struct Token {
+  std::int32_t writer = 0;
+  std::int32_t hops = 0;
+  static constexpr std::int64_t kWireBytes = 4;
+};
+
+std::int32_t& message_hops(Token& t) {
+  return t.hops;
+}
+
+CommGraph line_graph(const std::vector<double>& xs, double range_m) {
+  std::vector<Pose> poses;
+  for (double x : xs) poses.push_back(Pose{x, 0.0, 0.0});
+  const std::vector<std::uint8_t> alive(xs.size(), 1);
+  return build_comm_graph(poses, alive, range_m);
+}
+
+// Each robot sends what it holds and has not sent yet; a delivery is logged as
+// (receiver, sender's first token writer, hops).
+struct Relay {
+  std::vector<std::vector<Token>> unsent;
+  std::vector<std::vector<Token>> received;
+  std::vector<std::uint8_t> alive;
+  explicit Relay(std::size_t n) : unsent(n), received(n), alive(n, 1) {}
+
+  void round(MessageNetwork<Token>& net, const CommGraph& graph) {
+    net.exchange_round(
+        graph, alive,
+        [&](std::size_t k, std::vector<Token>& out) {
+          out.insert(out.end(), unsent[k].begin(), unsent[k].end());
+          unsent[k].clear();
+        },
+        [&](std::size_t to, std::span<const Token> m) {
+          for (const Token& t : m) {
+            received[to].push_back(t);
+            unsent[to].push_back(t);
+          }
+        });
+  }
+};
+
+TEST(MessageNetwork, AnItemMovesOneHopPerRoundAndCountsItsHops) {
+  const CommGraph graph = line_graph({0.0, 0.5, 1.0, 1.5}, 0.6);
+  MessageNetwork<Token> net(4, CommsDef{}, 1);
+  Relay relay(4);
+  relay.unsent[0].push_back({0, 0});
+  relay.round(net, graph);
+  ASSERT_EQ(relay.received[1].size(), 1u);
+  EXPECT_EQ(relay.received[1][0].hops, 1);
+  EXPECT_TRUE(relay.received[2].empty());
+  relay.round(net, graph);
+  ASSERT_EQ(relay.received[2].size(), 1u);
+  EXPECT_EQ(relay.received[2][0].hops, 2);
+  EXPECT_TRUE(relay.received[3].empty());
+  EXPECT_EQ(net.rounds(), 2);
+}
+
+TEST(MessageNetwork, AReceiverTakesItsMessagesInAscendingSenderOrder) {
+  // Robot 1 between 0 and 2; 2 sends first in no sense: the receiver sees 0 then 2.
+  const CommGraph graph = line_graph({0.0, 0.5, 1.0}, 0.6);
+  MessageNetwork<Token> net(3, CommsDef{}, 1);
+  Relay relay(3);
+  relay.unsent[2].push_back({2, 0});
+  relay.unsent[0].push_back({0, 0});
+  relay.round(net, graph);
+  ASSERT_EQ(relay.received[1].size(), 2u);
+  EXPECT_EQ(relay.received[1][0].writer, 0);
+  EXPECT_EQ(relay.received[1][1].writer, 2);
+}
+
+TEST(MessageNetwork, CountsMessagesAndBytesAndSendsNothingEmpty) {
+  const CommGraph graph = line_graph({0.0, 0.5, 1.0}, 0.6);
+  MessageNetwork<Token> net(3, CommsDef{}, 1);
+  Relay relay(3);
+  relay.unsent[1] = {{1, 0}, {1, 0}};  // one message of two items to each of two neighbours
+  relay.round(net, graph);
+  EXPECT_EQ(net.messages_sent(), 2);
+  EXPECT_EQ(net.bytes_sent(), 2 * (kMessageHeaderBytes + 2 * Token::kWireBytes));
+  relay.unsent.assign(3, {});
+  relay.round(net, graph);  // nobody has anything: no message
+  EXPECT_EQ(net.messages_sent(), 2);
+}
+
+TEST(MessageNetwork, TheHorizonHoldsBackItemsThatTravelledIt) {
+  CommsDef comms;
+  comms.record_horizon_hops = 2;
+  const CommGraph graph = line_graph({0.0, 0.5, 1.0, 1.5}, 0.6);
+  MessageNetwork<Token> net(4, comms, 1);
+  Relay relay(4);
+  relay.unsent[0].push_back({0, 0});
+  for (int r = 0; r < 6; ++r) relay.round(net, graph);
+  EXPECT_FALSE(relay.received[2].empty());
+  EXPECT_TRUE(relay.received[3].empty());
+}
+
+TEST(MessageNetwork, LossDropsWholeMessagesAndDelayHoldsThem) {
+  const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
+  CommsDef lossy;
+  lossy.drop_probability = 1.0;
+  MessageNetwork<Token> lost(2, lossy, 1);
+  Relay a(2);
+  a.unsent[0].push_back({0, 0});
+  a.round(lost, graph);
+  EXPECT_TRUE(a.received[1].empty());
+  EXPECT_EQ(lost.messages_dropped(), 1);
+
+  CommsDef slow;
+  slow.delay_rounds = 2;
+  MessageNetwork<Token> delayed(2, slow, 1);
+  Relay b(2);
+  b.unsent[0].push_back({0, 0});
+  b.round(delayed, graph);
+  b.round(delayed, graph);
+  EXPECT_TRUE(b.received[1].empty());
+  b.round(delayed, graph);  // sent in round 1, two rounds in transit
+  EXPECT_EQ(b.received[1].size(), 1u);
+}
+
+TEST(MessageNetwork, ARobotThatDiedInTransitReceivesNothing) {
+  const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
+  CommsDef slow;
+  slow.delay_rounds = 1;
+  MessageNetwork<Token> net(2, slow, 1);
+  Relay relay(2);
+  relay.unsent[0].push_back({0, 0});
+  relay.round(net, graph);
+  relay.alive[1] = 0;
+  relay.round(net, graph);
+  EXPECT_TRUE(relay.received[1].empty());
+}
+
+TEST(MessageNetwork, LossIsTheSameForTheSameSeed) {
+  const CommGraph graph = line_graph({0.0, 0.5, 1.0}, 0.6);
+  CommsDef comms;
+  comms.drop_probability = 0.5;
+  const auto dropped = [&](std::uint64_t seed) {
+    MessageNetwork<Token> net(3, comms, seed);
+    Relay relay(3);
+    for (int r = 0; r < 50; ++r) {
+      for (std::size_t k = 0; k < 3; ++k) relay.unsent[k] = {{static_cast<std::int32_t>(k), 0}};
+      relay.round(net, graph);
+    }
+    return net.messages_dropped();
+  };
+  EXPECT_EQ(dropped(3), dropped(3));
+  EXPECT_GT(dropped(3), 0);
+}
+
+}  // namespace
+}  // namespace endure
