@@ -8,6 +8,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "endure/motion/model.hpp"
 #include "endure/policy/policy.hpp"
 #include "endure/world/world_state.hpp"
 
@@ -191,7 +192,8 @@ void register_python_policy(const std::string& name, const std::string& descript
   register_policy({name, description, PolicyKind::kWholeWorld, {}},
                   [name, maker](const PolicySetup& setup) -> std::unique_ptr<Policy> {
                     const py::gil_scoped_acquire gil;
-                    return std::make_unique<PythonPolicy>(name, (*maker)(name), setup.scenario);
+                    return std::make_unique<PythonPolicy>(name, (*maker)(name),
+                                                          setup.model.scenario());
                   });
 }
 

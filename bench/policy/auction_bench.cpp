@@ -1,4 +1,4 @@
-// One allocation round (Policy::decide: for energy-aware the gossip rounds, the auction with
+// One allocation round (Policy::decide: for energy-aware the exchange rounds, the auction with
 // re-bids and the recharging planner) on the scaled paper scene after a warm-up, per policy
 // and team size: how allocation grows with N (docs/performance.md, "Allocation at scale").
 #include <benchmark/benchmark.h>
@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "endure/comms/comm_graph.hpp"
-#include "endure/motion/path_planner.hpp"
+#include "endure/motion/model.hpp"
 #include "endure/policy/policy.hpp"
 #include "endure/sim/simulation.hpp"
 
@@ -16,18 +16,18 @@ namespace {
 
 void BM_PolicyDecide(benchmark::State& state, const char* policy_name) {
   const auto n = static_cast<std::int64_t>(state.range(0));
-  const Scenario scenario = make_scenario(scaled_paper_scenario_def(n));
+  const Model model(make_scenario(scaled_paper_scenario_def(n)));
+  const Scenario& scenario = model.scenario();
   Simulation sim(scenario, policy_name, 1);
   for (int k = 0; k < 60; ++k) sim.step();
   const WorldState world = sim.world();
   CommGraph graph;
   build_comm_graph(world.robots.pose, world.robots.alive, scenario.def().comms.comm_range_m, graph);
-  const PathPlanner planner(scenario.def().arena, scenario.def().obstacles);
-  std::unique_ptr<Policy> policy = make_policy(policy_name, scenario, 1);
+  std::unique_ptr<Policy> policy = make_policy(policy_name, model, 1);
   std::vector<Command> commands(world.robots.size());
   for (auto _ : state) {
     std::fill(commands.begin(), commands.end(), Command{});
-    policy->decide(PolicyView{scenario, world, graph, planner}, commands);
+    policy->decide(PolicyView{scenario, world, graph, model.planner()}, commands);
     benchmark::DoNotOptimize(commands.data());
   }
   state.counters["robots"] = static_cast<double>(n);

@@ -25,7 +25,7 @@ ScenarioDef one_treasure(std::vector<Pose> poses) {
 
 TEST(Cbaa, TwoRobotsBidForOneTreasureAndTheHigherBidWinsEverywhere) {
   Situation s(one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}}));  // robot 1 is closer
-  CbaaPolicy policy(s.scenario, 1);
+  CbaaPolicy policy(s.model, 1);
   const auto commands = s.decide_and_apply(policy);
   EXPECT_EQ(commands[1].kind, Command::Kind::kFetch);
   EXPECT_EQ(commands[0].kind, Command::Kind::kKeep);  // outbid, nothing else to bid on
@@ -47,7 +47,7 @@ ScenarioDef two_bidders_one_round(std::int64_t delay_rounds) {
 
 TEST(Cbaa, WithoutDelayTheConflictSettlesInTheFirstIteration) {
   Situation s(two_bidders_one_round(0));
-  CbaaPolicy policy(s.scenario, 1);
+  CbaaPolicy policy(s.model, 1);
   s.decide_and_apply(policy);
   EXPECT_EQ(claimants_of(s.world, TreasureId{0}), std::vector<RobotId>{RobotId{1}});
 }
@@ -56,7 +56,7 @@ TEST(Cbaa, DelayedListsSettleTheConflictOnlyWhenTheyArrive) {
   // The bids sent in round 1 (iteration 0) spend two extra rounds in transit: they arrive in
   // round 3, i.e. iteration 2; until then each robot holds the treasure.
   Situation s(two_bidders_one_round(2));
-  CbaaPolicy policy(s.scenario, 1);
+  CbaaPolicy policy(s.model, 1);
   for (int t = 0; t < 2; ++t) {
     s.decide_and_apply(policy);
     ++s.world.iteration;
@@ -76,7 +76,7 @@ TEST(Cbaa, ACutOffRobotAssignsItselfThenLosesItsClaimOnReconnection) {
   ScenarioDef def = one_treasure({{0.0, 0.4, 0.0}, {0.0, -0.45, 0.0}});
   def.comms.comm_range_m = 0.5;  // 0.85 m apart: cut off from each other
   Situation s(def);
-  CbaaPolicy policy(s.scenario, 1);
+  CbaaPolicy policy(s.model, 1);
   s.decide_and_apply(policy);
   ASSERT_EQ(claimants_of(s.world, TreasureId{0}).size(), 2u);  // each assigned itself
   EXPECT_EQ(policy.counters().at("self_assignments"), 2.0);
@@ -91,7 +91,7 @@ TEST(Cbaa, ACutOffRobotAssignsItselfThenLosesItsClaimOnReconnection) {
 
 TEST(Cbaa, ADeadWinnerBlocksTheTreasureOnlyUntilItsBidGoesStale) {
   Situation s(one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}}));
-  CbaaPolicy policy(s.scenario, 1);
+  CbaaPolicy policy(s.model, 1);
   s.decide_and_apply(policy);
   ASSERT_EQ(policy.claim(1), TreasureId{0});
   StepEvents events;
@@ -110,7 +110,7 @@ TEST(Cbaa, ADeadWinnerBlocksTheTreasureOnlyUntilItsBidGoesStale) {
 TEST(Cbaa, AnIdleRobotBelowTheThresholdChargesAtTheNearestStationToTheTarget) {
   Situation s(paper_with_robots({{1.0, 0.5, 0.0}}));
   s.world.robots.energy_pct[0] = 29.0;
-  CbaaPolicy policy(s.scenario, 1);
+  CbaaPolicy policy(s.model, 1);
   const auto commands = s.decide_and_apply(policy);
   ASSERT_EQ(commands[0].kind, Command::Kind::kCharge);
   EXPECT_EQ(commands[0].station, StationId{1});  // (1.3, 0.8)
@@ -119,7 +119,7 @@ TEST(Cbaa, AnIdleRobotBelowTheThresholdChargesAtTheNearestStationToTheTarget) {
 
 TEST(Cbaa, AfterAPickUpTheSiteIsAuctionedAgain) {
   Situation s(one_treasure({{0.0, 0.0, 0.0}, {0.0, -0.5, 0.0}}));  // robot 0 on the site
-  CbaaPolicy policy(s.scenario, 1);
+  CbaaPolicy policy(s.model, 1);
   s.decide_and_apply(policy);
   StepEvents events;
   resolve_arrivals(s.scenario, s.world, events);
@@ -160,7 +160,7 @@ Outcome decide_only_run(std::int64_t record_horizon_hops) {
   def.comms.delay_rounds = 1;
   def.comms.record_horizon_hops = record_horizon_hops;
   Situation s(def);
-  CbaaPolicy policy(s.scenario, 5);
+  CbaaPolicy policy(s.model, 5);
   Outcome out;
   const auto mix = [&](std::uint64_t v) { out.hash = (out.hash ^ v) * 1099511628211ull; };
   RobotColumns& r = s.world.robots;

@@ -35,7 +35,7 @@ ScenarioDef crafted_2x2() {
 
 TEST(Centralized, OptimalAssignmentBeatsGreedyOnACrafted2x2) {
   Situation optimal(crafted_2x2());
-  CentralizedPolicy policy(optimal.scenario);
+  CentralizedPolicy policy(optimal.model);
   const auto commands = optimal.decide_and_apply(policy);
   ASSERT_EQ(commands[0].kind, Command::Kind::kFetch);
   ASSERT_EQ(commands[1].kind, Command::Kind::kFetch);
@@ -53,7 +53,7 @@ TEST(Centralized, TwoRobotsOneTreasureGoesToTheHigherUtilityAndNotTwice) {
   ScenarioDef def = paper_with_robots({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}});
   def.sites.treasures = {def.sites.treasures[0]};  // (0, 0), worth 5
   Situation s(def);
-  CentralizedPolicy policy(s.scenario);
+  CentralizedPolicy policy(s.model);
   auto commands = s.decide_and_apply(policy);
   EXPECT_EQ(commands[1].kind, Command::Kind::kFetch);
   EXPECT_EQ(commands[0].kind, Command::Kind::kKeep);
@@ -65,7 +65,7 @@ TEST(Centralized, ARobotOutOfCommunicationRangeIsStillAssigned) {
   ScenarioDef def = paper_with_robots({{0.8, 0.5, 0.0}, {-1.0, 0.0, 0.0}});
   def.comms.comm_range_m = 0.3;  // no edges: global knowledge does not need them
   Situation s(def);
-  CentralizedPolicy policy(s.scenario);
+  CentralizedPolicy policy(s.model);
   const auto commands = s.decide_and_apply(policy);
   EXPECT_EQ(commands[0].kind, Command::Kind::kFetch);
   EXPECT_EQ(commands[1].kind, Command::Kind::kFetch);
@@ -75,7 +75,7 @@ TEST(Centralized, ARobotOutOfCommunicationRangeIsStillAssigned) {
 TEST(Centralized, ARobotAtTheMinimumChargesAtOnceAndTheOtherWorks) {
   Situation s(paper_with_robots({{1.0, 0.5, 0.0}, {0.0, 0.3, 0.0}}));
   s.world.robots.energy_pct[0] = s.scenario.def().policy.min_energy_pct;
-  CentralizedPolicy policy(s.scenario);
+  CentralizedPolicy policy(s.model);
   const auto commands = s.decide_and_apply(policy);
   ASSERT_EQ(commands[0].kind, Command::Kind::kCharge);
   EXPECT_EQ(commands[0].station, StationId{1});  // (1.3, 0.8): the cheaper one to reach

@@ -50,7 +50,7 @@ void drive(Situation& s, std::size_t i) {
 
 TEST(EnergyAware, TwoRobotsBidForOneTreasureTheCloserWinsAndBothAgree) {
   Situation s(one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}}));  // robot 1 is closer
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   auto commands = decide_step(s, policy);
   EXPECT_EQ(commands[1].kind, Command::Kind::kFetch);
   EXPECT_EQ(commands[1].treasure, TreasureId{0});
@@ -74,7 +74,7 @@ TEST(EnergyAware, WithSeveralRoundsPerIterationTwoBiddersSettleWithinTheIteratio
   // Four exchange rounds: the bids made after round 1 reach the other robot in round 2, so
   // the loser drops the treasure before any command is given (paper-map.md, auction).
   Situation s(one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}}));
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   const auto commands = decide_step(s, policy);
   // Re-bids between rounds carry a new record version, so they spread within the iteration.
   EXPECT_EQ(policy.known(0, 1).claim, TreasureId{0});
@@ -108,7 +108,7 @@ TEST(EnergyAware, ABidCrossingThreeHopsSettlesTheConflictOnlyWhenItArrives) {
   Situation s(three_hop_chain(1));
   set_end_energies(s);
   ASSERT_EQ(hop_distances(s.graph, 0)[3], 3);
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   // With one exchange round per iteration, robot 3's claim (made after round 1) needs rounds
   // 2, 3 and 4 to reach robot 0: until then both hold the treasure.
   for (std::int64_t t = 0; t < 3; ++t) {
@@ -124,7 +124,7 @@ TEST(EnergyAware, ABidCrossingThreeHopsSettlesTheConflictOnlyWhenItArrives) {
 TEST(EnergyAware, WithFourRoundsPerIterationTheThreeHopConflictSettlesAtOnce) {
   Situation s(three_hop_chain(4));
   set_end_energies(s);
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   const auto commands = decide_step(s, policy);
   EXPECT_EQ(policy.known(0, 3).claim, TreasureId{0});
   EXPECT_NE(commands[0].kind, Command::Kind::kFetch);
@@ -135,7 +135,7 @@ TEST(EnergyAware, ACutOffRobotAssignsItselfThenLosesItsClaimOnReconnection) {
   ScenarioDef def = one_treasure({{0.0, 0.4, 0.0}, {0.0, -0.45, 0.0}});
   def.comms.comm_range_m = 0.5;  // 0.85 m apart: cut off from each other
   Situation s(def);
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   decide_step(s, policy);
   ASSERT_EQ(claimants_of(s.world, TreasureId{0}).size(), 2u);  // each assigned itself
   EXPECT_EQ(policy.counters().at("self_assignments"), 2.0);
@@ -173,7 +173,7 @@ std::int64_t run_until_rejoined(Situation& s, EnergyAwarePolicy& policy, std::in
 
 TEST(EnergyAware, AnIdleRobotThatLostANeighbourDrivesToItsLastKnownPositionAndReconnects) {
   Situation s = lost_neighbour(true);
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   decide_step(s, policy);
   decide_step(s, policy);
   ASSERT_EQ(claimants_of(s.world, TreasureId{0}), std::vector<RobotId>{RobotId{1}});
@@ -198,7 +198,7 @@ TEST(EnergyAware, AnIdleRobotThatLostANeighbourDrivesToItsLastKnownPositionAndRe
 
 TEST(EnergyAware, WithConnectivityMaintenanceOffTheIdleRobotStaysPut) {
   Situation s = lost_neighbour(false);
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   decide_step(s, policy);
   decide_step(s, policy);
   s.world.robots.pose[2] = Pose{-0.55, 0.6, 0.0};
@@ -215,7 +215,7 @@ TEST(EnergyAware, AnIsolatedIdleRobotDrivesBackTowardTheRobotItLastHeard) {
   ScenarioDef def = one_treasure({{0.0, 0.3, 0.0}, {0.0, -0.1, 0.0}});
   def.comms.comm_range_m = 0.5;
   Situation s(def);
-  EnergyAwarePolicy policy(s.scenario, 1);
+  EnergyAwarePolicy policy(s.model, 1);
   decide_step(s, policy);
   decide_step(s, policy);
   ASSERT_EQ(claimants_of(s.world, TreasureId{0}), std::vector<RobotId>{RobotId{1}});

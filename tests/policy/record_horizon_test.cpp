@@ -32,7 +32,7 @@ TEST(RecordHorizon, ARobotBeyondTheHorizonIsNeverHeard) {
   for (const std::int64_t horizon : {0, 2}) {
     def.comms.record_horizon_hops = horizon;
     test::Situation s(def);
-    EnergyAwarePolicy policy(s.scenario, 1);
+    EnergyAwarePolicy policy(s.model, 1);
     for (int t = 0; t < 5; ++t) {
       s.decide_and_apply(policy);
       ++s.world.iteration;
@@ -61,7 +61,7 @@ TEST(RecordHorizon, ACbaaBidTravelsOnlyWithinTheHorizonOfItsBidder) {
   for (const std::int64_t horizon : {0, 2}) {
     def.comms.record_horizon_hops = horizon;
     test::Situation s(def);
-    CbaaPolicy policy(s.scenario, 1);
+    CbaaPolicy policy(s.model, 1);
     for (std::int64_t t = 0; t < kCbaaStaleIterations + 10; ++t) {
       s.decide_and_apply(policy);
       ++s.world.iteration;
@@ -85,7 +85,7 @@ TEST(RecordHorizon, CbaaForgetsABidNobodyRefreshesOnlyWithAHorizon) {
     def.comms.record_horizon_hops = horizon;
     test::Situation s(def);
     s.world.robots.energy_pct[0] = 29.0;
-    CbaaPolicy policy(s.scenario, 1);
+    CbaaPolicy policy(s.model, 1);
     s.decide_and_apply(policy);
     ASSERT_EQ(policy.belief(0, 0).winner, 1);
     StepEvents events;

@@ -31,7 +31,7 @@ TEST(PolicyTable, BuiltInRowsHaveDescriptionsAndEachNameOnce) {
 }
 
 TEST(PolicyTable, RejectsATakenNameAMissingFactoryAndAnUnknownKey) {
-  const auto make = [](const PolicySetup& s) { return make_policy("greedy", s.scenario, s.seed); };
+  const auto make = [](const PolicySetup& s) { return make_policy("greedy", s.model, s.seed); };
   EXPECT_THROW(register_policy({"greedy", "again", PolicyKind::kWholeWorld, {}}, make),
                std::invalid_argument);
   EXPECT_THROW(register_policy({"", "no name", PolicyKind::kWholeWorld, {}}, make),
@@ -53,7 +53,7 @@ TEST(PolicyTable, ARegisteredPolicyValidatesAndRuns) {
                    "the greedy baseline under another name",
                    PolicyKind::kWholeWorld,
                    {"policy.greedy_low_battery_pct"}},
-                  [](const PolicySetup& s) { return make_policy("greedy", s.scenario, s.seed); });
+                  [](const PolicySetup& s) { return make_policy("greedy", s.model, s.seed); });
   const Scenario scenario = make_scenario(def);
   const RunSummary again = run_simulation(scenario, {"", 3, 400});
   const RunSummary greedy = run_simulation(scenario, {"greedy", 3, 400});

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "endure/comms/comm_graph.hpp"
+#include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/policy/policy.hpp"
 #include "endure/scenario/scenario.hpp"
@@ -34,15 +35,17 @@ inline ScenarioDef with_literal_rates(ScenarioDef def) {
 
 /// A world and everything a policy needs to decide on it.
 struct Situation {
-  Scenario scenario;
+  Model model;
+  const Scenario& scenario;  ///< model's parts
+  const PathPlanner& planner;
   WorldState world;
-  PathPlanner planner;
   CommGraph graph;
 
   explicit Situation(const ScenarioDef& def)
-      : scenario(make_scenario(def)),
-        world(make_world(scenario, scenario.def().seed)),
-        planner(scenario.def().arena, scenario.def().obstacles) {
+      : model(make_scenario(def)),
+        scenario(model.scenario()),
+        planner(model.planner()),
+        world(make_world(scenario, scenario.def().seed)) {
     refresh_graph();
   }
   void refresh_graph() {

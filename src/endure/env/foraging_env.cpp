@@ -58,7 +58,7 @@ void ForagingEnv::reset(std::uint64_t seed) {
   sim_ = std::make_unique<Simulation>(
       scenario_,
       [&external](const PolicySetup& setup) {
-        auto policy = std::make_unique<ExternalCommands>(setup.scenario.robot_count());
+        auto policy = std::make_unique<ExternalCommands>(setup.model.scenario().robot_count());
         external = policy.get();
         return policy;
       },

@@ -3,4 +3,5 @@ list(APPEND ENDURE_SOURCES
   motion/robotarium_profile.cpp
   motion/robotarium.cpp
   motion/path_planner.cpp
+  motion/model.cpp
 )

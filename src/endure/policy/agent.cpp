@@ -4,17 +4,18 @@
 #include <utility>
 
 #include "endure/comms/comm_graph.hpp"
-#include "endure/scenario/scenario.hpp"
+#include "endure/motion/model.hpp"
 
 namespace endure {
 
 AgentPolicy::AgentPolicy(std::string name, const PolicySetup& setup, const AgentFactory& make_agent)
     : name_(std::move(name)),
-      network_(setup.scenario.robot_count(), setup.scenario.def().comms, setup.seed),
-      rounds_per_iteration_(setup.scenario.def().comms.rounds_per_iteration) {
-  agents_.reserve(setup.scenario.robot_count());
-  books_.reserve(setup.scenario.robot_count());
-  for (std::size_t i = 0; i < setup.scenario.robot_count(); ++i) {
+      network_(setup.model.scenario().robot_count(), setup.model.scenario().def().comms,
+               setup.seed),
+      rounds_per_iteration_(setup.model.scenario().def().comms.rounds_per_iteration) {
+  agents_.reserve(setup.model.scenario().robot_count());
+  books_.reserve(setup.model.scenario().robot_count());
+  for (std::size_t i = 0; i < setup.model.scenario().robot_count(); ++i) {
     books_.emplace_back(i);
     agents_.push_back(make_agent(setup, i));
     if (!agents_.back()) throw std::invalid_argument("policy " + name_ + ": factory made no agent");

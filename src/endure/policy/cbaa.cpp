@@ -30,6 +30,7 @@
 #include <iterator>
 
 #include "endure/comms/comm_graph.hpp"
+#include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
@@ -101,10 +102,10 @@ bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now, bool keep
 
 }  // namespace
 
-CbaaPolicy::CbaaPolicy(const Scenario& scenario, std::uint64_t seed)
-    : agents_(scenario.robot_count()),
-      network_(scenario.robot_count(), scenario.def().comms, seed),
-      record_horizon_hops_(scenario.def().comms.record_horizon_hops) {}
+CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed)
+    : agents_(model.scenario().robot_count()),
+      network_(model.scenario().robot_count(), model.def().comms, seed),
+      record_horizon_hops_(model.def().comms.record_horizon_hops) {}
 
 const CbaaEntry& CbaaPolicy::belief(std::size_t i, std::size_t j) const {
   const std::vector<CbaaHeldEntry>& list = agents_[i].list;

@@ -63,7 +63,7 @@ inline std::int32_t& message_hops(CbaaHeldEntry& sent) {
 
 class CbaaPolicy final : public Policy {
  public:
-  CbaaPolicy(const Scenario& scenario, std::uint64_t seed);
+  CbaaPolicy(const Model& model, std::uint64_t seed);
   std::string_view name() const override { return "cbaa"; }
   void decide(const PolicyView& view, std::vector<Command>& commands) override;
   PolicyCounters counters() const override;

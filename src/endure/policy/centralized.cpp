@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "endure/energy/energy.hpp"
+#include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/policy/hungarian.hpp"
 #include "endure/scenario/scenario.hpp"
@@ -22,10 +23,14 @@
 
 namespace endure {
 
-CentralizedPolicy::CentralizedPolicy(const Scenario& scenario)
-    : tracks_(scenario.robot_count()),
-      near_(scenario.robot_count()),
-      options_(scenario.robot_count()) {}
+CentralizedPolicy::CentralizedPolicy(const Model& model)
+    : tracks_(model.scenario().robot_count()),
+      near_(model.scenario().robot_count()),
+      options_(model.scenario().robot_count()) {
+  const std::vector<EnergyEstimates> seeds =
+      seed_estimates_for_team(model.scenario(), model.planner());
+  for (std::size_t i = 0; i < tracks_.size(); ++i) tracks_[i].estimates = seeds[i];
+}
 
 bool CentralizedPolicy::feasible(std::size_t i, TreasureId j) const {
   const std::vector<std::int32_t>& near = near_[i];
@@ -226,11 +231,6 @@ void CentralizedPolicy::assign_treasures(const PolicyView& view,
 void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& commands) {
   const RobotColumns& r = view.world.robots;
   const std::size_t n = r.size();
-  if (!initialized_) {
-    const std::vector<EnergyEstimates> seeds = seed_estimates_for_team(view.scenario, view.planner);
-    for (std::size_t i = 0; i < n; ++i) tracks_[i].estimates = seeds[i];
-    initialized_ = true;
-  }
   gather_team_state(view);
   std::vector<std::size_t> pool;
   for (std::size_t i = 0; i < n; ++i) {

@@ -18,7 +18,7 @@ namespace endure {
 /// utility; robots left without a feasible task park beside a station (as energy-aware does).
 class CentralizedPolicy final : public Policy {
  public:
-  explicit CentralizedPolicy(const Scenario& scenario);
+  explicit CentralizedPolicy(const Model& model);
   std::string_view name() const override { return "centralized"; }
   void decide(const PolicyView& view, std::vector<Command>& commands) override;
   PolicyCounters counters() const override;
@@ -50,7 +50,6 @@ class CentralizedPolicy final : public Policy {
   void gather_team_state(const PolicyView& view);
   double owed_wait(std::size_t i, StationId s) const;
 
-  bool initialized_ = false;
   TeamState team_;
   mutable std::vector<std::int32_t> near_stations_;  ///< scratch of best_station()
   std::vector<Track> tracks_;

@@ -18,6 +18,7 @@
 
 #include "endure/comms/comm_graph.hpp"
 #include "endure/energy/energy.hpp"
+#include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
@@ -85,14 +86,17 @@ Vec2 sidestep_goal(Vec2 p, double away_rad, double noise_rad, double reach_m,
 
 }  // namespace
 
-EnergyAwarePolicy::EnergyAwarePolicy(const Scenario& scenario, std::uint64_t seed)
-    : network_(scenario.robot_count(), scenario.def().comms, seed) {
-  const std::size_t n = scenario.robot_count();
+EnergyAwarePolicy::EnergyAwarePolicy(const Model& model, std::uint64_t seed)
+    : network_(model.scenario().robot_count(), model.def().comms, seed) {
+  const std::size_t n = model.scenario().robot_count();
+  const std::vector<EnergyEstimates> seeds =
+      seed_estimates_for_team(model.scenario(), model.planner());
   agents_.reserve(n);
   books_.reserve(n);
   for (std::size_t i = 0; i < n; ++i) books_.emplace_back(i);
   for (std::size_t i = 0; i < n; ++i)
     agents_.emplace_back(Rng(seed, RngPurpose::kDeadlockNoise, i));
+  for (std::size_t i = 0; i < n; ++i) agents_[i].estimates = seeds[i];
 }
 
 bool EnergyAwarePolicy::fresh(std::size_t i, std::size_t k, std::int64_t now) const {
@@ -699,11 +703,6 @@ void EnergyAwarePolicy::track_deadlock_resolution(const PolicyView& view) {
 void EnergyAwarePolicy::decide(const PolicyView& view, std::vector<Command>& commands) {
   const RobotColumns& r = view.world.robots;
   const std::size_t n = r.size();
-  if (!initialized_) {
-    const std::vector<EnergyEstimates> seeds = seed_estimates_for_team(view.scenario, view.planner);
-    for (std::size_t i = 0; i < n; ++i) agents_[i].estimates = seeds[i];
-    initialized_ = true;
-  }
   if (view.scenario.def().comms.record_horizon_hops > 0)
     for (RecordBook& book : books_) book.forget_before(view.world.iteration - kForgetIterations);
   // (1) Own bookkeeping and the recharging planner, on last iteration's knowledge.

@@ -32,7 +32,7 @@ inline constexpr double kResidentRadiusM = 0.8;
 
 class EnergyAwarePolicy final : public Policy {
  public:
-  EnergyAwarePolicy(const Scenario& scenario, std::uint64_t seed);
+  EnergyAwarePolicy(const Model& model, std::uint64_t seed);
   std::string_view name() const override { return "energy-aware"; }
   void decide(const PolicyView& view, std::vector<Command>& commands) override;
   PolicyCounters counters() const override;
@@ -111,7 +111,6 @@ class EnergyAwarePolicy final : public Policy {
     std::int64_t check_from, check_until;
   };
 
-  bool initialized_ = false;
   MessageNetwork<SentRecord> network_;
   std::vector<RecordBook> books_;  ///< what each robot knows of the others
   std::vector<Agent> agents_;

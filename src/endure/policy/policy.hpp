@@ -18,6 +18,7 @@ namespace endure {
 
 class Scenario;
 class PathPlanner;
+class Model;
 struct WorldState;
 struct CommGraph;
 
@@ -59,10 +60,10 @@ struct PolicyInfo {
   std::vector<std::string> parameter_keys;
 };
 
-/// What a policy is made from: the validated scenario of the run and the run's seed (which keys
-/// its random streams).
+/// What a policy is made from: the run's static model (scenario, planner, profile; built once,
+/// outliving the policy) and the run's seed (which keys its random streams).
 struct PolicySetup {
-  const Scenario& scenario;
+  const Model& model;
   std::uint64_t seed;
 };
 
@@ -86,7 +87,6 @@ bool is_policy_name(std::string_view name);
 
 /// A new policy for one run. Throws std::invalid_argument for a name not in the table
 /// (validate() rejects such names first).
-std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scenario,
-                                    std::uint64_t seed);
+std::unique_ptr<Policy> make_policy(std::string_view name, const Model& model, std::uint64_t seed);
 
 }  // namespace endure

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "endure/motion/model.hpp"
 #include "endure/policy/cbaa.hpp"
 #include "endure/policy/centralized.hpp"
 #include "endure/policy/energy_aware.hpp"
@@ -32,27 +33,25 @@ std::vector<PolicyEntry> built_in_policies() {
          "policy.recharge_planner", "policy.greedy_low_battery_pct", "policy.deadlock_avoidance",
          "policy.deadlock_distance_m", "policy.deadlock_time_s", "policy.deadlock_noise_rad",
          "policy.escape_time_s", "policy.connectivity_maintenance"}},
-       [](const PolicySetup& s) {
-         return std::make_unique<EnergyAwarePolicy>(s.scenario, s.seed);
-       }},
+       [](const PolicySetup& s) { return std::make_unique<EnergyAwarePolicy>(s.model, s.seed); }},
       {{"greedy",
         "the paper's baseline: nearest free treasure, recharge at a fixed threshold",
         w,
         {"policy.greedy_low_battery_pct", "policy.greedy_charge_target_pct"}},
-       [](const PolicySetup& s) { return std::make_unique<GreedyBaseline>(s.scenario); }},
+       [](const PolicySetup& s) { return std::make_unique<GreedyBaseline>(s.model.scenario()); }},
       {{"cbaa",
         "consensus-based auction (Choi et al. 2009) on the paper's utilities, fixed-threshold "
         "recharging",
         k,
         {"policy.value_weight", "policy.min_energy_pct", "policy.arrival_reserve_pct",
          "policy.cbaa_low_battery_pct", "policy.cbaa_charge_target_pct"}},
-       [](const PolicySetup& s) { return std::make_unique<CbaaPolicy>(s.scenario, s.seed); }},
+       [](const PolicySetup& s) { return std::make_unique<CbaaPolicy>(s.model, s.seed); }},
       {{"centralized",
         "optimal assignment (Hungarian) of the paper's utilities over the true world state",
         w,
         {"policy.value_weight", "policy.min_energy_pct", "policy.arrival_reserve_pct",
          "policy.recharge_planner", "policy.greedy_low_battery_pct"}},
-       [](const PolicySetup& s) { return std::make_unique<CentralizedPolicy>(s.scenario); }},
+       [](const PolicySetup& s) { return std::make_unique<CentralizedPolicy>(s.model); }},
   };
 }
 
@@ -134,8 +133,7 @@ bool is_policy_name(std::string_view name) {
   return find_locked(t, name) != nullptr;
 }
 
-std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scenario,
-                                    std::uint64_t seed) {
+std::unique_ptr<Policy> make_policy(std::string_view name, const Model& model, std::uint64_t seed) {
   PolicyFactory make;
   {
     PolicyTable& t = table();
@@ -144,7 +142,7 @@ std::unique_ptr<Policy> make_policy(std::string_view name, const Scenario& scena
     if (!e) throw std::invalid_argument("unknown policy: " + std::string(name));
     make = e->make;
   }
-  std::unique_ptr<Policy> policy = make(PolicySetup{scenario, seed});
+  std::unique_ptr<Policy> policy = make(PolicySetup{model, seed});
   if (!policy) throw std::invalid_argument("policy " + std::string(name) + ": factory made none");
   return policy;
 }

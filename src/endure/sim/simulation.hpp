@@ -1,6 +1,7 @@
-// Simulation: owns the Scenario, the WorldState, the Policy and the per-run buffers, and
-// advances the world one Robotarium iteration (0.033 s) at a time. Simulation::step() is the
-// whole loop on one screen (design.md); each stage is a free function that can be tested alone.
+// Simulation: owns the Model (scenario, planner, profile), the WorldState, the Policy and the
+// per-run buffers, and advances the world one Robotarium iteration (0.033 s) at a time.
+// Simulation::step() is the whole loop on one screen (design.md); each stage is a free function
+// that can be tested alone.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "endure/comms/comm_graph.hpp"
+#include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/motion/robotarium.hpp"
 #include "endure/motion/robotarium_profile.hpp"
@@ -33,11 +35,12 @@ class Simulation {
   /// in debug and sanitizer builds, every world invariant (world/invariants.hpp).
   void step();
 
-  const Scenario& scenario() const { return scenario_; }
+  const Model& model() const { return *model_; }
+  const Scenario& scenario() const { return model_->scenario(); }
   const WorldState& world() const { return world_; }
   const StepEvents& events() const { return events_; }
   const CommGraph& graph() const { return graph_; }
-  const PathPlanner& planner() const { return planner_; }
+  const PathPlanner& planner() const { return model_->planner(); }
   const Policy& policy() const { return *policy_; }
   const ViolationCounts& violations() const { return violations_; }
   const BarrierStats& barrier_stats() const { return barrier_stats_; }
@@ -48,11 +51,9 @@ class Simulation {
   std::uint64_t seed() const { return seed_; }
 
  private:
-  Scenario scenario_;
-  RobotariumProfile profile_;
+  std::shared_ptr<const Model> model_;  ///< on the heap: the policy keeps a reference to it
   std::uint64_t seed_;
   WorldState world_;
-  PathPlanner planner_;
   UnicycleBarrier barrier_;
   std::unique_ptr<Policy> policy_;
   FaultSchedule faults_;
