@@ -108,40 +108,44 @@ TEST(MessageNetwork, TheHorizonHoldsBackItemsThatTravelledIt) {
   EXPECT_TRUE(relay.received[3].empty());
 }
 
-TEST(MessageNetwork, LossDropsWholeMessagesAndDelayHoldsThem) {
-  const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
+// Two robots in range; robot 0 has one token to send.
+struct Pair {
+  CommGraph graph = line_graph({0.0, 0.5}, 0.6);
+  MessageNetwork<Token> net;
+  Relay relay{2};
+  explicit Pair(const CommsDef& comms) : net(2, comms, 1) { relay.unsent[0].push_back({0, 0}); }
+  void round() { relay.round(net, graph); }
+  bool heard() const { return !relay.received[1].empty(); }
+};
+
+TEST(MessageNetwork, LossDropsWholeMessages) {
   CommsDef lossy;
   lossy.drop_probability = 1.0;
-  MessageNetwork<Token> lost(2, lossy, 1);
-  Relay a(2);
-  a.unsent[0].push_back({0, 0});
-  a.round(lost, graph);
-  EXPECT_TRUE(a.received[1].empty());
-  EXPECT_EQ(lost.messages_dropped(), 1);
+  Pair p(lossy);
+  p.round();
+  EXPECT_FALSE(p.heard());
+  EXPECT_EQ(p.net.messages_dropped(), 1);
+}
 
+TEST(MessageNetwork, DelayHoldsAMessageInTransit) {
   CommsDef slow;
   slow.delay_rounds = 2;
-  MessageNetwork<Token> delayed(2, slow, 1);
-  Relay b(2);
-  b.unsent[0].push_back({0, 0});
-  b.round(delayed, graph);
-  b.round(delayed, graph);
-  EXPECT_TRUE(b.received[1].empty());
-  b.round(delayed, graph);  // sent in round 1, two rounds in transit
-  EXPECT_EQ(b.received[1].size(), 1u);
+  Pair p(slow);
+  p.round();
+  p.round();
+  EXPECT_FALSE(p.heard());
+  p.round();  // sent in round 1, two rounds in transit
+  EXPECT_TRUE(p.heard());
 }
 
 TEST(MessageNetwork, ARobotThatDiedInTransitReceivesNothing) {
-  const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
   CommsDef slow;
   slow.delay_rounds = 1;
-  MessageNetwork<Token> net(2, slow, 1);
-  Relay relay(2);
-  relay.unsent[0].push_back({0, 0});
-  relay.round(net, graph);
-  relay.alive[1] = 0;
-  relay.round(net, graph);
-  EXPECT_TRUE(relay.received[1].empty());
+  Pair p(slow);
+  p.round();
+  p.relay.alive[1] = 0;
+  p.round();
+  EXPECT_FALSE(p.heard());
 }
 
 TEST(MessageNetwork, LossIsTheSameForTheSameSeed) {

@@ -11,4 +11,5 @@ endure_add_test(policy
   record_horizon_test.cpp
   registry_test.cpp
   robot_records_test.cpp
+  agent_view_test.cpp
 )

@@ -1,12 +1,18 @@
 // Agents: a distributed policy written as one object per robot. An agent sees only its
-// AgentView: its own robot as the robot senses itself, the static scenario and planner, the
-// records that reached it over the communication graph, and its current neighbours. Nothing in
-// the view names another robot's true state or a station's state.
+// AgentView: its own robot as the robot senses itself, the static model (scenario and planner),
+// the messages that reached it over the communication graph, its current neighbours and the
+// stations' service status. Nothing in the view names another robot's true state or a
+// station's occupancy: what an agent knows of others it learns from their messages.
 //
-// AgentPolicy hosts one agent per robot. Each iteration, every alive robot's agent decides and
-// fills the record its robot broadcasts; then the records travel comms.rounds_per_iteration
-// exchange rounds over the graph (comms/message_network.hpp: hop by hop, with loss, delay and the
-// record horizon), so what an agent hears at iteration t was written at t-1 or before.
+// What a robot can know of the stations (docs/paper-map.md, "Station status is global
+// knowledge"): whether each is in service, as the stations report it over a channel of their
+// own; and, of its own charge, whether its station has given it the pad (the station calls the
+// robot it serves). Who else charges, queues or heads where it learns only from records.
+//
+// AgentHost (agent_host.hpp) runs one agent per robot over the one message network. This header
+// also holds the simplest kind of agent, `Agent`, for policies written outside endure: each
+// iteration it decides once and fills the record its robot broadcasts (policy/robot_records.hpp),
+// and what it hears at iteration t was written at t-1 or before.
 #pragma once
 
 #include <cstdint>
@@ -16,7 +22,6 @@
 #include <string>
 #include <vector>
 
-#include "endure/comms/message_network.hpp"
 #include "endure/core/vec2.hpp"
 #include "endure/policy/policy.hpp"
 #include "endure/policy/robot_records.hpp"
@@ -31,6 +36,10 @@ struct OwnRobot {
   RobotState state = RobotState::kIdle;
   Task task;
   TreasureId carrying;  ///< the site its load came from, or invalid
+  BinId bin;            ///< where it delivers its load (chosen at pick-up)
+  Detour detour = Detour::kNone;
+  Vec2 detour_goal_m;
+  bool holds_pad = false;  ///< its charge station has given it the pad (charging or called)
 };
 
 /// Everything one agent may read in one iteration.
@@ -40,11 +49,14 @@ struct AgentView {
   const Scenario& scenario;  ///< the static model: sites, stations, parameters
   const PathPlanner& planner;
   OwnRobot own;
-  /// The freshest record it holds of each robot it has heard of, by robot id, its own
-  /// included (RobotRecord::stamp says when its writer wrote it).
+  /// Record agents: the freshest record it holds of each robot it has heard of, by robot id,
+  /// its own included (RobotRecord::stamp says when its writer wrote it). Empty for agents
+  /// that keep what they hear themselves.
   std::span<const HeardRecord> heard;
   /// The robots within communication range now, ascending.
   std::span<const std::int32_t> neighbours;
+  /// Per station, 1 while it is in service (the stations' own status report).
+  std::span<const std::uint8_t> stations_in_service;
 };
 
 class Agent {
@@ -62,25 +74,13 @@ class Agent {
 using AgentFactory =
     std::function<std::unique_ptr<Agent>(const PolicySetup& setup, std::size_t robot)>;
 
-/// A distributed policy: one agent per robot and the message network between them. Counts
-/// the network's messages, bytes, drops and exchange rounds.
-class AgentPolicy final : public Policy {
- public:
-  AgentPolicy(std::string name, const PolicySetup& setup, const AgentFactory& make_agent);
-  std::string_view name() const override { return name_; }
-  void decide(const PolicyView& view, std::vector<Command>& commands) override;
-  PolicyCounters counters() const override;
-
- private:
-  std::string name_;
-  MessageNetwork<SentRecord> network_;
-  std::vector<RecordBook> books_;  ///< what each robot has heard
-  std::vector<std::unique_ptr<Agent>> agents_;
-  std::int64_t rounds_per_iteration_;
-};
+/// A distributed policy of the agents `make_agent` builds, hosted by AgentHost with a record
+/// book per robot.
+std::unique_ptr<Policy> make_agent_policy(std::string name, const PolicySetup& setup,
+                                          const AgentFactory& make_agent);
 
 /// Registers a distributed policy made of the agents `make_agent` builds (register_policy
-/// with kind kDistributed and an AgentPolicy factory).
+/// with kind kDistributed and a make_agent_policy factory).
 void register_agent_policy(PolicyInfo info, AgentFactory make_agent);
 
 }  // namespace endure

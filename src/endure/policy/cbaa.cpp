@@ -102,42 +102,20 @@ bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now, bool keep
 
 }  // namespace
 
-CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed)
-    : agents_(model.scenario().robot_count()),
-      network_(model.scenario().robot_count(), model.def().comms, seed),
-      record_horizon_hops_(model.def().comms.record_horizon_hops) {}
-
-const CbaaEntry& CbaaPolicy::belief(std::size_t i, std::size_t j) const {
-  const std::vector<CbaaHeldEntry>& list = agents_[i].list;
-  const auto treasure = static_cast<std::int32_t>(j);
-  const auto it = std::lower_bound(list.begin(), list.end(), treasure, site_before);
-  return it != list.end() && it->treasure == treasure ? it->entry : kNoEntry;
-}
-
-void CbaaPolicy::give_up_claim(std::size_t i, std::int64_t now) {
-  Agent& a = agents_[i];
-  if (!a.claim.valid()) return;
-  CbaaEntry* e = find_entry(a.list, site_of(a.claim));
-  if (e != nullptr && e->winner == static_cast<std::int32_t>(i)) {
-    *e = CbaaEntry{e->epoch + 1, 0.0, now, -1, 0};  // auction the site afresh
-    a.changed = true;
-  }
-  a.claim = TreasureId{};
-  ++claim_changes_;
-}
-
-void CbaaPolicy::forget_before(std::int64_t stamp) {
-  for (Agent& a : agents_)
-    std::erase_if(a.list, [&](const CbaaHeldEntry& e) { return e.entry.stamp < stamp; });
-}
-
 namespace {
 
-StationId nearest_in_service(const PolicyView& view, Vec2 p) {
+// Scratch of receive() and bundle_phase() (no allocation per call).
+thread_local std::vector<CbaaHeldEntry> additions;  // entries new to a receiver
+thread_local std::vector<CbaaHeldEntry> merged;     // a receiver's list with the additions
+thread_local std::vector<std::uint8_t> allowed;     // the options a bid may take
+
+// The nearest station in service by the stations' own report (docs/paper-map.md); invalid
+// with every station out.
+StationId nearest_in_service(const AgentView& view, Vec2 p) {
   const auto& stations = view.scenario.def().sites.stations;
   StationId best;
   for (std::size_t k = 0; k < stations.size(); ++k)
-    if (view.world.stations[k].in_service &&
+    if (view.stations_in_service[k] &&
         (!best.valid() ||
          norm_sq(stations[k].position_m - p) < norm_sq(stations[best.index()].position_m - p)))
       best = StationId{k};
@@ -146,161 +124,147 @@ StationId nearest_in_service(const PolicyView& view, Vec2 p) {
 
 }  // namespace
 
-void CbaaPolicy::start_iteration(const PolicyView& view, std::size_t i,
-                                 std::vector<Command>& commands) {
-  const ScenarioDef& def = view.scenario.def();
-  const RobotColumns& r = view.world.robots;
-  const std::int64_t now = view.world.iteration;
-  Agent& a = agents_[i];
-  // Only the sites within energy reach can be feasible, so only those are scored.
-  const Vec2 p = r.pose[i].position();
-  view.scenario.treasures_within(p, energy_reach_m(view.scenario, i, r.energy_pct[i]), a.near);
-  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], 0.0, a.near,
-                         a.options);
-  if (r.carrying[i].valid()) give_up_claim(i, now);  // picked up: the task is done
-  a.bidding = !r.carrying[i].valid() && r.task[i].kind != Task::Kind::kCharge;
-  // The fixed threshold, checked only by an available robot (it finishes a task it holds).
-  const bool available = a.bidding && r.task[i].kind == Task::Kind::kNone;
-  const bool low = r.energy_pct[i] < def.policy.cbaa_low_battery_pct;
-  const bool stuck = best_option(a.options) < 0 &&
-                     r.energy_pct[i] < def.policy.cbaa_charge_target_pct - kCbaaTopUpMarginPct;
-  // The nearest station in service (station status is known to all, docs/paper-map.md); with
-  // every station out the robot carries on.
-  const StationId s =
-      available && (low || stuck) ? nearest_in_service(view, r.pose[i].position()) : StationId{};
-  if (s.valid()) {
-    give_up_claim(i, now);
-    commands[i] = Command::charge(s, def.policy.cbaa_charge_target_pct);
-    a.bidding = false;
-    ++recharges_;
-    return;
-  }
-  if (!a.bidding || !a.claim.valid()) return;
-  CbaaEntry* e = find_entry(a.list, site_of(a.claim));
-  if (e != nullptr && e->winner == static_cast<std::int32_t>(i)) {
-    e->stamp = now;  // confirm the bid, so others keep trusting it
-    a.changed = true;
-  }
+CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed)
+    : AgentHost("cbaa", model, seed, [](std::size_t i) { return CbaaAgent(i); }) {}
+
+const CbaaEntry& CbaaAgent::belief(std::size_t j) const {
+  const auto treasure = static_cast<std::int32_t>(j);
+  const auto it = std::lower_bound(list_.begin(), list_.end(), treasure, site_before);
+  return it != list_.end() && it->treasure == treasure ? it->entry : kNoEntry;
 }
 
-bool CbaaPolicy::bundle_phase(std::size_t i, std::int64_t now) {
-  Agent& a = agents_[i];
-  if (!a.bidding) return false;
-  const auto id = static_cast<std::int32_t>(i);
-  const TreasureId before = a.claim;
-  if (a.claim.valid()) {
-    const CbaaEntry* e = find_entry(a.list, site_of(a.claim));
+void CbaaAgent::give_up_claim(std::int64_t now) {
+  if (!claim_.valid()) return;
+  CbaaEntry* e = find_entry(list_, site_of(claim_));
+  if (e != nullptr && e->winner == static_cast<std::int32_t>(self_)) {
+    *e = CbaaEntry{e->epoch + 1, 0.0, now, -1, 0};  // auction the site afresh
+    changed_ = true;
+  }
+  claim_ = TreasureId{};
+  ++claim_changes_;
+}
+
+Command CbaaAgent::begin(const AgentView& view) {
+  const ScenarioDef& def = view.scenario.def();
+  const OwnRobot& own = view.own;
+  const std::int64_t now = view.iteration;
+  now_ = now;
+  keep_shortest_ = def.comms.record_horizon_hops > 0;
+  if (def.comms.record_horizon_hops > 0)
+    std::erase_if(
+        list_, [&](const CbaaHeldEntry& e) { return e.entry.stamp < now - kCbaaForgetIterations; });
+  Command command;
+  // Only the sites within energy reach can be feasible, so only those are scored.
+  const Vec2 p = own.pose.position();
+  view.scenario.treasures_within(p, energy_reach_m(view.scenario, self_, own.energy_pct), near_);
+  evaluate_treasure_list(view.scenario, view.planner, self_, p, own.energy_pct, 0.0, near_,
+                         options_);
+  if (own.carrying.valid()) give_up_claim(now);  // picked up: the task is done
+  bidding_ = !own.carrying.valid() && own.task.kind != Task::Kind::kCharge;
+  // The fixed threshold, checked only by an available robot (it finishes a task it holds).
+  const bool available = bidding_ && own.task.kind == Task::Kind::kNone;
+  const bool low = own.energy_pct < def.policy.cbaa_low_battery_pct;
+  const bool stuck = best_option(options_) < 0 &&
+                     own.energy_pct < def.policy.cbaa_charge_target_pct - kCbaaTopUpMarginPct;
+  // With every station out the robot carries on.
+  const StationId s = available && (low || stuck) ? nearest_in_service(view, p) : StationId{};
+  if (s.valid()) {
+    give_up_claim(now);
+    command = Command::charge(s, def.policy.cbaa_charge_target_pct);
+    bidding_ = false;
+    ++recharges_;
+  } else if (bidding_ && claim_.valid()) {
+    CbaaEntry* e = find_entry(list_, site_of(claim_));
+    if (e != nullptr && e->winner == static_cast<std::int32_t>(self_)) {
+      e->stamp = now;  // confirm the bid, so others keep trusting it
+      changed_ = true;
+    }
+  }
+  changed_ = true;  // each iteration opens with every list sent once
+  const TreasureId before = claim_;
+  bundle_phase(now);
+  if (claim_ != before && view.neighbours.empty()) ++self_assignments_;
+  return command;
+}
+
+bool CbaaAgent::bundle_phase(std::int64_t now) {
+  if (!bidding_) return false;
+  const auto id = static_cast<std::int32_t>(self_);
+  const TreasureId before = claim_;
+  if (claim_.valid()) {
+    const CbaaEntry* e = find_entry(list_, site_of(claim_));
     if (e == nullptr || e->winner != id) {
-      a.claim = TreasureId{};  // outbid: release and bid again
+      claim_ = TreasureId{};  // outbid: release and bid again
       ++claim_changes_;
     }
   }
-  if (a.claim.valid()) return a.claim != before;
+  if (claim_.valid()) return claim_ != before;
   // Both lists ascend by site, so one walk pairs each option with the entry for its site.
-  allowed_.assign(a.options.size(), 0);
-  auto held_it = a.list.cbegin();
-  for (std::size_t m = 0; m < a.options.size(); ++m) {
-    const std::int32_t j = a.near[m];
-    while (held_it != a.list.cend() && held_it->treasure < j) ++held_it;
+  allowed.assign(options_.size(), 0);
+  auto held_it = list_.cbegin();
+  for (std::size_t m = 0; m < options_.size(); ++m) {
+    const std::int32_t j = near_[m];
+    while (held_it != list_.cend() && held_it->treasure < j) ++held_it;
     const CbaaEntry& e =
-        held_it != a.list.cend() && held_it->treasure == j ? held_it->entry : kNoEntry;
-    allowed_[m] = outbids(a.options[m].utility, id, e, now) ? 1 : 0;
+        held_it != list_.cend() && held_it->treasure == j ? held_it->entry : kNoEntry;
+    allowed[m] = outbids(options_[m].utility, id, e, now) ? 1 : 0;
   }
-  const std::int64_t best = best_option(a.options, allowed_);
-  if (best < 0) return a.claim != before;
+  const std::int64_t best = best_option(options_, allowed);
+  if (best < 0) return claim_ != before;
   const auto m = static_cast<std::size_t>(best);
-  CbaaEntry& e = entry_for(a.list, a.near[m]);
-  e = CbaaEntry{e.epoch, a.options[m].utility, now, id, 0};
-  a.claim = a.options[m].treasure;
-  a.changed = true;
+  CbaaEntry& e = entry_for(list_, near_[m]);
+  e = CbaaEntry{e.epoch, options_[m].utility, now, id, 0};
+  claim_ = options_[m].treasure;
+  changed_ = true;
   ++claim_changes_;
-  return a.claim != before;
+  return claim_ != before;
 }
 
-void CbaaPolicy::consensus_round(const PolicyView& view) {
-  // An agent sends its list when it changed since it last sent it.
-  const std::int64_t now = view.world.iteration;
-  network_.exchange_round(
-      view.graph, view.world.robots.alive,
-      [&](std::size_t k, std::vector<CbaaHeldEntry>& out) {
-        Agent& a = agents_[k];
-        if (!a.changed) return;
-        a.changed = false;
-        a.sent_claim = a.claim;
-        out.insert(out.end(), a.list.begin(), a.list.end());
-      },
-      [&](std::size_t to, std::span<const CbaaHeldEntry> entries) { deliver(to, entries, now); });
+void CbaaAgent::collect(std::vector<CbaaHeldEntry>& out) {
+  if (!changed_) return;
+  changed_ = false;
+  sent_claim_ = claim_;
+  out.insert(out.end(), list_.begin(), list_.end());
 }
 
-void CbaaPolicy::deliver(std::size_t to, std::span<const CbaaHeldEntry> entries, std::int64_t now) {
-  Agent& receiver = agents_[to];
-  const bool keep_shortest = record_horizon_hops_ > 0;
-  // Both lists ascend by site: merge the entries the receiver holds in place, collect the rest.
-  additions_.clear();
-  auto mine = receiver.list.begin();
+void CbaaAgent::receive(std::span<const CbaaHeldEntry> entries) {
+  // Both lists ascend by site: merge the entries it holds in place, collect the rest.
+  additions.clear();
+  auto mine = list_.begin();
   for (const CbaaHeldEntry& theirs : entries) {
-    while (mine != receiver.list.end() && mine->treasure < theirs.treasure) ++mine;
-    if (mine != receiver.list.end() && mine->treasure == theirs.treasure) {
-      receiver.changed |= merge(mine->entry, theirs.entry, now, keep_shortest);
+    while (mine != list_.end() && mine->treasure < theirs.treasure) ++mine;
+    if (mine != list_.end() && mine->treasure == theirs.treasure) {
+      changed_ |= merge(mine->entry, theirs.entry, now_, keep_shortest_);
       continue;
     }
     CbaaHeldEntry added{theirs.treasure, CbaaEntry{}};
-    if (merge(added.entry, theirs.entry, now, keep_shortest)) additions_.push_back(added);
+    if (merge(added.entry, theirs.entry, now_, keep_shortest_)) additions.push_back(added);
   }
-  if (additions_.empty()) return;
-  receiver.changed = true;
-  merged_.clear();
-  std::merge(receiver.list.begin(), receiver.list.end(), additions_.begin(), additions_.end(),
-             std::back_inserter(merged_), [](const CbaaHeldEntry& a, const CbaaHeldEntry& b) {
-               return a.treasure < b.treasure;
-             });
-  receiver.list.swap(merged_);
+  if (additions.empty()) return;
+  changed_ = true;
+  merged.clear();
+  std::merge(
+      list_.begin(), list_.end(), additions.begin(), additions.end(), std::back_inserter(merged),
+      [](const CbaaHeldEntry& a, const CbaaHeldEntry& b) { return a.treasure < b.treasure; });
+  list_.swap(merged);
 }
 
-void CbaaPolicy::decide(const PolicyView& view, std::vector<Command>& commands) {
-  const RobotColumns& r = view.world.robots;
-  const std::size_t n = r.size();
-  const std::int64_t now = view.world.iteration;
-  if (record_horizon_hops_ > 0) forget_before(now - kCbaaForgetIterations);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!r.alive[i]) continue;
-    start_iteration(view, i, commands);
-    agents_[i].changed = true;  // each iteration opens with every list sent once
-    const TreasureId before = agents_[i].claim;
-    bundle_phase(i, now);
-    if (agents_[i].claim != before && view.graph.neighbors_of(i).empty()) ++self_assignments_;
-  }
-  for (std::int64_t round = 0; round < view.scenario.def().comms.rounds_per_iteration; ++round) {
-    consensus_round(view);
-    bool changed = false;
-    for (std::size_t i = 0; i < n; ++i)
-      if (r.alive[i]) changed |= bundle_phase(i, now);
-    if (changed) ++auction_rounds_;
-  }
+Command CbaaAgent::finish(const AgentView& view, Command begun) {
   // A robot acts on a claim only once its neighbours have been sent it: a bid made after the
   // last round would otherwise take a site its previous winner still drives to.
-  for (std::size_t i = 0; i < n; ++i) {
-    const Agent& a = agents_[i];
-    if (!r.alive[i] || !a.bidding || commands[i].kind != Command::Kind::kKeep) continue;
-    const Task& task = r.task[i];
-    const bool holds_world_claim = task.kind == Task::Kind::kTreasure;
-    const TreasureId claim = a.claim == a.sent_claim ? a.claim : TreasureId{};
-    if (claim.valid() && !(holds_world_claim && task.treasure == claim))
-      commands[i] = Command::fetch(claim);
-    else if (!claim.valid() && holds_world_claim)
-      commands[i] = Command::release();
-  }
+  if (!bidding_ || begun.kind != Command::Kind::kKeep) return begun;
+  const Task& task = view.own.task;
+  const bool holds_world_claim = task.kind == Task::Kind::kTreasure;
+  const TreasureId claim = claim_ == sent_claim_ ? claim_ : TreasureId{};
+  if (claim.valid() && !(holds_world_claim && task.treasure == claim)) return Command::fetch(claim);
+  if (!claim.valid() && holds_world_claim) return Command::release();
+  return begun;
 }
 
-PolicyCounters CbaaPolicy::counters() const {
-  return {{"messages_sent", static_cast<double>(network_.messages_sent())},
-          {"message_bytes", static_cast<double>(network_.bytes_sent())},
-          {"messages_dropped", static_cast<double>(network_.messages_dropped())},
-          {"exchange_rounds", static_cast<double>(network_.rounds())},
-          {"auction_rounds", static_cast<double>(auction_rounds_)},
-          {"claim_changes", static_cast<double>(claim_changes_)},
-          {"self_assignments", static_cast<double>(self_assignments_)},
-          {"recharges", static_cast<double>(recharges_)}};
+void CbaaAgent::add_counters(PolicyCounters& total) const {
+  total["claim_changes"] += static_cast<double>(claim_changes_);
+  total["self_assignments"] += static_cast<double>(self_assignments_);
+  total["recharges"] += static_cast<double>(recharges_);
 }
 
 }  // namespace endure

@@ -17,6 +17,8 @@
 
 #include "endure/comms/message_network.hpp"
 #include "endure/core/ids.hpp"
+#include "endure/policy/agent.hpp"
+#include "endure/policy/agent_host.hpp"
 #include "endure/policy/energy_planning.hpp"
 #include "endure/policy/policy.hpp"
 
@@ -57,53 +59,67 @@ struct CbaaHeldEntry {
   static constexpr std::int64_t kWireBytes = 36;
 };
 
+/// One robot's CBAA agent: its lists y and z (sparse, by site), its claim, and what it scores.
+class CbaaAgent {
+ public:
+  using Item = CbaaHeldEntry;
+
+  explicit CbaaAgent(std::size_t self) : self_(self) {}
+
+  /// The fixed-threshold charge check, then the bundle phase on what it heard before.
+  Command begin(const AgentView& view);
+  /// Its list, when it changed since it last sent it.
+  void collect(std::vector<CbaaHeldEntry>& out);
+  /// Max-consensus with one neighbour's list.
+  void receive(std::span<const CbaaHeldEntry> entries);
+  /// The bundle phase again after a round; true if its claim changed.
+  bool rebid(const AgentView& view) { return bundle_phase(view.iteration); }
+  /// Acts on a claim only once its neighbours have been sent it.
+  Command finish(const AgentView& view, Command begun);
+  void add_counters(PolicyCounters& total) const;
+
+  /// Its belief about treasure j (a default entry if it holds none).
+  const CbaaEntry& belief(std::size_t j) const;
+  /// Every entry it holds, by ascending site.
+  std::span<const CbaaHeldEntry> entries() const { return list_; }
+  /// The treasure it holds in the auction, or invalid.
+  TreasureId claim() const { return claim_; }
+
+ private:
+  bool bundle_phase(std::int64_t now);
+  void give_up_claim(std::int64_t now);
+
+  std::size_t self_;
+  std::int64_t now_ = 0;                 ///< the current iteration (set by begin)
+  bool keep_shortest_ = false;           ///< a record horizon: keep the shortest hop count
+  std::vector<CbaaHeldEntry> list_;      ///< y and z: the entries heard, by ascending site
+  std::vector<std::int32_t> near_;       ///< sites within energy reach this iteration, ascending
+  std::vector<TreasureOption> options_;  ///< this iteration's bids c_ij and feasibility, as near_
+  TreasureId claim_;                     ///< the treasure it believes it won
+  TreasureId sent_claim_;                ///< its claim when it last sent its list
+  bool bidding_ = false;                 ///< idle (or heading to its claim) and not charging
+  bool changed_ = true;                  ///< list changed since it last sent it
+  std::int64_t claim_changes_ = 0;
+  std::int64_t self_assignments_ = 0;
+  std::int64_t recharges_ = 0;
+};
+
+/// The hop count the message network advances on an entry it carries.
 inline std::int32_t& message_hops(CbaaHeldEntry& sent) {
   return sent.entry.hops;
 }
 
-class CbaaPolicy final : public Policy {
+/// The CBAA policy: one CbaaAgent per robot over the message network.
+class CbaaPolicy final : public AgentHost<CbaaAgent> {
  public:
   CbaaPolicy(const Model& model, std::uint64_t seed);
-  std::string_view name() const override { return "cbaa"; }
-  void decide(const PolicyView& view, std::vector<Command>& commands) override;
-  PolicyCounters counters() const override;
 
   /// Robot i's belief about treasure j (a default entry if it holds none), for tests.
-  const CbaaEntry& belief(std::size_t i, std::size_t j) const;
+  const CbaaEntry& belief(std::size_t i, std::size_t j) const { return agent(i).belief(j); }
   /// Every entry robot i holds, by ascending site.
-  std::span<const CbaaHeldEntry> entries_of(std::size_t i) const { return agents_[i].list; }
+  std::span<const CbaaHeldEntry> entries_of(std::size_t i) const { return agent(i).entries(); }
   /// The treasure robot i's agent holds in the auction, or invalid.
-  TreasureId claim(std::size_t i) const { return agents_[i].claim; }
-
- private:
-  struct Agent {
-    std::vector<CbaaHeldEntry> list;      ///< y and z: the entries heard, by ascending site
-    std::vector<std::int32_t> near;       ///< sites within energy reach this iteration, ascending
-    std::vector<TreasureOption> options;  ///< this iteration's bids c_ij and feasibility, as near
-    TreasureId claim;                     ///< the treasure this agent believes it won
-    TreasureId sent_claim;                ///< its claim when it last sent its list
-    bool bidding = false;                 ///< idle (or heading to its claim) and not charging
-    bool changed = true;                  ///< list changed since it last sent it
-  };
-
-  void start_iteration(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
-  bool bundle_phase(std::size_t i, std::int64_t now);
-  void consensus_round(const PolicyView& view);
-  void give_up_claim(std::size_t i, std::int64_t now);
-  void forget_before(std::int64_t stamp);
-
-  void deliver(std::size_t to, std::span<const CbaaHeldEntry> entries, std::int64_t now);
-
-  std::vector<Agent> agents_;
-  MessageNetwork<CbaaHeldEntry> network_;
-  std::int64_t record_horizon_hops_ = 0;
-  std::vector<CbaaHeldEntry> additions_;  ///< scratch: entries new to a receiver
-  std::vector<CbaaHeldEntry> merged_;     ///< scratch: a receiver's list with the additions
-  std::vector<std::uint8_t> allowed_;     ///< scratch: the options a bid may take
-  std::int64_t auction_rounds_ = 0;
-  std::int64_t claim_changes_ = 0;
-  std::int64_t self_assignments_ = 0;
-  std::int64_t recharges_ = 0;
+  TreasureId claim(std::size_t i) const { return agent(i).claim(); }
 };
 
 }  // namespace endure

@@ -16,7 +16,7 @@ namespace endure {
 
 /// Among the assignments that keep the most idle robots busy, the one with the highest total
 /// utility; robots left without a feasible task park beside a station (as energy-aware does).
-class CentralizedPolicy final : public Policy {
+class CentralizedPolicy final : public WholeWorldPolicy {
  public:
   explicit CentralizedPolicy(const Model& model);
   std::string_view name() const override { return "centralized"; }

@@ -1,17 +1,23 @@
 // The paper's energy-aware policy (Latif et al., SWARM 2022), all four parts: the recharging
 // planner (Algorithm 1), the utility-based distributed auction with consensus (eq. 2,
 // Algorithm 2), deadlock detection and escape (Sec. 2.3) and connectivity maintenance
-// (Sec. 2.4). Each robot runs its own agent that sees only its own state, the static map and
-// the records that reached it over the communication graph (policy/robot_records.hpp).
+// (Sec. 2.4). Each robot runs an EnergyAwareAgent that sees only its AgentView (agent.hpp) and
+// the records that reached it (policy/robot_records.hpp); AgentHost runs them.
+//
+// The agent's parts, one file each: energy_aware.cpp (an iteration's phases and bookkeeping),
+// energy_recharge.cpp (the recharge advisor: stations, queues, parking, Algorithm 1's inputs),
+// energy_auction.cpp (scoring and bidding), energy_deadlock.cpp (detection, escape, and the
+// world's count of deadlocks resolved), energy_connectivity.cpp (reconnecting).
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
-#include "endure/comms/message_network.hpp"
 #include "endure/core/rng.hpp"
+#include "endure/policy/agent.hpp"
+#include "endure/policy/agent_host.hpp"
 #include "endure/policy/energy_planning.hpp"
-#include "endure/policy/policy.hpp"
 #include "endure/policy/robot_records.hpp"
 
 namespace endure {
@@ -30,105 +36,155 @@ inline constexpr double kPadClearIterations = 30.0;
 /// Robots within this distance (m) of a station count as living off it.
 inline constexpr double kResidentRadiusM = 0.8;
 
-class EnergyAwarePolicy final : public Policy {
- public:
-  EnergyAwarePolicy(const Model& model, std::uint64_t seed);
-  std::string_view name() const override { return "energy-aware"; }
-  void decide(const PolicyView& view, std::vector<Command>& commands) override;
-  PolicyCounters counters() const override;
+/// A record recent enough to trust.
+inline bool is_fresh(const RobotRecord& rec, std::int64_t now) {
+  return rec.stamp >= 0 && now - rec.stamp <= kStaleRecordIterations;
+}
 
-  /// What robot i knows of robot k (for tests and recordings).
-  const RobotRecord& known(std::size_t i, std::size_t k) const { return books_[i].known(k); }
+/// A record whose writer was alive and had energy when it wrote it.
+inline bool is_believed_alive(const RobotRecord& rec) {
+  return rec.stamp >= 0 && rec.state != RobotState::kDead && rec.energy_pct > 0.0;
+}
+
+/// One robot's mind: its record book, its estimates, its claim in the auction and what it
+/// remembers between iterations. Its per-robot lists hold only the few robots concerned, so an
+/// agent's size does not grow with N.
+class EnergyAwareAgent {
+ public:
+  using Item = SentRecord;
+
+  EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates, Rng noise);
+
+  /// Estimates, the recharging planner and station yields, on last iteration's knowledge; then
+  /// it broadcasts its record.
+  Command begin(const AgentView& view);
+  void collect(std::vector<SentRecord>& out) { book_.collect_fresh(out); }
+  void receive(std::span<const SentRecord> message) { book_.learn(message); }
+  /// Between exchange rounds: re-bids when it has heard claim news; true if its claim changed.
+  bool rebid(const AgentView& view);
+  /// Its standing claim becomes a command; then deadlocks and connectivity.
+  Command finish(const AgentView& view, Command begun);
+  void add_counters(PolicyCounters& total) const;
+
+  const RecordBook& book() const { return book_; }
+  /// The robot it found itself deadlocked with this iteration, or -1 (the world counts them).
+  std::int32_t deadlock_with() const { return deadlock_with_; }
 
  private:
-  /// A robot too close to an agent's robot, and the iteration it came too close.
+  /// A robot too close to this one, and the iteration it came too close.
   struct CloseSince {
     std::int32_t robot;
     std::int64_t since;
   };
-  /// One robot's private memory: what its own agent remembers between iterations. Its per-robot
-  /// lists hold only the few robots concerned, so an agent's size does not grow with N.
-  struct Agent : EstimateTracker {
-    explicit Agent(Rng noise_stream) : noise(noise_stream) {}
-    std::vector<TreasureOption> options;  ///< this iteration's feasible options, by site id
-    bool options_scored = false;          ///< options hold this iteration's (see score_options)
-    std::vector<std::int32_t> treasures_near;  ///< scratch: treasure sites within energy reach
-    /// Stations it plans with, ascending: empty = all (no record horizon), else those within
-    /// energy reach this iteration (or the nearest one).
-    std::vector<std::int32_t> stations;
-    TreasureId claim;  ///< the treasure this agent holds in the auction
-    double claim_utility = 0.0;
-    double wait_pct = 0.0;    ///< energy the shortest expected station wait would cost
-    RechargeInputs recharge;  ///< this iteration's planner inputs (any_feasible_task unset)
-    bool bidding = false;     ///< takes part in this iteration's auction
-    std::vector<std::uint8_t> allowed;    ///< scratch: treasures it may bid on this round
-    std::vector<CloseSince> near;         ///< scratch: robots too close this iteration
-    std::vector<CloseSince> close_since;  ///< robots too close at its last check
-    std::int32_t reconnect_target = -1;
-    std::int64_t reconnect_deadline = 0;  ///< gives up reconnecting at this iteration
-    bool planned_charge = false;          ///< its charge task is a planned one (not forced)
-    std::vector<std::int32_t> lost;  ///< robots given up on after a failed reconnection, sorted
-    Rng noise;
-  };
 
-  void start_iteration(const PolicyView& view, std::size_t i);
-  /// Scores the treasure sites within robot i's energy reach into its agent's options.
-  void score_options(const PolicyView& view, std::size_t i);
-  void maybe_recharge(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
-  bool auction_step(const PolicyView& view, std::size_t i);
-  bool is_bidding(const PolicyView& view, std::size_t i) const;
-  /// The closest robot that robot i believes alive but has not heard from lately, or -1.
-  std::int32_t closest_unheard(const PolicyView& view, std::size_t i) const;
-  void give_way_en_route(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
-  void abandon_if_stranded(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
-  void yield_station(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
-  void detect_deadlock(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
-  void maintain_connectivity(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
-  RobotRecord own_record(const PolicyView& view, std::size_t i) const;
-  StationChoice best_station(const PolicyView& view, std::size_t i) const;
-  /// The station robot i parks beside: fewest robots around it, among those it can reach.
-  StationId home_station(const PolicyView& view, std::size_t i) const;
-  /// Where robot i parks beside station s: off the way of the robots bound for it.
-  Vec2 park_spot(const PolicyView& view, std::size_t i, StationId s) const;
-  /// Algorithm 1's inputs for robot i from what it knows (any_feasible_task left true).
-  RechargeInputs recharge_inputs(const PolicyView& view, std::size_t i) const;
-  bool fresh(std::size_t i, std::size_t k, std::int64_t now) const;
-  /// Index into a.options of treasure j's option, -1 if j is out of reach or infeasible.
-  static std::int64_t option_slot(const Agent& a, TreasureId j);
-  static bool feasible(const Agent& a, TreasureId j);
-  /// The stations agent a plans with: how many, the m-th one, and where station s is (-1: not
-  /// among them). Per-station scratch (station_wait_, station_busy_) is indexed so.
-  static std::size_t station_count(const PolicyView& view, const Agent& a);
-  static std::size_t station_at(const Agent& a, std::size_t m);
-  static std::int64_t station_slot(const Agent& a, StationId s);
-  /// Expected wait (iterations) at each of robot i's stations (station_at order) by its
-  /// records; valid until the next call.
-  const std::vector<double>& expected_waits(const PolicyView& view, std::size_t i) const;
-  void track_deadlock_resolution(const PolicyView& view);
+  RobotRecord own_record(const AgentView& view) const;
+  void start_iteration(const AgentView& view);
+  bool fresh(std::size_t k, std::int64_t now) const { return is_fresh(book_.known(k), now); }
 
-  struct PendingDeadlock {
-    std::int32_t a, b;
-    std::int64_t check_from, check_until;
-  };
+  // The recharge advisor (energy_recharge.cpp).
+  void maybe_recharge(const AgentView& view, Command& command);
+  void give_way_en_route(const AgentView& view, Command& command);
+  void abandon_if_stranded(const AgentView& view, Command& command);
+  void yield_station(const AgentView& view, Command& command);
+  StationChoice best_station(const AgentView& view) const;
+  /// The station it parks beside: fewest robots around it, among those it can reach.
+  StationId home_station(const AgentView& view) const;
+  /// Where it parks beside station s: off the way of the robots bound for it.
+  Vec2 park_spot(const AgentView& view, StationId s) const;
+  /// Algorithm 1's inputs from what it knows (any_feasible_task left true).
+  RechargeInputs recharge_inputs(const AgentView& view) const;
+  /// Expected wait (iterations) at each of its stations (station_at order) by its records;
+  /// valid until the next call on this thread.
+  const std::vector<double>& expected_waits(const AgentView& view) const;
+  /// The stations it plans with: how many, the m-th one, and where station s is (-1: not among
+  /// them).
+  std::size_t station_count(const AgentView& view) const;
+  std::size_t station_at(std::size_t m) const;
+  std::int64_t station_slot(StationId s) const;
 
-  MessageNetwork<SentRecord> network_;
-  std::vector<RecordBook> books_;  ///< what each robot knows of the others
-  std::vector<Agent> agents_;
-  std::vector<PendingDeadlock> pending_;
-  std::vector<std::pair<std::int32_t, std::int32_t>> detections_;
-  std::int64_t auction_rounds_ = 0;
+  // The auction (energy_auction.cpp).
+  /// Scores the treasure sites within its energy reach into its options.
+  void score_options(const AgentView& view);
+  bool is_bidding(const AgentView& view) const;
+  bool auction_step(const AgentView& view);
+  /// Index into options_ of treasure j's option, -1 if j is out of reach or infeasible.
+  std::int64_t option_slot(TreasureId j) const;
+  bool feasible(TreasureId j) const;
+
+  // Deadlocks (energy_deadlock.cpp) and connectivity (energy_connectivity.cpp).
+  void detect_deadlock(const AgentView& view, Command& command);
+  /// The closest robot it believes alive but has not heard from lately, or -1.
+  std::int32_t closest_unheard(const AgentView& view) const;
+  void maintain_connectivity(const AgentView& view, Command& command);
+
+  std::size_t self_;
+  RecordBook book_;
+  EstimateTracker tracker_;
+  bool begun_charge_ = false;            ///< its command this iteration is a charge
+  std::vector<TreasureOption> options_;  ///< this iteration's feasible options, by site id
+  bool options_scored_ = false;          ///< options_ hold this iteration's (see score_options)
+  std::vector<std::int32_t> treasures_near_;  ///< scratch: treasure sites within energy reach
+  /// Stations it plans with, ascending: empty = all (no record horizon), else those within
+  /// energy reach this iteration (or the nearest one).
+  std::vector<std::int32_t> stations_;
+  TreasureId claim_;  ///< the treasure it holds in the auction
+  double claim_utility_ = 0.0;
+  double wait_pct_ = 0.0;    ///< energy the shortest expected station wait would cost
+  RechargeInputs recharge_;  ///< this iteration's planner inputs (any_feasible_task unset)
+  bool bidding_ = false;     ///< takes part in this iteration's auction
+  std::vector<std::uint8_t> allowed_;    ///< scratch: treasures it may bid on this round
+  std::vector<CloseSince> near_;         ///< scratch: robots too close this iteration
+  std::vector<CloseSince> close_since_;  ///< robots too close at its last check
+  std::int32_t deadlock_with_ = -1;
+  std::int32_t reconnect_target_ = -1;
+  std::int64_t reconnect_deadline_ = 0;  ///< gives up reconnecting at this iteration
+  bool planned_charge_ = false;          ///< its charge task is a planned one (not forced)
+  std::vector<std::int32_t> lost_;       ///< robots given up on after a failed reconnection, sorted
+  Rng noise_;
   std::int64_t claim_changes_ = 0;
-  std::int64_t deadlocks_detected_ = 0;
-  std::int64_t deadlocks_resolved_ = 0;
   std::int64_t self_assignments_ = 0;
   std::int64_t reconnections_started_ = 0;
   std::int64_t planned_recharges_ = 0;
   std::int64_t forced_recharges_ = 0;
   std::int64_t yields_ = 0;
   std::int64_t turned_back_ = 0;
-  // Per-station scratch of expected_waits() and recharge_inputs() (no allocation per call).
-  mutable std::vector<double> station_wait_;
-  mutable std::vector<std::uint8_t> station_busy_;
+};
+
+/// The world's count of deadlocks (metrics only, no decision reads it): a deadlock an agent
+/// detected is resolved if, within deadlock_time_s after the escape, the pair is apart or one
+/// of them no longer drives toward a goal.
+class DeadlockMonitor {
+ public:
+  /// Takes this iteration's detections (pairs, any order, duplicates allowed) and checks the
+  /// pending ones on the true world.
+  void observe(const PolicyView& view, std::vector<std::pair<std::int32_t, std::int32_t>>& pairs);
+  std::int64_t detected() const { return detected_; }
+  std::int64_t resolved() const { return resolved_; }
+
+ private:
+  struct Pending {
+    std::int32_t a, b;
+    std::int64_t check_from, check_until;
+  };
+  std::vector<Pending> pending_;
+  std::int64_t detected_ = 0;
+  std::int64_t resolved_ = 0;
+};
+
+/// The energy-aware policy: one EnergyAwareAgent per robot, and the world's deadlock count.
+class EnergyAwarePolicy final : public AgentHost<EnergyAwareAgent> {
+ public:
+  EnergyAwarePolicy(const Model& model, std::uint64_t seed);
+
+  /// What robot i knows of robot k (for tests and recordings).
+  const RobotRecord& known(std::size_t i, std::size_t k) const { return agent(i).book().known(k); }
+
+ private:
+  void observe(const PolicyView& view, const std::vector<Command>& commands) override;
+  void add_world_counters(PolicyCounters& total) const override;
+
+  DeadlockMonitor deadlocks_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> detections_;  ///< scratch of observe()
 };
 
 }  // namespace endure

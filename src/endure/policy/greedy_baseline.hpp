@@ -28,7 +28,7 @@ struct GreedyMatchScratch {
   std::vector<std::pair<std::size_t, std::size_t>> matches;
 };
 
-class GreedyBaseline final : public Policy {
+class GreedyBaseline final : public WholeWorldPolicy {
  public:
   explicit GreedyBaseline(const Scenario& scenario);
   std::string_view name() const override { return "greedy"; }

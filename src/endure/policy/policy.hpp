@@ -44,6 +44,11 @@ class Policy {
   virtual PolicyCounters counters() const { return {}; }
 };
 
+/// A whole-world policy: one planner for the team that reads the true state of every robot and
+/// site through PolicyView (greedy, centralized). A distributed policy is an AgentHost
+/// (agent_host.hpp), whose agents see only their AgentView.
+class WholeWorldPolicy : public Policy {};
+
 /// How a policy decides: each robot from what it knows and hears (distributed), or one planner
 /// for the whole team from the true world state (whole-world).
 enum class PolicyKind { kDistributed, kWholeWorld };

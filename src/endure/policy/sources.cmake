@@ -1,6 +1,10 @@
 # Sources of the policy module, listed explicitly (paths relative to src/endure).
 list(APPEND ENDURE_SOURCES
   policy/energy_aware.cpp
+  policy/energy_auction.cpp
+  policy/energy_connectivity.cpp
+  policy/energy_deadlock.cpp
+  policy/energy_recharge.cpp
   policy/energy_planning.cpp
   policy/greedy_baseline.cpp
   policy/registry.cpp

@@ -1,0 +1,319 @@
+// The energy-aware agent's recharge advisor: where and when to charge (Algorithm 1 on what the
+// robot knows), the queues it expects from its records, where to park, when to give a pad up.
+// Station service status comes from the stations' own report (AgentView::stations_in_service);
+// who else is bound for a station only from records.
+#include "endure/policy/energy_aware.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "endure/comms/comm_graph.hpp"
+#include "endure/energy/energy.hpp"
+#include "endure/motion/model.hpp"
+#include "endure/motion/path_planner.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/world/transitions.hpp"
+#include "endure/world/world_state.hpp"
+
+namespace endure {
+
+namespace {
+
+// Per-station scratch of expected_waits() and recharge_inputs() (no allocation per call).
+thread_local std::vector<double> station_wait;
+thread_local std::vector<std::uint8_t> station_busy;
+
+}  // namespace
+
+const std::vector<double>& EnergyAwareAgent::expected_waits(const AgentView& view) const {
+  // Per station, the time until every robot known to be bound for it has charged: what a
+  // newcomer would wait. One pass over its robot's records, each adding to its station's sum
+  // (in record order, so the sums are the same as station by station).
+  // A robot that hears nobody counts its stale records too, less the time since they were
+  // written: a charge lasts hundreds of iterations, so a queue heard of before it was cut off is
+  // still mostly there, and a robot alone would otherwise see every queue empty. While it hears
+  // others it counts fresh records only: stale ones there (robots in another component, which
+  // may have left the station) would make it avoid stations that are free.
+  const std::int64_t now = view.iteration;
+  station_wait.assign(station_count(view), 0.0);
+  bool hears_anyone = false;
+  for_each_other(book_, self_, [&](std::size_t, const RobotRecord& rec) {
+    hears_anyone = hears_anyone || is_fresh(rec, now);
+  });
+  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
+    if (rec.stamp < 0 || (hears_anyone && !is_fresh(rec, now))) return;
+    if (!rec.station.valid() || rec.state == RobotState::kDead) return;
+    const std::int64_t slot = station_slot(rec.station);
+    if (slot < 0) return;
+    const double age_iterations = static_cast<double>(now - rec.stamp);
+    const RobotParamsDef& p = view.scenario.robot(k);
+    const double net = p.charge_pct - p.static_drain_pct;
+    // A robot still driving there arrives with less than it has now.
+    double arrival_pct = rec.energy_pct;
+    if (rec.state == RobotState::kGoToCharger) {
+      const double path_m = view.planner.path_length_m(
+          rec.position_m, view.scenario.def().sites.stations[rec.station.index()].position_m);
+      arrival_pct -= travel_energy_pct(p, path_m, cruise_speed_mps(view.scenario, k),
+                                       view.scenario.def().dt_s, false);
+    }
+    if (net > 0.0)
+      station_wait[static_cast<std::size_t>(slot)] +=
+          std::max(0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
+  });
+  return station_wait;
+}
+
+StationChoice EnergyAwareAgent::best_station(const AgentView& view) const {
+  // By what its robot knows of the queues. Stations out of service are known to all (they
+  // report it, docs/paper-map.md): none is chosen while out.
+  const bool planner = view.scenario.def().policy.recharge_planner;
+  const std::vector<double>* waits = planner ? &expected_waits(view) : nullptr;
+  return cheapest_station(
+      view.scenario, view.planner, self_, view.own.pose.position(),
+      [&](StationId s) {
+        return waits ? (*waits)[static_cast<std::size_t>(station_slot(s))] : 0.0;
+      },
+      [&](StationId s) { return view.stations_in_service[s.index()]; }, stations_);
+}
+
+StationId EnergyAwareAgent::home_station(const AgentView& view) const {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotParamsDef& params = view.scenario.robot(self_);
+  const Vec2 p = view.own.pose.position();
+  const double speed = cruise_speed_mps(view.scenario, self_);
+  StationId best = nearest_station(view.scenario, p);
+  double best_score = std::numeric_limits<double>::infinity();
+  for (std::size_t m = 0; m < station_count(view); ++m) {
+    const std::size_t s = station_at(m);
+    if (!view.stations_in_service[s]) continue;
+    const Vec2 pad = def.sites.stations[s].position_m;
+    const double travel_pct =
+        travel_energy_pct(params, view.planner.path_length_m(p, pad), speed, def.dt_s, false);
+    if (travel_pct + def.policy.min_energy_pct > view.own.energy_pct) continue;
+    double residents = 0.0;
+    for_each_other(book_, self_, [&](std::size_t, const RobotRecord& rec) {
+      if (is_believed_alive(rec) &&
+          (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM))
+        residents += 1.0;
+    });
+    // A resident costs about one charge of waiting (20% of static drain at the paper's rates);
+    // travel is paid once.
+    const double score = residents * 20.0 + travel_pct;
+    if (score < best_score) best_score = score, best = StationId{s};
+  }
+  return best;
+}
+
+Vec2 EnergyAwareAgent::park_spot(const AgentView& view, StationId s) const {
+  // A robot that has just charged leaves the pad to park while the next robot is called to it
+  // from its waiting slot. Slots and spots lie on arcs only 15 degrees apart, so the spot picked
+  // by id alone could lie on the called robot's way in: the two met head-on, the barrier held
+  // both nearly still, and the called robot ran dry 0.2 m from the pad (the queue test). So it
+  // takes the spot whose bearing from the pad is farthest from every robot it knows to be bound
+  // for that station (ties, and with none bound: the spot of its id). Parking away rather than
+  // holding still for the caller to pass: the pad is the caller's goal, so a robot waiting on it
+  // would block it for good. Parked and leaving robots are idle, outside deadlock detection.
+  const ScenarioDef& def = view.scenario.def();
+  const Vec2 pad = def.sites.stations[s.index()].position_m;
+  const std::int64_t now = view.iteration;
+  const auto bearing = [&](Vec2 q) { return std::atan2(q.y - pad.y, q.x - pad.x); };
+  const auto apart_rad = [](double a, double b) {
+    return std::abs(std::remainder(a - b, 2.0 * kPi));
+  };
+  std::size_t best = self_ % kParkSpotsPerStation;
+  double best_clearance = -1.0;
+  for (std::size_t n = 0; n < kParkSpotsPerStation; ++n) {
+    const std::size_t k_spot = (self_ + n) % kParkSpotsPerStation;
+    const double spot = bearing(park_position(view.scenario, s, k_spot));
+    double clearance = kPi;
+    for_each_other(book_, self_, [&](std::size_t, const RobotRecord& rec) {
+      if (is_fresh(rec, now) && rec.station == s && rec.state != RobotState::kDead &&
+          rec.state != RobotState::kCharging)
+        clearance = std::min(clearance, apart_rad(spot, bearing(rec.position_m)));
+    });
+    if (clearance > best_clearance) best_clearance = clearance, best = k_spot;
+  }
+  return park_position(view.scenario, s, best);
+}
+
+RechargeInputs EnergyAwareAgent::recharge_inputs(const AgentView& view) const {
+  const ScenarioDef& def = view.scenario.def();
+  const std::int64_t now = view.iteration;
+  const RobotParamsDef& params = view.scenario.robot(self_);
+  RechargeInputs in;
+  in.energy_pct = view.own.energy_pct;
+  in.capacity_pct = params.battery_capacity_pct;
+  in.min_energy_pct = def.policy.min_energy_pct;
+  in.arrival_reserve_pct = def.policy.arrival_reserve_pct;
+  in.stations = 0;      // in service
+  in.alive_robots = 1;  // itself
+  in.rank = 0;
+  // A station is busy if another robot, by a fresh record, is bound for it.
+  station_busy.assign(station_count(view), 0);
+  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
+    const std::int64_t slot = rec.station.valid() ? station_slot(rec.station) : -1;
+    if (is_fresh(rec, now) && slot >= 0) station_busy[static_cast<std::size_t>(slot)] = 1;
+    if (!is_believed_alive(rec)) return;
+    ++in.alive_robots;
+    if (!rec.station.valid() &&
+        (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < self_)))
+      ++in.rank;
+  });
+  in.free_stations = 0;
+  for (std::size_t m = 0; m < station_count(view); ++m) {
+    if (!view.stations_in_service[station_at(m)]) continue;
+    ++in.stations;
+    in.free_stations += station_busy[m] ? 0 : 1;
+  }
+  const StationChoice station = best_station(view);
+  in.to_station_pct = station.travel_pct;
+  const double queue_wait = station.wait_iterations;
+  in.estimates = tracker_.estimates;
+  // The wait to plan for: the queue it knows of, or its place in the recharge plan (episode k
+  // waits k recharges), whichever is longer.
+  const RechargeDecision plan = plan_recharge(in);
+  const double planned_wait =
+      def.policy.recharge_planner
+          ? static_cast<double>(plan.episode) * tracker_.estimates.avg_recharge_iterations
+          : 0.0;
+  in.wait_pct = std::max(queue_wait, planned_wait) * params.static_drain_pct;
+  return in;
+}
+
+void EnergyAwareAgent::maybe_recharge(const AgentView& view, Command& command) {
+  const ScenarioDef& def = view.scenario.def();
+  if (view.own.state == RobotState::kEscapingDeadlock) return;
+  if (view.own.task.kind == Task::Kind::kCharge) return give_way_en_route(view, command);
+  if (view.own.carrying.valid()) return abandon_if_stranded(view, command);
+  const RobotParamsDef& params = view.scenario.robot(self_);
+  RechargeInputs in = recharge_;  // gathered this iteration by start_iteration()
+  const bool heading_to_treasure = view.own.task.kind == Task::Kind::kTreasure;
+  in.any_feasible_task =
+      heading_to_treasure ? feasible(view.own.task.treasure) : best_option(options_) >= 0;
+
+  RechargeDecision d;
+  if (def.policy.recharge_planner) {
+    d = plan_recharge(in);
+    // A robot already on its way to a treasure only turns back when it must.
+    if (heading_to_treasure && !d.forced) d.charge_now = false;
+  } else {
+    // Ablation: fixed threshold, charge to full (no planning, no station awareness).
+    d.forced = !in.any_feasible_task;
+    d.charge_now =
+        d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
+    d.charge_to_pct = params.battery_capacity_pct;
+  }
+  // Parking: beside the station with the fewest robots around it among those it can afford to
+  // reach (so stations share the team's charging), on a spot clear of robots bound for it.
+  const auto park = [&] {
+    if (view.own.task.kind != Task::Kind::kNone || view.own.detour == Detour::kPark) return;
+    command = Command::park(park_spot(view, home_station(view)));
+  };
+  if (d.park) return park();
+  if (!d.charge_now) return;
+
+  // The station that costs least to reach and wait at. A planned (not forced) charge only
+  // goes where nobody else is bound: that free station is why its turn came; else it parks.
+  const StationChoice station = best_station(view);
+  if (!station.station.valid()) return park();  // every station out of service
+  if (!d.forced && station.wait_iterations > 0.0) return park();
+  const StationId best = station.station;
+  command = Command::charge(best, std::max(d.charge_to_pct, in.energy_pct));
+  claim_ = TreasureId{};
+  claim_utility_ = 0.0;
+  planned_charge_ = !d.forced;
+  (d.forced ? forced_recharges_ : planned_recharges_) += 1;
+}
+
+void EnergyAwareAgent::give_way_en_route(const AgentView& view, Command& command) {
+  // Never more robots heading to a station than it can serve (Algorithm 1): a robot on its way
+  // to a planned charge turns back to park when it learns that a robot with less energy (ties:
+  // lower id) is bound for the same station, unless it can no longer afford to wait. Robots
+  // that set out in the same iteration, before hearing one another, sort themselves out so.
+  const StationId s = view.own.task.station;
+  if (!planned_charge_ || !view.scenario.def().policy.recharge_planner || !s.valid() ||
+      view.own.state != RobotState::kGoToCharger || view.own.holds_pad)
+    return;
+  const std::int64_t now = view.iteration;
+  bool lower_bound_there = false;
+  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
+    lower_bound_there = lower_bound_there ||
+                        (is_fresh(rec, now) && rec.station == s && rec.state != RobotState::kDead &&
+                         (rec.energy_pct < view.own.energy_pct ||
+                          (rec.energy_pct == view.own.energy_pct && k < self_)));
+  });
+  if (!lower_bound_there) return;
+  if (!options_scored_) score_options(view);
+  RechargeInputs in = recharge_;
+  in.any_feasible_task = best_option(options_) >= 0;
+  if (plan_recharge(in).forced) return;
+  command = Command::release();  // parks from the next iteration
+  planned_charge_ = false;
+  ++turned_back_;
+}
+
+void EnergyAwareAgent::abandon_if_stranded(const AgentView& view, Command& command) {
+  // A loaded robot slowed down (a crowd at the bin, an escape) may no longer afford the rest
+  // of its trip. At the last moment it can still reach a station, it drops the load.
+  const ScenarioDef& def = view.scenario.def();
+  const RobotParamsDef& params = view.scenario.robot(self_);
+  const Vec2 p = view.own.pose.position();
+  const Vec2 bin = def.sites.bins[view.own.bin.index()].position_m;
+  const double speed = cruise_speed_mps(view.scenario, self_);
+  const StationId after = nearest_station(view.scenario, bin);
+  const double finish_pct =
+      travel_energy_pct(params, view.planner.path_length_m(p, bin), speed, def.dt_s, true) +
+      travel_energy_pct(
+          params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
+          speed, def.dt_s, false) +
+      def.policy.arrival_reserve_pct;
+  const StationChoice station = best_station(view);
+  if (!station.station.valid()) return;  // every station out of service: keep the load
+  const double must_leave_pct = station.travel_pct + def.policy.arrival_reserve_pct +
+                                station.wait_iterations * params.static_drain_pct + kParkMarginPct;
+  if (view.own.energy_pct >= finish_pct || view.own.energy_pct > must_leave_pct) return;
+  command = Command::charge(station.station, params.battery_capacity_pct);
+  planned_charge_ = false;
+  ++forced_recharges_;
+}
+
+void EnergyAwareAgent::yield_station(const AgentView& view, Command& command) {
+  // Charge only as much as needed: a charging robot stops early when a robot waiting for its
+  // station would otherwise run dry before the pad frees (it has at least E_min itself).
+  const ScenarioDef& def = view.scenario.def();
+  if (view.own.state != RobotState::kCharging || !def.policy.recharge_planner) return;
+  const Task& task = view.own.task;
+  const RobotParamsDef& mine = view.scenario.robot(self_);
+  const double net = mine.charge_pct - mine.static_drain_pct;
+  if (net <= 0.0) return;
+  const double remaining_iterations = std::max(0.0, task.charge_to_pct - view.own.energy_pct) / net;
+  const std::int64_t now = view.iteration;
+  const Vec2 pad = def.sites.stations[task.station.index()].position_m;
+  for (const HeardRecord& e : book_.records()) {
+    const auto k = static_cast<std::size_t>(e.about);
+    const RobotRecord& rec = e.record;
+    if (k == self_ || !is_fresh(rec, now) || rec.station != task.station ||
+        rec.state != RobotState::kWaitForCharger)
+      continue;
+    // Critical: it could not wait out this charge and the swap, then drive from its slot to the
+    // pad, and still arrive with the reserve. The drive is measured from where it waits: a
+    // fixed allowance (60 iterations) missed that a slot 0.45 m out is 90 iterations away at
+    // cruise, and at the paper's per-iteration rates the called robot arrived dry.
+    // It yields only if it is clearly better off than the waiting robot.
+    const RobotParamsDef& theirs = view.scenario.robot(k);
+    const double drive_m = view.planner.path_length_m(rec.position_m, pad);
+    const double drive_pct =
+        travel_energy_pct(theirs, drive_m, cruise_speed_mps(view.scenario, k), def.dt_s, false);
+    const double left_iterations =
+        (rec.energy_pct - def.policy.arrival_reserve_pct - drive_pct) / theirs.static_drain_pct;
+    const bool critical = left_iterations < remaining_iterations + kPadClearIterations;
+    if (critical && view.own.energy_pct > rec.energy_pct + 10.0) {
+      command = Command::charge(task.station, view.own.energy_pct);
+      ++yields_;
+      return;
+    }
+  }
+}
+
+}  // namespace endure
