@@ -21,8 +21,9 @@ struct LoneRobot {
   Model model{make_scenario(paper_with_robots({{-1.1, 0.8, 0.0}}))};
   std::vector<std::uint8_t> in_service{1, 1};
 
-  AgentView view(double energy_pct) const {
-    OwnRobot own;
+  OwnRobot own;
+
+  AgentView view(double energy_pct) {
     own.pose = Pose{-1.1, 0.8, 0.0};
     own.energy_pct = energy_pct;
     return AgentView{0, 10, model.scenario(), model.planner(), own, {}, {}, in_service};
@@ -79,8 +80,10 @@ TEST(AgentView, TheHostGivesARobotItsOwnStateAndWhetherItsStationGaveItThePad) {
   s.world.stations[0].queue = {RobotId{1}};
   const std::vector<std::uint8_t> in_service{1, 0};
   const PolicyView view{s.scenario, s.world, s.graph, s.planner};
-  const AgentView v0 = make_agent_view(view, 0, in_service);
-  const AgentView v1 = make_agent_view(view, 1, in_service);
+  const OwnRobot own0 = own_robot(s.world, 0);
+  const OwnRobot own1 = own_robot(s.world, 1);
+  const AgentView v0 = make_agent_view(view, 0, own0, in_service);
+  const AgentView v1 = make_agent_view(view, 1, own1, in_service);
   EXPECT_TRUE(v0.own.holds_pad);
   EXPECT_FALSE(v1.own.holds_pad);
   EXPECT_EQ(v1.own.energy_pct, 42.0);

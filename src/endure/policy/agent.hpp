@@ -48,7 +48,7 @@ struct AgentView {
   std::int64_t iteration;    ///< the current iteration (time is iteration * dt_s)
   const Scenario& scenario;  ///< the static model: sites, stations, parameters
   const PathPlanner& planner;
-  OwnRobot own;
+  const OwnRobot& own;
   /// Record agents: the freshest record it holds of each robot it has heard of, by robot id,
   /// its own included (RobotRecord::stamp says when its writer wrote it). Empty for agents
   /// that keep what they hear themselves.

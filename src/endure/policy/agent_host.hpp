@@ -31,23 +31,22 @@
 
 namespace endure {
 
-/// Robot i's view: its own columns of the world, the static model, its neighbours in the graph
-/// and the stations' status report `stations_in_service`.
-inline AgentView make_agent_view(const PolicyView& view, std::size_t i,
-                                 std::span<const std::uint8_t> stations_in_service) {
-  const RobotColumns& r = view.world.robots;
+/// Robot i as it senses itself, from its own columns of the world.
+inline OwnRobot own_robot(const WorldState& world, std::size_t i) {
+  const RobotColumns& r = world.robots;
   const Task& task = r.task[i];
   const bool holds_pad = task.kind == Task::Kind::kCharge && task.station.valid() &&
-                         view.world.stations[task.station.index()].occupant == RobotId{i};
-  return AgentView{i,
-                   view.world.iteration,
-                   view.scenario,
-                   view.planner,
-                   OwnRobot{r.pose[i], r.energy_pct[i], r.state[i], task, r.carrying[i], r.bin[i],
-                            r.detour[i], r.detour_goal_m[i], holds_pad},
-                   {},
-                   view.graph.neighbors_of(i),
-                   stations_in_service};
+                         world.stations[task.station.index()].occupant == RobotId{i};
+  return OwnRobot{r.pose[i], r.energy_pct[i], r.state[i],         task,     r.carrying[i],
+                  r.bin[i],  r.detour[i],     r.detour_goal_m[i], holds_pad};
+}
+
+/// Robot i's view: `own` (own_robot() of it), the static model, its neighbours in the graph and
+/// the stations' status report `stations_in_service`.
+inline AgentView make_agent_view(const PolicyView& view, std::size_t i, const OwnRobot& own,
+                                 std::span<const std::uint8_t> stations_in_service) {
+  return AgentView{i,  view.world.iteration,       view.scenario,      view.planner, own,
+                   {}, view.graph.neighbors_of(i), stations_in_service};
 }
 
 template <class A>
@@ -70,6 +69,9 @@ class AgentHost : public Policy {
     in_service_.resize(view.world.stations.size());
     for (std::size_t s = 0; s < in_service_.size(); ++s)
       in_service_[s] = view.world.stations[s].in_service ? 1 : 0;
+    own_.resize(agents_.size());
+    for (std::size_t i = 0; i < agents_.size(); ++i)
+      if (r.alive[i]) own_[i] = own_robot(view.world, i);
     for (std::size_t i = 0; i < agents_.size(); ++i)
       if (r.alive[i]) commands[i] = agents_[i].begin(agent_view(view, i));
     for (std::int64_t round = 0; round < rounds_per_iteration_; ++round) {
@@ -108,7 +110,7 @@ class AgentHost : public Policy {
 
  private:
   AgentView agent_view(const PolicyView& view, std::size_t i) const {
-    return make_agent_view(view, i, in_service_);
+    return make_agent_view(view, i, own_[i], in_service_);
   }
 
   std::string name_;
@@ -117,6 +119,7 @@ class AgentHost : public Policy {
   std::int64_t rounds_per_iteration_;
   std::int64_t auction_rounds_ = 0;
   std::vector<std::uint8_t> in_service_;  ///< this iteration's station status report
+  std::vector<OwnRobot> own_;             ///< this iteration's robots as they sense themselves
 };
 
 }  // namespace endure
