@@ -104,10 +104,17 @@ bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now, bool keep
 
 namespace {
 
-// Scratch of receive() and bundle_phase() (no allocation per call).
-thread_local std::vector<CbaaHeldEntry> additions;  // entries new to a receiver
-thread_local std::vector<CbaaHeldEntry> merged;     // a receiver's list with the additions
-thread_local std::vector<std::uint8_t> allowed;     // the options a bid may take
+// Scratch of receive() and bundle_phase() (no allocation per call; one thread-local lookup per
+// call, not per access).
+struct Scratch {
+  std::vector<CbaaHeldEntry> additions;  // entries new to a receiver
+  std::vector<CbaaHeldEntry> merged;     // a receiver's list with the additions
+  std::vector<std::uint8_t> allowed;     // the options a bid may take
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
 
 // The nearest station in service by the stations' own report (docs/paper-map.md); invalid
 // with every station out.
@@ -200,6 +207,7 @@ bool CbaaAgent::bundle_phase(std::int64_t now) {
   }
   if (claim_.valid()) return claim_ != before;
   // Both lists ascend by site, so one walk pairs each option with the entry for its site.
+  std::vector<std::uint8_t>& allowed = scratch().allowed;
   allowed.assign(options_.size(), 0);
   auto held_it = list_.cbegin();
   for (std::size_t m = 0; m < options_.size(); ++m) {
@@ -229,6 +237,8 @@ void CbaaAgent::collect(std::vector<CbaaHeldEntry>& out) {
 
 void CbaaAgent::receive(std::span<const CbaaHeldEntry> entries) {
   // Both lists ascend by site: merge the entries it holds in place, collect the rest.
+  std::vector<CbaaHeldEntry>& additions = scratch().additions;
+  std::vector<CbaaHeldEntry>& merged = scratch().merged;
   additions.clear();
   auto mine = list_.begin();
   for (const CbaaHeldEntry& theirs : entries) {

@@ -20,9 +20,16 @@ namespace endure {
 
 namespace {
 
-// Per-station scratch of expected_waits() and recharge_inputs() (no allocation per call).
-thread_local std::vector<double> station_wait;
-thread_local std::vector<std::uint8_t> station_busy;
+// Per-station scratch of expected_waits() and recharge_inputs() (no allocation per call; one
+// thread-local lookup per call, not per access).
+std::vector<double>& station_wait_scratch() {
+  thread_local std::vector<double> scratch;
+  return scratch;
+}
+std::vector<std::uint8_t>& station_busy_scratch() {
+  thread_local std::vector<std::uint8_t> scratch;
+  return scratch;
+}
 
 }  // namespace
 
@@ -36,6 +43,7 @@ const std::vector<double>& EnergyAwareAgent::expected_waits(const AgentView& vie
   // others it counts fresh records only: stale ones there (robots in another component, which
   // may have left the station) would make it avoid stations that are free.
   const std::int64_t now = view.iteration;
+  std::vector<double>& station_wait = station_wait_scratch();
   station_wait.assign(station_count(view), 0.0);
   bool hears_anyone = false;
   for_each_other(book_, self_, [&](std::size_t, const RobotRecord& rec) {
@@ -150,6 +158,7 @@ RechargeInputs EnergyAwareAgent::recharge_inputs(const AgentView& view) const {
   in.alive_robots = 1;  // itself
   in.rank = 0;
   // A station is busy if another robot, by a fresh record, is bound for it.
+  std::vector<std::uint8_t>& station_busy = station_busy_scratch();
   station_busy.assign(station_count(view), 0);
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
     const std::int64_t slot = rec.station.valid() ? station_slot(rec.station) : -1;
