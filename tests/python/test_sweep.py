@@ -37,7 +37,7 @@ def cli_rows(csv_path):
 
 @pytest.fixture
 def cli_sweep_rows(sweep_file, tmp_path):
-    run_cli("sweep", sweep_file, "--out", tmp_path / "out", "--jobs", "2")
+    run_cli("sweep", sweep_file, "--out", tmp_path / "out", "--jobs", "2", "--no-figures")
     return cli_rows(tmp_path / "out" / "runs.csv")
 
 
@@ -76,8 +76,8 @@ def test_sweep_on_a_local_dask_cluster_equals_cli(sweep_file, cli_sweep_rows, tm
 
 
 def test_reproduce_equals_cli(tmp_path):
-    run_cli("reproduce", "--seeds", "2", "--iterations", "40,30", "--jobs", "2", "--out",
-            tmp_path / "out")
+    run_cli("reproduce", "--seeds", "2", "--iterations", "40,30", "--jobs", "2", "--no-figures",
+            "--out", tmp_path / "out")
     expected = cli_rows(tmp_path / "out" / "runs.csv")
     assert endure.reproduce(seeds=2, iterations=[40, 30], jobs=2) == expected
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
