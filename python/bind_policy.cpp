@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "endure/motion/model.hpp"
+#include "endure/policy/agent.hpp"
 #include "endure/policy/policy.hpp"
 #include "endure/world/world_state.hpp"
 
@@ -108,6 +109,38 @@ using Kinds = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecas
 using Targets = py::array_t<std::int32_t, py::array::c_style | py::array::forcecast>;
 using Reals = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
+// One robot's command from its fields, checked against the scenario and what the robot carries.
+Command checked_command(std::size_t robot, std::uint8_t kind, std::int32_t target,
+                        double charge_to_pct, Vec2 goal_m, const Scenario& scenario,
+                        bool carrying) {
+  const std::string who = "robot " + std::to_string(robot) + ": ";
+  if (kind > static_cast<std::uint8_t>(Command::Kind::kRelease))
+    throw py::value_error(who + "unknown command kind " + std::to_string(kind));
+  Command c;
+  c.kind = static_cast<Command::Kind>(kind);
+  c.charge_to_pct = charge_to_pct;
+  c.goal_m = goal_m;
+  c.duration_iterations = c.kind == Command::Kind::kEscape ? target : 0;
+  const std::size_t sites = scenario.def().sites.treasures.size();
+  const std::size_t stations = scenario.def().sites.stations.size();
+  if (c.kind == Command::Kind::kFetch) {
+    if (target < 0 || static_cast<std::size_t>(target) >= sites)
+      throw py::value_error(who + "fetch of treasure site " + std::to_string(target) +
+                            ", which does not exist");
+    if (carrying) throw py::value_error(who + "fetch while carrying a treasure");
+    c.treasure = TreasureId{static_cast<std::size_t>(target)};
+  }
+  if (c.kind == Command::Kind::kCharge) {
+    if (target < 0 || static_cast<std::size_t>(target) >= stations)
+      throw py::value_error(who + "charge at station " + std::to_string(target) +
+                            ", which does not exist");
+    c.station = StationId{static_cast<std::size_t>(target)};
+  }
+  if (c.kind == Command::Kind::kWaitForStation && carrying)
+    throw py::value_error(who + "wait for a station while carrying a treasure");
+  return c;
+}
+
 // endure.Commands (kind, target, charge_to_pct, goal_m arrays) into `commands`, checked.
 void read_commands(const py::handle& out, const Scenario& scenario, const WorldState& world,
                    std::vector<Command>& commands) {
@@ -121,37 +154,10 @@ void read_commands(const py::handle& out, const Scenario& scenario, const WorldS
       static_cast<std::size_t>(goal.size()) != 2 * n)
     throw py::value_error("decide() must return endure.Commands for " + std::to_string(n) +
                           " robots");
-  const std::size_t sites = scenario.def().sites.treasures.size();
-  const std::size_t stations = scenario.def().sites.stations.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto k = kind.at(i);
-    const std::int32_t t = target.at(i);
-    const std::string robot = "robot " + std::to_string(i) + ": ";
-    if (k > static_cast<std::uint8_t>(Command::Kind::kRelease))
-      throw py::value_error(robot + "unknown command kind " + std::to_string(k));
-    Command c;
-    c.kind = static_cast<Command::Kind>(k);
-    c.charge_to_pct = charge.at(i);
-    c.goal_m = {goal.data()[2 * i], goal.data()[2 * i + 1]};
-    c.duration_iterations = c.kind == Command::Kind::kEscape ? t : 0;
-    if (c.kind == Command::Kind::kFetch) {
-      if (t < 0 || static_cast<std::size_t>(t) >= sites)
-        throw py::value_error(robot + "fetch of treasure site " + std::to_string(t) +
-                              ", which does not exist");
-      if (world.robots.carrying[i].valid())
-        throw py::value_error(robot + "fetch while carrying a treasure");
-      c.treasure = TreasureId{static_cast<std::size_t>(t)};
-    }
-    if (c.kind == Command::Kind::kCharge) {
-      if (t < 0 || static_cast<std::size_t>(t) >= stations)
-        throw py::value_error(robot + "charge at station " + std::to_string(t) +
-                              ", which does not exist");
-      c.station = StationId{static_cast<std::size_t>(t)};
-    }
-    if (c.kind == Command::Kind::kWaitForStation && world.robots.carrying[i].valid())
-      throw py::value_error(robot + "wait for a station while carrying a treasure");
-    commands[i] = c;
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    commands[i] = checked_command(i, kind.at(i), target.at(i), charge.at(i),
+                                  {goal.data()[2 * i], goal.data()[2 * i + 1]}, scenario,
+                                  world.robots.carrying[i].valid());
 }
 
 // A policy object from Python, asked each iteration.
@@ -197,12 +203,124 @@ void register_python_policy(const std::string& name, const std::string& descript
                   });
 }
 
+// What one agent may read, as a dict for endure.AgentView: its own robot, what it heard, its
+// neighbours and the stations' service report.
+py::dict agent_view_dict(const AgentView& v, double dt_s) {
+  auto id = [](auto x) { return x.valid() ? static_cast<std::int32_t>(x.index()) : -1; };
+  const std::size_t h = v.heard.size();
+  auto about = array<std::int32_t>(h);
+  auto stamp = array<std::int64_t>(h);
+  py::array_t<double> position({static_cast<py::ssize_t>(h), py::ssize_t{2}});
+  auto p = position.mutable_unchecked<2>();
+  auto energy = array<double>(h);
+  auto state = array<std::uint8_t>(h);
+  auto claim = array<std::int32_t>(h);
+  auto station = array<std::int32_t>(h);
+  auto bid = array<double>(h);
+  auto hops = array<std::int32_t>(h);
+  for (std::size_t k = 0; k < h; ++k) {
+    const RobotRecord& r = v.heard[k].record;
+    about.mutable_at(k) = v.heard[k].about;
+    stamp.mutable_at(k) = r.stamp;
+    p(k, 0) = r.position_m.x;
+    p(k, 1) = r.position_m.y;
+    energy.mutable_at(k) = r.energy_pct;
+    state.mutable_at(k) = static_cast<std::uint8_t>(r.state);
+    claim.mutable_at(k) = id(r.claim);
+    station.mutable_at(k) = id(r.station);
+    bid.mutable_at(k) = r.bid_utility;
+    hops.mutable_at(k) = r.hops;
+  }
+  auto neighbours = array<std::int32_t>(v.neighbours.size());
+  std::copy(v.neighbours.begin(), v.neighbours.end(), neighbours.mutable_data());
+  auto in_service = array<bool>(v.stations_in_service.size());
+  for (std::size_t s = 0; s < v.stations_in_service.size(); ++s)
+    in_service.mutable_at(s) = v.stations_in_service[s] != 0;
+  const OwnRobot& own = v.own;
+  py::dict d;
+  d["robot"] = v.self;
+  d["iteration"] = v.iteration;
+  d["time_s"] = static_cast<double>(v.iteration) * dt_s;
+  d["pose"] = py::make_tuple(own.pose.x, own.pose.y, own.pose.theta);
+  d["energy_pct"] = own.energy_pct;
+  d["state"] = static_cast<int>(own.state);
+  d["task"] = static_cast<int>(own.task.kind);
+  d["task_treasure"] = id(own.task.treasure);
+  d["task_station"] = id(own.task.station);
+  d["carrying"] = id(own.carrying);
+  d["holds_pad"] = own.holds_pad;
+  d["heard_about"] = about;
+  d["heard_stamp"] = stamp;
+  d["heard_position_m"] = position;
+  d["heard_energy_pct"] = energy;
+  d["heard_state"] = state;
+  d["heard_claim"] = claim;
+  d["heard_station"] = station;
+  d["heard_bid_utility"] = bid;
+  d["heard_hops"] = hops;
+  d["neighbours"] = neighbours;
+  d["stations_in_service"] = in_service;
+  return d;
+}
+
+// An agent object from Python, one per robot, asked each iteration.
+class PythonAgent final : public Agent {
+ public:
+  PythonAgent(py::object agent, py::dict model, const Scenario& scenario)
+      : agent_(std::move(agent)), model_(std::move(model)), scenario_(scenario) {}
+  ~PythonAgent() override {
+    const py::gil_scoped_acquire gil;
+    agent_.release().dec_ref();
+    model_.release().dec_ref();
+  }
+  Command decide(const AgentView& view, RobotRecord& broadcast) override {
+    const py::gil_scoped_acquire gil;
+    py::dict fields = agent_view_dict(view, scenario_.def().dt_s);
+    fields["model"] = model_;
+    const auto out = agent_.attr("_act")(fields).cast<py::tuple>();
+    const auto command = out[0].cast<py::tuple>();
+    const auto claim = out[1].cast<std::int32_t>();
+    if (claim >= 0) {
+      if (static_cast<std::size_t>(claim) >= scenario_.def().sites.treasures.size())
+        throw py::value_error("robot " + std::to_string(view.self) + ": claim of treasure site " +
+                              std::to_string(claim) + ", which does not exist");
+      broadcast.claim = TreasureId{static_cast<std::size_t>(claim)};
+      broadcast.bid_utility = out[2].cast<double>();
+    }
+    return checked_command(view.self, command[0].cast<std::uint8_t>(),
+                           command[1].cast<std::int32_t>(), command[2].cast<double>(),
+                           {command[3].cast<double>(), command[4].cast<double>()}, scenario_,
+                           view.own.carrying.valid());
+  }
+
+ private:
+  py::object agent_;
+  py::dict model_;
+  const Scenario& scenario_;
+};
+
+// Registers the distributed policy `name`; each run asks make(name, robot) for each agent.
+void register_python_agent_policy(const std::string& name, const std::string& description,
+                                  const py::object& make) {
+  auto* maker = new py::object(make);  // kept for the life of the process, as above
+  register_agent_policy(
+      {name, description, PolicyKind::kDistributed, {}},
+      [name, maker](const PolicySetup& setup, std::size_t robot) -> std::unique_ptr<Agent> {
+        const py::gil_scoped_acquire gil;
+        const Scenario& scenario = setup.model.scenario();
+        return std::make_unique<PythonAgent>((*maker)(name, robot), model_dict(scenario), scenario);
+      });
+}
+
 }  // namespace
 
 void bind_policy(py::module_& m) {
   m.def("register_python_policy", &register_python_policy, py::arg("name"), py::arg("description"),
         py::arg("make"),
         "Adds `name` to the policy table; each run calls make(name) for its policy object.");
+  m.def("register_python_agent_policy", &register_python_agent_policy, py::arg("name"),
+        py::arg("description"), py::arg("make"),
+        "Adds the distributed policy `name`; each run calls make(name, robot) per robot.");
 }
 
 }  // namespace endure::python

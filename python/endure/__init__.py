@@ -15,13 +15,16 @@ Python API; docs/python.md is the guide.
 import json
 
 from . import _convert, _policy
-from ._policy import Commands, Policy, World, register_policy
+from ._policy import Agent, AgentView, Command, Commands, Policy, World, register_policy
 from ._endure import ROBOT_STATES, InputError, Scenario, __version__
 from . import _endure
 from ._recording import Recording, read_recording
 from ._sweep import reproduce, run_unit, sweep
 
 __all__ = [
+    "Agent",
+    "AgentView",
+    "Command",
     "Commands",
     "Policy",
     "World",

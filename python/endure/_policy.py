@@ -1,5 +1,7 @@
-"""Whole-world policies written in Python: subclass endure.Policy, give it a `name`, and write
-decide(world) -> endure.Commands (or None: every robot carries on).
+"""Policies written in Python. A whole-world policy subclasses endure.Policy, has a `name` and
+writes decide(world) -> endure.Commands (or None: every robot carries on). A distributed one
+subclasses endure.Agent: one object per robot, act(view) -> endure.Command, reading only the
+robot's own view (see endure.Agent).
 
 `world` is an endure.World: the iteration, time_s and fresh numpy arrays of every robot's
 poses (3, N), energy_pct, state, task (0 none, 1 treasure, 2 charge), task_treasure,
@@ -76,13 +78,93 @@ class Policy:
         return self.decide(World(fields))
 
 
+class Command:
+    """One robot's command (an endure.Agent's answer): kind (Commands.KEEP, FETCH, ...), target
+    (site, station or escape iterations), charge_to_pct and goal_m, as in endure.Commands."""
+
+    __slots__ = ("kind", "target", "charge_to_pct", "goal_m")
+
+    def __init__(self, kind=0, target=0, charge_to_pct=0.0, goal_m=(0.0, 0.0)):
+        self.kind, self.target, self.charge_to_pct, self.goal_m = kind, target, charge_to_pct, goal_m
+
+    @classmethod
+    def fetch(cls, site):
+        return cls(Commands.FETCH, site)
+
+    @classmethod
+    def charge(cls, station, to_pct=100.0):
+        return cls(Commands.CHARGE, station, to_pct)
+
+    @classmethod
+    def wait_for_station(cls, to_pct=100.0):
+        return cls(Commands.WAIT_FOR_STATION, 0, to_pct)
+
+    @classmethod
+    def park(cls, goal_m):
+        return cls(Commands.PARK, 0, 0.0, goal_m)
+
+    @classmethod
+    def release(cls):
+        return cls(Commands.RELEASE)
+
+    def _fields(self):
+        return (int(self.kind), int(self.target), float(self.charge_to_pct),
+                float(self.goal_m[0]), float(self.goal_m[1]))
+
+
+_KEEP = (0, 0, 0.0, 0.0, 0.0)
+
+
+class AgentView:
+    """What one robot knows this iteration (see endure.Agent). Set `claim` (a site) and
+    `bid_utility` to broadcast them in the robot's record."""
+
+    def __init__(self, fields):
+        self.__dict__.update(fields)
+        self.claim = -1
+        self.bid_utility = 0.0
+
+
+class Agent:
+    """Base of a distributed policy written in Python: one object per robot, made as
+    cls(robot), asked act(view) -> endure.Command (or None: carry on) each iteration.
+
+    The view holds only what the robot may know: robot, iteration, time_s; its own pose
+    (x, y, theta), energy_pct, state, task, task_treasure, task_station, carrying, holds_pad
+    (its station has given it the pad); the freshest record it heard of each robot, itself
+    included, as arrays heard_about, heard_stamp, heard_position_m (H, 2), heard_energy_pct,
+    heard_state, heard_claim, heard_station, heard_bid_utility, heard_hops; its neighbours now;
+    stations_in_service; and `model` (the scenario's fixed part, as for endure.Policy). Records
+    travel over the scenario's message network (range, loss, delay, hop horizon): what it hears
+    at iteration t was written at t-1 or before. Setting view.claim and view.bid_utility puts
+    them in the record the robot broadcasts.
+    """
+
+    name = None
+    description = None
+
+    def __init__(self, robot):
+        self.robot = robot
+
+    def act(self, view):
+        raise NotImplementedError("an Agent subclass writes act(view)")
+
+    def _act(self, fields):
+        view = AgentView(fields)
+        command = self.act(view)
+        return (_KEEP if command is None else command._fields(), int(view.claim),
+                float(view.bid_utility))
+
+
 def _policy_name(cls):
     return cls.name or cls.__name__
 
 
-def _make(name):
+def _make(name, robot=None):
     with _lock:
         maker = _makers[name]
+    if robot is not None:
+        return maker(robot)
     return maker() if isinstance(maker, type) else maker
 
 
@@ -91,8 +173,9 @@ def register_policy(policy):
     sweeps (in this process; a worker process registers it again by importing the module that
     does). Registering the same class again does nothing; another class under a taken name is a
     ValueError. Returns the name."""
-    if not (isinstance(policy, type) and issubclass(policy, Policy)):
-        raise TypeError(f"register_policy: expected a subclass of endure.Policy, got {policy!r}")
+    if not (isinstance(policy, type) and issubclass(policy, (Policy, Agent))):
+        raise TypeError(f"register_policy: expected a subclass of endure.Policy or "
+                        f"endure.Agent, got {policy!r}")
     name = _policy_name(policy)
     with _lock:
         known = _makers.get(name)
@@ -101,7 +184,9 @@ def register_policy(policy):
         if known is None:
             doc = (policy.description or (policy.__doc__ or "").strip().split("\n")[0]
                    or "a policy written in Python")
-            _endure.register_python_policy(name, doc, _make)
+            register = (_endure.register_python_agent_policy if issubclass(policy, Agent)
+                        else _endure.register_python_policy)
+            register(name, doc, _make)
         _makers[name] = policy
     return name
 
@@ -124,6 +209,8 @@ def policy_for_run(policy):
         finally:
             with _lock:
                 _makers[name] = previous
+    elif isinstance(policy, Agent):
+        raise TypeError("policy: an endure.Agent runs one per robot: pass its class")
     else:
-        raise TypeError(f"policy: expected a name, an endure.Policy subclass or instance, "
-                        f"got {policy!r}")
+        raise TypeError(f"policy: expected a name, an endure.Policy subclass or instance, or "
+                        f"an endure.Agent subclass, got {policy!r}")

@@ -118,3 +118,65 @@ def test_a_registered_name_runs_in_a_sweep_on_threads(tmp_path):
     assert [r["policy"] for r in rows] == ["py-nearest"] * 2 + ["greedy"] * 2
     again = endure.sweep(tmp_path / "s.toml", jobs=1)
     assert [r["world_hash"] for r in rows] == [r["world_hash"] for r in again]
+
+
+class Gossip(endure.Agent):
+    """Fetch the nearest site no heard record claims; charge at the nearest station when low."""
+
+    name = "py-gossip"
+    seen_claims = 0
+
+    def act(self, view):
+        x, y, _ = view.pose
+        if view.carrying >= 0 or view.task != 0:
+            if view.task == 1:
+                view.claim = view.task_treasure
+            return None
+        if view.energy_pct < 40:
+            d = np.linalg.norm(view.model["stations_m"] - (x, y), axis=1)
+            return endure.Command.charge(int(np.argmin(d)))
+        others = view.heard_about != view.robot
+        claimed = set(view.heard_claim[others & (view.heard_claim >= 0)].tolist())
+        Gossip.seen_claims += len(claimed)
+        d = np.linalg.norm(view.model["treasures_m"] - (x, y), axis=1)
+        for j in np.argsort(d):
+            if int(j) not in claimed:
+                view.claim, view.bid_utility = int(j), -float(d[j])
+                return endure.Command.fetch(int(j))
+        return None
+
+
+def test_a_python_agent_sees_only_its_view_and_hears_claims():
+    seen = []
+
+    class Spy(endure.Agent):
+        name = "py-agent-spy"
+
+        def act(self, view):
+            seen.append(view)
+
+    endure.run(policy=Spy, iterations=3)
+    view = seen[-1]
+    assert not hasattr(view, "poses") and not hasattr(view, "station_occupant")
+    assert len(view.pose) == 3 and view.model["treasures_m"].shape == (5, 2)
+    assert sorted({v.robot for v in seen}) == [0, 1, 2, 3, 4]
+
+    a = endure.run(policy=Gossip, iterations=3000, seed=3)
+    b = endure.run(policy="py-gossip", iterations=3000, seed=3)
+    assert a == b and a["policy"] == "py-gossip"
+    assert a["treasures_delivered"] > 0 and a["messages_sent"] > 0
+    assert Gossip.seen_claims > 0, "claims travel in the records"
+
+
+def test_an_agent_instance_is_refused_and_bad_claims_name_the_robot():
+    with pytest.raises(TypeError, match="one per robot"):
+        endure.run(policy=Gossip(0))
+
+    class BadClaim(endure.Agent):
+        name = "py-bad-claim"
+
+        def act(self, view):
+            view.claim = 42
+
+    with pytest.raises(ValueError, match="robot 0: claim of treasure site 42"):
+        endure.run(policy=BadClaim, iterations=2)
