@@ -73,7 +73,8 @@ void GreedyBaseline::decide(const PolicyView& view, std::vector<Command>& comman
   // Written without a branch on which sites are free (random in index order, so mispredicted at
   // swarm sizes).
   for (std::size_t j = 0; j < free.size(); ++j) {
-    free[j] = view.world.treasures[j].available & (claimed[j] == 0) ? 1 : 0;
+    free[j] =
+        (unsigned{view.world.treasures[j].available} & unsigned{claimed[j] == 0}) != 0 ? 1 : 0;
     free_count += free[j];
   }
   if (!view.planner.has_obstacles() && available.size() * kFewRobotsPerFreeSite <= free_count) {

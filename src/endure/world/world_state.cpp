@@ -185,8 +185,8 @@ std::vector<std::uint8_t> claimed_treasures(const WorldState& world) {
   const std::span<const TreasureId> carrying = world.robots.carrying;
   std::uint8_t* const out = claimed.data();
   for (std::size_t i = 0; i < task.size(); ++i) {
-    const bool claims =
-        (task[i].kind == Task::Kind::kTreasure) & task[i].treasure.valid() & !carrying[i].valid();
+    const unsigned claims = unsigned{task[i].kind == Task::Kind::kTreasure} &
+                            unsigned{task[i].treasure.valid()} & unsigned{!carrying[i].valid()};
     out[claims ? task[i].treasure.index() : 0] |= static_cast<std::uint8_t>(claims);
   }
   return claimed;
