@@ -31,16 +31,13 @@ def generate_initial_poses(N: int, width: float = 3.0, height: float = 1.0) -> N
     return np.array(random.sample(slots, N)).T
 
 
-def _spaced_points(N, spacing, width, height, what):
-    assert isinstance(N, int) and N > 0, "N must be a positive integer."
-    assert spacing > 0, "spacing must be positive."
-    assert width > 0 and height > 0, "width and height must be positive."
-    most = int(np.floor((width * height) / (spacing ** 2)))
-    assert N <= most, (f"Cannot fit {N} {what} with spacing {spacing:.2f} m into a "
-                       f"{width:.2f} x {height:.2f} m area. Approximate maximum: {most}.")
+def _draw_spaced(N, spacing, width, height, attempts):
+    """Rejection sampling from numpy's global state, as both rps versions draw: up to `attempts`
+    candidates uniform in a width x height box centred at the origin, each kept if at least
+    `spacing` from those kept. Returns the (N, 2) buffer and how many were kept."""
     points = np.empty((N, 2))
     count = 0
-    for _ in range(10000):
+    for _ in range(attempts):
         if count == N:
             break
         x = (np.random.rand() - 0.5) * width
@@ -49,6 +46,17 @@ def _spaced_points(N, spacing, width, height, what):
                                         (points[:count, 1] - y) ** 2) >= spacing):
             points[count] = (x, y)
             count += 1
+    return points, count
+
+
+def _spaced_points(N, spacing, width, height, what):
+    assert isinstance(N, int) and N > 0, "N must be a positive integer."
+    assert spacing > 0, "spacing must be positive."
+    assert width > 0 and height > 0, "width and height must be positive."
+    most = int(np.floor((width * height) / (spacing ** 2)))
+    assert N <= most, (f"Cannot fit {N} {what} with spacing {spacing:.2f} m into a "
+                       f"{width:.2f} x {height:.2f} m area. Approximate maximum: {most}.")
+    points, count = _draw_spaced(N, spacing, width, height, attempts=10000)
     assert count == N, (f"Could not place {N} {what} with spacing {spacing:.2f} m after 10000 "
                         f"attempts. Try reducing N or spacing.")
     return points.T

@@ -3,6 +3,8 @@
 import matplotlib.pyplot as plt  # noqa: F401 (upstream's star import provides plt)
 import numpy as np
 
+from ...rps.utilities.misc import _draw_spaced
+
 
 def _number(value, name, function, kinds=(float, int)):
     assert isinstance(value, kinds), (f"In the function {function}, {name} must be of type "
@@ -25,17 +27,7 @@ def generate_initial_conditions(N, spacing=0.3, width=3, height=1.8):
     if N > most:
         raise ValueError(f"In the function {name}, Cannot fit {N} points with spacing {spacing} "
                          f"in a {width}m x {height}m area. Max possible (approx): {most}.")
-    points = np.empty((N, 2))
-    count = 0
-    for _ in range(200):
-        if count == N:
-            break
-        x = (np.random.rand() - 0.5) * width
-        y = (np.random.rand() - 0.5) * height
-        if count == 0 or np.all(np.sqrt((points[:count, 0] - x) ** 2 +
-                                        (points[:count, 1] - y) ** 2) >= spacing):
-            points[count] = (x, y)
-            count += 1
+    points, count = _draw_spaced(N, spacing, width, height, attempts=200)
     if count < N:
         raise RuntimeError("Could not generate enough points with the given spacing. "
                            "Try reducing N or spacing.")
