@@ -4,7 +4,8 @@
 # slider to the first and last frame and writes a verdict into the DOM), and checks that the page
 # loaded with no console errors, drew a non-blank canvas and that scrubbing changed the picture.
 # Then the deep link: #t=10&test-deeplink opens at the frame of 10 s; a plain #t=10 opens there
-# and plays (its clock is past 10 s after the virtual time budget); #t=10&paused stays at 10 s.
+# and plays (its play button shows pause and its clock has moved on; how far depends on how many
+# frames a loaded machine renders in the virtual time budget); #t=10&paused stays at 10 s.
 # Usage: browser_test.sh ENDURE_CLI WORK_DIR. Exits 77 (ctest SKIP) when Chromium is missing.
 set -euo pipefail
 
@@ -60,6 +61,8 @@ open_page() {
 verdict_of() { sed -n 's/.*<pre id="verdict">\([^<]*\)<\/pre>.*/\1/p' "$work/$1.html"; }
 # The simulated time the clock shows ("iteration N  t = X s").
 clock_of() { sed -n 's/.*<span id="clock">[^<]*t = \([0-9.]*\) s<\/span>.*/\1/p' "$work/$1.html"; }
+# The play button's glyph: "pause" (two bars) while playing, "play" (a triangle) otherwise.
+button_of() { if grep -q '<button id="play"[^>]*>❚❚' "$work/$1.html"; then echo pause; else echo play; fi; }
 
 open_page "#test-scrub" dom
 verdict=$(verdict_of dom)
@@ -81,8 +84,9 @@ open_page "#t=10" playing
 playing=$(clock_of playing)
 open_page "#t=10&paused" paused
 paused=$(clock_of paused)
-echo "clock after 5 s: #t=10 at ${playing:-?} s, #t=10&paused at ${paused:-?} s"
-if ! awk -v p="$playing" -v q="$paused" 'BEGIN { exit !(p > 10.5 && q <= 10 && q > 9) }'; then
+echo "clock after 5 s: #t=10 at ${playing:-?} s (button $(button_of playing)), #t=10&paused at ${paused:-?} s (button $(button_of paused))"
+if [[ $(button_of playing) != pause || $(button_of paused) != play ]] ||
+  ! awk -v p="$playing" -v q="$paused" 'BEGIN { exit !(p > q && q <= 10 && q > 9) }'; then
   echo "FAIL: the viewer did not open playing from 10 s, or &paused did not hold it there"
   exit 1
 fi
