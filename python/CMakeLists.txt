@@ -23,6 +23,7 @@ set(ENDURE_PYTHON_FILES
   _convert.py
   _policy.py
   _recording.py
+  _rps_common.py
   _sweep.py
   env.py
   plot.py

@@ -33,6 +33,15 @@ def _solve_qp(N: int, vhat: np.ndarray, A: np.ndarray, b: np.ndarray):
     return np.reshape(x, (2, N), order="F")
 
 
+def _optimal_or_zero(solved, message):
+    """The QP's velocities, or zero velocities and upstream's warning when it failed."""
+    u, status = solved
+    if status != "optimal":
+        warnings.warn(message)
+        return np.zeros_like(u)
+    return u
+
+
 def _octagon(limit, first_row_bare):
     bound = limit * np.cos(np.pi / 8)
     return (float(limit) if first_row_bare else bound, bound)
@@ -53,11 +62,9 @@ def create_si_barrier_certificate(safety_radius=0.15, barrier_gain=100.0, magnit
         n = dxi.shape[1]
         if n < 2:
             return dxi
-        u, status = _kernels.si_barrier(dxi, x[:2, :n], safety_radius, barrier_gain, octagon)
-        if status != "optimal":
-            warnings.warn("create_si_barrier_certificate: QP failed. Commanding zero velocities.")
-            return np.zeros((2, n))
-        return u
+        u = _kernels.si_barrier(dxi, x[:2, :n], safety_radius, barrier_gain, octagon)
+        return _optimal_or_zero(
+            u, "create_si_barrier_certificate: QP failed. Commanding zero velocities.")
 
     return barrier_certificate
 
@@ -73,13 +80,9 @@ def create_si_barrier_certificate_with_boundary(safety_radius=0.15, barrier_gain
         n = dxi.shape[1]
         if n < 2:
             return dxi
-        u, status = _kernels.si_barrier(dxi, x[:2, :n], safety_radius, barrier_gain, octagon,
-                                        box)
-        if status != "optimal":
-            warnings.warn("create_si_barrier_certificate_with_boundary: QP failed. "
-                          "Commanding zero velocities.")
-            return np.zeros((2, n))
-        return u
+        u = _kernels.si_barrier(dxi, x[:2, :n], safety_radius, barrier_gain, octagon, box)
+        return _optimal_or_zero(u, "create_si_barrier_certificate_with_boundary: QP failed. "
+                                "Commanding zero velocities.")
 
     return barrier_certificate
 
@@ -97,13 +100,10 @@ def create_uni_barrier_certificate(barrier_gain=100.0, safety_radius=0.15,
         n = dxu.shape[1]
         if n < 2:
             return dxu
-        u, status = _kernels.uni_barrier(dxu, x[:, :n], projection_distance, spacing,
-                                         barrier_gain, True, octagon)
-        if status != "optimal":
-            warnings.warn("create_uni_barrier_certificate: Safety QP failed. "
-                          "Commanding zero velocities.")
-            return np.zeros((2, n))
-        return u
+        u = _kernels.uni_barrier(dxu, x[:, :n], projection_distance, spacing, barrier_gain, True,
+                                 octagon)
+        return _optimal_or_zero(u, "create_uni_barrier_certificate: Safety QP failed. "
+                                "Commanding zero velocities.")
 
     return barrier_unicycle
 
@@ -127,13 +127,10 @@ def create_uni_barrier_certificate_with_boundary(safety_radius=0.12, barrier_gai
             return dxu
         if obstacles is not None and obstacles.size == 0:
             obstacles = None
-        u, status = _kernels.uni_barrier(dxu, x[:, :n], projection_distance, spacing,
-                                         barrier_gain, True, octagon, box, obstacles)
-        if status != "optimal":
-            warnings.warn("create_uni_barrier_certificate_with_boundary: Safety QP failed. "
-                          "Commanding zero velocities.")
-            return np.zeros((2, n))
-        return u
+        u = _kernels.uni_barrier(dxu, x[:, :n], projection_distance, spacing, barrier_gain, True,
+                                 octagon, box, obstacles)
+        return _optimal_or_zero(u, "create_uni_barrier_certificate_with_boundary: Safety QP "
+                                "failed. Commanding zero velocities.")
 
     return barrier_unicycle
 

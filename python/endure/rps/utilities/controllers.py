@@ -4,13 +4,10 @@ reference's per-robot arithmetic."""
 import numpy as np
 
 from endure._endure import rps as _kernels
+from endure._rps_common import goal_frame_errors, wrap_angle
 from endure.rps.utilities.transformations import *  # noqa: F401,F403 (upstream re-exports them)
 from endure.rps.utilities.transformations import create_si_to_uni_dynamics, \
     create_si_to_uni_mapping
-
-
-def _wrap(a):
-    return np.arctan2(np.sin(a), np.cos(a))
 
 
 def create_si_position_controller(x_velocity_gain=0.8, y_velocity_gain=0.8,
@@ -77,15 +74,7 @@ def create_pose_controller_clf(approach_angle_gain=1, desired_angle_gain=2.7,
         assert poses.shape[0] == 3, "poses must be 3xN."
         assert poses.shape[1] == states.shape[1], \
             "states and poses must have the same number of columns."
-        c = np.cos(-poses[2, :])
-        s = np.sin(-poses[2, :])
-        ex = poses[0, :] - states[0, :]
-        ey = poses[1, :] - states[1, :]
-        gx = c * ex + -s * ey
-        gy = s * ex + c * ey
-        rho = np.sqrt(gx * gx + gy * gy)
-        theta = np.arctan2(gy, gx)
-        alpha = _wrap(theta - (states[2, :] - poses[2, :]))
+        rho, theta, alpha = goal_frame_errors(states, poses)
         ca = np.cos(alpha)
         sa = np.sin(alpha)
         small = np.abs(alpha) < 1e-6
@@ -126,7 +115,7 @@ def create_pose_controller_hybrid(linear_velocity_gain=0.8, angular_velocity_lim
             approach = memory["approach_state"]
         vec = poses[:2, :] - states[:2, :]
         dist = np.sqrt(vec[0, :] * vec[0, :] + vec[1, :] * vec[1, :])
-        error = _wrap(poses[2, :] - states[2, :])
+        error = wrap_angle(poses[2, :] - states[2, :])
         approaching = (np.asarray(approach) != 0) & (dist > position_error - position_epsilon)
         rotating = ~approaching & (np.abs(error) > rotation_error)
         dxu = np.zeros((2, n))
@@ -147,7 +136,7 @@ def create_pose_controller_hybrid(linear_velocity_gain=0.8, angular_velocity_lim
 
 def _parked(states, poses, position_error, rotation_error):
     near = np.linalg.norm(states[:2, :] - poses[:2, :], axis=0) < position_error
-    turned = np.abs(_wrap(states[2, :] - poses[2, :])) < rotation_error
+    turned = np.abs(wrap_angle(states[2, :] - poses[2, :])) < rotation_error
     return near & turned
 
 

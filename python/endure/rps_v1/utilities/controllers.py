@@ -3,6 +3,7 @@
 import numpy as np
 
 from endure._endure import rps as _kernels
+from endure._rps_common import goal_frame_errors
 from endure.rps_v1.utilities.transformations import *  # noqa: F401,F403 (upstream re-exports)
 from endure.rps_v1.utilities.transformations import create_si_to_uni_dynamics
 
@@ -93,16 +94,7 @@ def create_clf_unicycle_pose_controller(approach_angle_gain=1, desired_angle_gai
     gamma, k, h = approach_angle_gain, desired_angle_gain, rotation_error_gain
 
     def pose_uni_clf_controller(states, poses):
-        c = np.cos(-poses[2, :])
-        s = np.sin(-poses[2, :])
-        ex = poses[0, :] - states[0, :]
-        ey = poses[1, :] - states[1, :]
-        gx = c * ex + -s * ey
-        gy = s * ex + c * ey
-        rho = np.sqrt(gx * gx + gy * gy)
-        theta = np.arctan2(gy, gx)
-        alpha = theta - (states[2, :] - poses[2, :])
-        alpha = np.arctan2(np.sin(alpha), np.cos(alpha))
+        rho, theta, alpha = goal_frame_errors(states, poses)
         ca, sa = np.cos(alpha), np.sin(alpha)
         dxu = np.zeros((2, states.shape[1]))
         dxu[0, :] = gamma * rho * ca
