@@ -49,6 +49,14 @@ py::dict model_dict(const Scenario& scenario) {
   return d;
 }
 
+// model_dict with its arrays made read-only, so that agents can share it.
+py::dict read_only_model_dict(const Scenario& scenario) {
+  py::dict d = model_dict(scenario);
+  for (const char* key : {"treasures_m", "treasure_values", "bins_m", "stations_m"})
+    d[key].attr("setflags")(py::arg("write") = false);
+  return d;
+}
+
 // The world now, copied into fresh arrays (a policy may keep them).
 py::dict world_dict(const WorldState& w, double dt_s) {
   const RobotColumns& r = w.robots;
@@ -303,12 +311,24 @@ class PythonAgent final : public Agent {
 void register_python_agent_policy(const std::string& name, const std::string& description,
                                   const py::object& make) {
   auto* maker = new py::object(make);  // kept for the life of the process, as above
+  // The agents of a run share one model dict (its arrays are read-only), built once per scenario;
+  // the GIL guards the cache.
+  struct ModelCache {
+    std::uint64_t scenario_hash = 0;
+    py::object model;
+  };
+  auto* cache = new ModelCache{};
   register_agent_policy(
       {name, description, PolicyKind::kDistributed, {}},
-      [name, maker](const PolicySetup& setup, std::size_t robot) -> std::unique_ptr<Agent> {
+      [name, maker, cache](const PolicySetup& setup, std::size_t robot) -> std::unique_ptr<Agent> {
         const py::gil_scoped_acquire gil;
         const Scenario& scenario = setup.model.scenario();
-        return std::make_unique<PythonAgent>((*maker)(name, robot), model_dict(scenario), scenario);
+        if (!cache->model || cache->scenario_hash != scenario.hash()) {
+          cache->model = read_only_model_dict(scenario);
+          cache->scenario_hash = scenario.hash();
+        }
+        return std::make_unique<PythonAgent>((*maker)(name, robot), cache->model.cast<py::dict>(),
+                                             scenario);
       });
 }
 
