@@ -26,6 +26,9 @@ std::vector<double>& station_wait_scratch() {
   thread_local std::vector<double> scratch;
   return scratch;
 }
+// A charging robot this much fuller than one waiting for its pad gives the pad up.
+constexpr double kHogMarginPct = 40.0;
+
 std::vector<std::uint8_t>& station_busy_scratch() {
   thread_local std::vector<std::uint8_t> scratch;
   return scratch;
@@ -317,7 +320,8 @@ void EnergyAwareAgent::yield_station(const AgentView& view, Command& command) {
     const double left_iterations =
         (rec.energy_pct - def.policy.arrival_reserve_pct - drive_pct) / theirs.static_drain_pct;
     const bool critical = left_iterations < remaining_iterations + kPadClearIterations;
-    if (critical && view.own.energy_pct > rec.energy_pct + 10.0) {
+    const bool hogging = view.own.energy_pct > rec.energy_pct + kHogMarginPct;
+    if ((critical && view.own.energy_pct > rec.energy_pct + 10.0) || hogging) {
       command = Command::charge(task.station, view.own.energy_pct);
       ++yields_;
       return;
