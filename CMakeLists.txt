@@ -59,13 +59,14 @@ if(ENDURE_WERROR)
   target_compile_options(endure_options INTERFACE -Werror)
 endif()
 
-# Version string baked into every run record, so a row of results names the binary that made it.
-execute_process(COMMAND git describe --always --dirty --tags
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE ENDURE_GIT_DESCRIBE
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT ENDURE_GIT_DESCRIBE)
-  set(ENDURE_GIT_DESCRIBE "unknown")
-endif()
+# Version string baked into every run record, so a row of results names the binary that made it:
+# regenerated at every build (cmake/write_git_describe.cmake), not only at configure time.
+set(ENDURE_GIT_DESCRIBE_FILE ${CMAKE_BINARY_DIR}/generated/endure_git_describe.inc)
+add_custom_target(endure_git_describe
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${ENDURE_GIT_DESCRIBE_FILE}
+    -P ${CMAKE_SOURCE_DIR}/cmake/write_git_describe.cmake
+  BYPRODUCTS ${ENDURE_GIT_DESCRIBE_FILE}
+  COMMENT "git describe" VERBATIM)
 
 # Fuzzing instruments everything (library included) for coverage, ASan and UBSan; only the fuzz
 # targets themselves link libFuzzer's main (fuzz/CMakeLists.txt).

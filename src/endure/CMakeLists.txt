@@ -14,8 +14,11 @@ target_include_directories(endure PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/s
 target_link_libraries(endure PUBLIC $<BUILD_INTERFACE:endure_options> fmt::fmt
   PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 # Only the file that reports the version sees it, so a new commit rebuilds one file, not all.
-set_source_files_properties(metrics/run_metrics.cpp PROPERTIES COMPILE_DEFINITIONS
-  "ENDURE_VERSION=\"${PROJECT_VERSION}\";ENDURE_GIT_DESCRIBE=\"${ENDURE_GIT_DESCRIBE}\"")
+add_dependencies(endure endure_git_describe)
+set_source_files_properties(metrics/run_metrics.cpp PROPERTIES
+  COMPILE_DEFINITIONS "ENDURE_VERSION=\"${PROJECT_VERSION}\""
+  INCLUDE_DIRECTORIES ${CMAKE_BINARY_DIR}/generated
+  OBJECT_DEPENDS ${ENDURE_GIT_DESCRIBE_FILE})
 # Boost.Math (header-only) gives the Student-t distribution of experiments/stats.cpp.
 find_package(Boost 1.74 REQUIRED)
 # Header-only, so nothing of it is linked: an installed package does not need it.

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "endure/sim/simulation.hpp"
+#include "endure_git_describe.inc"  // ENDURE_GIT_DESCRIBE, written at every build
 
 namespace endure {
 
