@@ -2,6 +2,7 @@
 barrier at the exact QP optimum, the random draws, checks, errors, warnings and reports."""
 
 import contextlib
+import importlib
 import io
 import math
 import random
@@ -405,17 +406,20 @@ def test_abc_constants_are_upstreams():
     assert a.BOUNDARIES.tolist() == [-1.6, 1.6, -1.0, 1.0]
 
 
-def test_kernels_equal_their_numpy_references():
+@pytest.mark.parametrize("version", ["rps", "rps_v1"])
+def test_kernels_equal_their_numpy_references(version):
+    # Both drop-ins: the C++ kernels against the plain numpy versions beside them.
+    ctl = importlib.import_module(f"endure.{version}.utilities.controllers")
+    tr = importlib.import_module(f"endure.{version}.utilities.transformations")
     rng = np.random.default_rng(8)
     states = rng.uniform(-1.5, 1.5, size=(3, 20))
     goals = rng.uniform(-1.5, 1.5, size=(2, 20))
-    got = controllers.create_si_position_controller(0.7, 0.9, 0.15)(states[:2], goals)
-    np.testing.assert_array_equal(got, controllers._si_position_numpy(states[:2], goals, 0.7, 0.9,
-                                                                      0.15))
+    got = ctl.create_si_position_controller(0.7, 0.9, 0.15)(states[:2], goals)
+    np.testing.assert_array_equal(got, ctl._si_position_numpy(states[:2], goals, 0.7, 0.9, 0.15))
     dxi = rng.uniform(-0.2, 0.2, size=(2, 20))
-    got = transformations.create_si_to_uni_dynamics(0.9, np.pi / 2)(dxi, states)
-    np.testing.assert_allclose(got, transformations._si_to_uni_numpy(dxi, states, 0.9, np.pi / 2),
-                               rtol=0, atol=1e-14)
+    got = tr.create_si_to_uni_dynamics(0.9, np.pi / 2)(dxi, states)
+    np.testing.assert_allclose(got, tr._si_to_uni_numpy(dxi, states, 0.9, np.pi / 2), rtol=0,
+                               atol=1e-14)
 
 
 def test_rows_left_out_do_not_change_the_optimum():

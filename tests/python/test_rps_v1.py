@@ -211,16 +211,3 @@ def test_show_figure_draws_with_matplotlib():
     assert np.abs(np.array(r.chassis_patches[0].xy) - before).max() > 0.005
     assert misc.determine_marker_size(r, 0.1) > 0 and misc.determine_font_size(r, 0.1) > 0
     plt.close(r.figure)
-
-
-def test_kernels_equal_their_numpy_references():
-    rng = np.random.default_rng(8)
-    states = rng.uniform(-1.5, 1.5, size=(3, 20))
-    goals = rng.uniform(-1.5, 1.5, size=(2, 20))
-    got = controllers.create_si_position_controller(0.7, 0.9, 0.15)(states[:2], goals)
-    np.testing.assert_array_equal(got, controllers._si_position_numpy(states[:2], goals, 0.7, 0.9,
-                                                                      0.15))
-    dxi = rng.uniform(-0.2, 0.2, size=(2, 20))
-    got = transformations.create_si_to_uni_dynamics(0.9, np.pi / 2)(dxi, states)
-    np.testing.assert_allclose(got, transformations._si_to_uni_numpy(dxi, states, 0.9, np.pi / 2),
-                               rtol=0, atol=1e-14)
