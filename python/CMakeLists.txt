@@ -27,6 +27,7 @@ set(ENDURE_PYTHON_FILES
   _sweep.py
   env.py
   plot.py
+  suite_report.py
   rps/__init__.py
   rps/robotarium.py
   rps/robotarium_abc.py

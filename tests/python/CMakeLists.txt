@@ -8,6 +8,7 @@ set(ENDURE_PYTHON_TESTS
   test_sweep.py
   test_examples.py
   test_plot.py
+  test_suite_report.py
   test_install.py
   test_env.py
   test_policy.py
