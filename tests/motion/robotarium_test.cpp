@@ -241,7 +241,7 @@ TEST(CountViolations, ActuatorUsesUnthresholdedCommandsAndSkipsIgnoredRobots) {
   count_violations(poses, cmds, kV1, c);
   EXPECT_EQ(c.actuator_steps, 1);
   const std::vector<std::uint8_t> dead{1, 0};
-  count_violations(poses, cmds, kV1, c, dead);
+  count_violations(poses, cmds, kV1, c, {.fixed = dead});
   EXPECT_EQ(c.actuator_steps, 1);   // the dead robot's command is not checked
   EXPECT_EQ(c.collision_pairs, 2);  // but it is still a body
 }
@@ -269,7 +269,7 @@ TEST(CountViolations, LargeTeamsCountExactlyAsThePlainPairLoop) {
     for (int step = 0; step < 5; ++step) {
       count_violations(poses, still, kV2, grid_counts, scratch);
       find_near_pairs(poses, 1.0, near_grid, near);
-      count_violations(poses, still, kV2, near_counts, near_scratch, {}, {}, &near);
+      count_violations(poses, still, kV2, near_counts, near_scratch, {.near = &near});
       // The plain loop, as the Robotarium's _validate does it.
       std::int64_t close = 0;
       for (std::size_t i = 0; i < poses.size(); ++i)

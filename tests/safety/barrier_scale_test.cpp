@@ -53,8 +53,8 @@ TEST_P(FastPath, GivesTheDenseQpsAnswerOnCrowdedScenes) {
     UnicycleBarrier dense(profile), fast(profile, {}, BarrierOptions{true, false});
     BarrierStats dense_stats, fast_stats;
     std::vector<Twist> a = c.nominal, b = c.nominal;
-    const bool dense_ok = dense.filter(c.poses, a, dense_stats, c.fixed);
-    const bool fast_ok = fast.filter(c.poses, b, fast_stats, c.fixed);
+    const bool dense_ok = dense.filter(c.poses, a, dense_stats, {.fixed = c.fixed});
+    const bool fast_ok = fast.filter(c.poses, b, fast_stats, {.fixed = c.fixed});
     ASSERT_EQ(dense_ok, fast_ok) << "seed " << seed;
     if (!dense_ok) continue;
     ++feasible;
@@ -82,7 +82,7 @@ TEST_P(FastPath, DecentralisedBarrierKeepsEveryPairRowItCovers) {
     UnicycleBarrier barrier(profile, {}, BarrierOptions{true, true});
     BarrierStats stats;
     std::vector<Twist> t = c.nominal;
-    if (!barrier.filter(c.poses, t, stats, c.fixed)) continue;
+    if (!barrier.filter(c.poses, t, stats, {.fixed = c.fixed})) continue;
     EXPECT_EQ(stats.subproblems,
               static_cast<std::int64_t>(std::count(c.fixed.begin(), c.fixed.end(), 0)));
     std::vector<Vec2> p(c.poses.size()), u(c.poses.size());
@@ -119,8 +119,8 @@ TEST_P(FastPath, AClusterAboveTheCapIsSolvedAsTheDecentralisedBarrierWould) {
     UnicycleBarrier decentralized(profile, {}, BarrierOptions{true, true});
     BarrierStats a_stats, b_stats;
     std::vector<Twist> a = c.nominal, b = c.nominal;
-    const bool a_ok = clustered.filter(c.poses, a, a_stats, c.fixed);
-    const bool b_ok = decentralized.filter(c.poses, b, b_stats, c.fixed);
+    const bool a_ok = clustered.filter(c.poses, a, a_stats, {.fixed = c.fixed});
+    const bool b_ok = decentralized.filter(c.poses, b, b_stats, {.fixed = c.fixed});
     EXPECT_EQ(a_ok, b_ok) << "seed " << seed;
     capped += a_stats.capped_clusters > 0 ? 1 : 0;
     for (std::size_t i = 0; i < a.size(); ++i) {
@@ -166,7 +166,7 @@ TEST_P(FastPath, NearPairsGiveTheSameAnswerAsTheBarriersOwnGrid) {
       UnicycleBarrier own(profile, {}, options);
       BarrierStats own_stats;
       std::vector<Twist> expected = c.nominal;
-      const bool ok = own.filter(c.poses, expected, own_stats, c.fixed);
+      const bool ok = own.filter(c.poses, expected, own_stats, {.fixed = c.fixed});
       for (const double radius_m : {1.0, 0.6, 0.55, 0.5, 0.45, 0.3, 0.2}) {
         SCOPED_TRACE(testing::Message()
                      << "seed " << seed << " radius " << radius_m << " dec " << decentralized);
@@ -176,7 +176,7 @@ TEST_P(FastPath, NearPairsGiveTheSameAnswerAsTheBarriersOwnGrid) {
         UnicycleBarrier shared(profile, {}, options);
         BarrierStats stats;
         std::vector<Twist> t = c.nominal;
-        ASSERT_EQ(shared.filter(c.poses, t, stats, c.fixed, {}, &near), ok);
+        ASSERT_EQ(shared.filter(c.poses, t, stats, {.fixed = c.fixed, .near = &near}), ok);
         for (std::size_t i = 0; i < t.size(); ++i) {
           ASSERT_EQ(t[i].v, expected[i].v) << "robot " << i;
           ASSERT_EQ(t[i].omega, expected[i].omega) << "robot " << i;
@@ -210,8 +210,8 @@ TEST_P(FastPath, RebuildsOnlyWhenADroppedRowFailsAtTheAnswer) {
     UnicycleBarrier dense(profile), fast(profile, {}, BarrierOptions{true, false});
     BarrierStats dense_stats, fast_stats;
     std::vector<Twist> a = c.nominal, b = c.nominal;
-    const bool dense_ok = dense.filter(c.poses, a, dense_stats, c.fixed);
-    ASSERT_EQ(dense_ok, fast.filter(c.poses, b, fast_stats, c.fixed)) << "seed " << seed;
+    const bool dense_ok = dense.filter(c.poses, a, dense_stats, {.fixed = c.fixed});
+    ASSERT_EQ(dense_ok, fast.filter(c.poses, b, fast_stats, {.fixed = c.fixed})) << "seed " << seed;
     if (!dense_ok) continue;
     for (std::size_t i = 0; i < a.size(); ++i) {
       EXPECT_NEAR(a[i].v, b[i].v, 1e-9) << "seed " << seed << " robot " << i;

@@ -282,7 +282,7 @@ TEST(UnicycleBarrier, V1UsesLastIterateWhenQpFails) {
   const std::vector<std::uint8_t> fixed = {0, 1, 0};
   UnicycleBarrier barrier(profile);
   BarrierStats stats;
-  EXPECT_FALSE(barrier.filter(poses, twists, stats, fixed));
+  EXPECT_FALSE(barrier.filter(poses, twists, stats, {.fixed = fixed}));
   EXPECT_EQ(stats.solves, 1);
   EXPECT_EQ(stats.failures, 1);
   EXPECT_EQ(twists[1], Twist{});  // fixed
@@ -299,7 +299,7 @@ TEST(UnicycleBarrier, V2StopsEveryRobotWhenQpFails) {
   const std::vector<std::uint8_t> fixed = {0, 1, 0};
   UnicycleBarrier barrier(profile);
   BarrierStats stats;
-  EXPECT_FALSE(barrier.filter(poses, twists, stats, fixed));
+  EXPECT_FALSE(barrier.filter(poses, twists, stats, {.fixed = fixed}));
   EXPECT_EQ(stats.failures, 1);
   for (const Twist& t : twists) EXPECT_EQ(t, Twist{});
 }
@@ -318,7 +318,7 @@ TEST(UnicycleBarrier, FixedRobotsDoNotMoveAndAreAvoided) {
     for (int step = 0; step < 400; ++step) {
       for (size_t i = 0; i < 3; ++i)
         twists[i] = si_to_uni(si_controller(poses[i].position(), goals[i]), poses[i]);
-      ASSERT_TRUE(barrier.filter(poses, twists, stats, fixed)) << name;
+      ASSERT_TRUE(barrier.filter(poses, twists, stats, {.fixed = fixed})) << name;
       EXPECT_EQ(twists[1], Twist{}) << name;
       for (size_t i = 0; i < 3; ++i) euler_step(poses[i], twists[i], 0.033);
       min_si = std::min(min_si, distance(si_point(poses[0], d), si_point(poses[1], d)));

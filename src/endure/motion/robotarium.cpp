@@ -201,8 +201,9 @@ bool at_position(Vec2 p, Vec2 goal, double tolerance_m) {
 
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
-                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore,
-                      std::span<const Heading> headings, const NearPairs* near) {
+                      ViolationScratch& scratch, const PoseContext& context) {
+  const std::span<const std::uint8_t> ignore = context.fixed;
+  const std::span<const Heading> headings = context.headings;
   ENDURE_ASSERT(poses.size() == commands.size(), "one command per robot");
   ENDURE_ASSERT(ignore.empty() || ignore.size() == poses.size(), "one ignore flag per robot");
   ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per robot");
@@ -221,7 +222,7 @@ void count_violations(std::span<const Pose> poses, std::span<const Twist> comman
   counts.boundary_robot_steps += outside;
   if (outside > 0) ++counts.boundary_steps;
   const std::int64_t pairs = count_close_pairs(centres, profile.collision_diameter_m, off,
-                                               counts.min_distance_m, scratch.grid, near);
+                                               counts.min_distance_m, scratch.grid, context.near);
   counts.collision_pairs += pairs;
   if (pairs > 0) ++counts.collision_steps;
 
@@ -236,9 +237,9 @@ void count_violations(std::span<const Pose> poses, std::span<const Twist> comman
 
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
-                      std::span<const std::uint8_t> ignore) {
+                      const PoseContext& context) {
   ViolationScratch scratch;
-  count_violations(poses, commands, profile, counts, scratch, ignore);
+  count_violations(poses, commands, profile, counts, scratch, context);
 }
 
 }  // namespace endure

@@ -44,6 +44,15 @@ struct Heading {
   double sin = 0.0;
 };
 Heading heading_of(double theta_rad);
+
+/// What a step already knows of its pre-step poses, for the stages that can use it: which robots
+/// cannot move (1 = fixed, e.g. dead), each pose's heading_of(), and the pairs within some radius
+/// (the communication range). Each part is optional: empty, the stage works it out itself.
+struct PoseContext {
+  std::span<const std::uint8_t> fixed{};
+  std::span<const Heading> headings{};
+  const NearPairs* near = nullptr;
+};
 /// heading_of() of every pose, into `headings` (resized).
 void compute_headings(std::span<const Pose> poses, std::vector<Heading>& headings);
 
@@ -137,17 +146,15 @@ struct ViolationScratch {
 };
 
 /// Adds one step's violations to `counts`, on PRE-step poses and UNTHRESHOLDED commands, as the
-/// simulator does before it thresholds and integrates (§3 step 2, §4). Robots with
-/// `ignore[i] != 0` (e.g. dead) skip the actuator check but still count as bodies. `headings`,
-/// if given, are heading_of() the poses; `near`, if given, are the pairs of these poses within
-/// some radius, used instead of a grid sweep whenever the radius is wide enough.
+/// simulator does before it thresholds and integrates (§3 step 2, §4). Fixed robots (e.g. dead)
+/// skip the actuator check but still count as bodies; the context's near pairs, when given, are
+/// used instead of a grid sweep whenever their radius is wide enough.
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
-                      ViolationScratch& scratch, std::span<const std::uint8_t> ignore = {},
-                      std::span<const Heading> headings = {}, const NearPairs* near = nullptr);
+                      ViolationScratch& scratch, const PoseContext& context = {});
 /// The same with fresh buffers, for one-off checks.
 void count_violations(std::span<const Pose> poses, std::span<const Twist> commands,
                       const RobotariumProfile& profile, ViolationCounts& counts,
-                      std::span<const std::uint8_t> ignore = {});
+                      const PoseContext& context = {});
 
 }  // namespace endure

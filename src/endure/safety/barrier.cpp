@@ -78,8 +78,9 @@ DenseQp UnicycleBarrier::last_qp() const {
 }
 
 bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twists,
-                             BarrierStats& stats, std::span<const std::uint8_t> fixed,
-                             std::span<const Heading> headings, const NearPairs* near) {
+                             BarrierStats& stats, const PoseContext& context) {
+  const std::span<const std::uint8_t> fixed = context.fixed;
+  const std::span<const Heading> headings = context.headings;
   ENDURE_ASSERT(twists.size() == poses.size(), "one twist per pose");
   ENDURE_ASSERT(fixed.empty() || fixed.size() == poses.size(), "one fixed flag per pose");
   ENDURE_ASSERT(headings.empty() || headings.size() == poses.size(), "one heading per pose");
@@ -92,7 +93,7 @@ bool UnicycleBarrier::filter(std::span<const Pose> poses, std::span<Twist> twist
     return true;
   }
   prepare(poses, twists, fixed, headings);
-  near_ = near;
+  near_ = context.near;
   grid_built_ = false;
   if (free_.empty()) {
     map_back(twists);

@@ -82,16 +82,15 @@ class UnicycleBarrier {
                            BarrierOptions options = {});
 
   /// Filters unicycle commands in place, as Robotarium's uni_barrier_cert_with_boundary(dxu, x).
-  /// `fixed` (optional, same size, 1 = robot cannot move, e.g. dead): its velocity is pinned to 0,
-  /// so its pair rows constrain only the other robot. Returns false if a QP failed (v1: the last
+  /// A fixed robot of `context` (e.g. dead) has its velocity pinned to 0, so its pair rows
+  /// constrain only the other robot. Returns false if a QP failed (v1: the last
   /// iterate is used; v2: every robot is commanded zero, or with the decentralised barrier the
   /// robot whose QP failed). With fewer than 2 robots the commands are returned unchanged (fixed
-  /// robots are still zeroed). `headings`, if given, are heading_of() the poses. `near`, if
-  /// given, are the pairs of these poses within some radius: the fast paths take their candidate
-  /// pairs from it instead of sweeping a grid whenever the radius covers the cutoff.
+  /// robots are still zeroed). The context's near pairs, when given, are where the fast paths take
+  /// their candidate pairs from instead of sweeping a grid, whenever their radius covers the
+  /// cutoff.
   bool filter(std::span<const Pose> poses, std::span<Twist> twists, BarrierStats& stats,
-              std::span<const std::uint8_t> fixed = {}, std::span<const Heading> headings = {},
-              const NearPairs* near = nullptr);
+              const PoseContext& context = {});
 
   /// The last QP solved (the whole one, or the last cluster's / robot's): H = I, g = -u_hat.
   /// Variables are the SI velocities (x, y) of its robots, in robot order. Empty if none.

@@ -60,13 +60,12 @@ void Simulation::step() {
   policy_->decide(PolicyView{scenario, world_, graph_, planner}, commands_);
   apply_commands(scenario, world_, commands_);
   track_goals(scenario, world_, planner, profile, headings_, twists_);
+  const PoseContext context{fixed_, headings_, &near_pairs_};  // what the stages below share
   if (scenario.def().safety.barrier) {
     for (std::size_t i = 0; i < robots.size(); ++i) fixed_[i] = robots.alive[i] ? 0 : 1;
-    if (!barrier_.filter(robots.pose, twists_, barrier_stats_, fixed_, headings_, &near_pairs_))
-      ++events_.barrier_failures;
+    if (!barrier_.filter(robots.pose, twists_, barrier_stats_, context)) ++events_.barrier_failures;
   }
-  count_violations(robots.pose, twists_, profile, violations_, violation_scratch_, fixed_,
-                   headings_, &near_pairs_);
+  count_violations(robots.pose, twists_, profile, violations_, violation_scratch_, context);
   std::copy(robots.pose.begin(), robots.pose.end(), previous_poses_.begin());
   step_unicycles(robots.pose, twists_, profile, headings_);
   apply_energy(scenario, world_, previous_poses_, distance_m_, events_);
