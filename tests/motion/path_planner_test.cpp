@@ -9,6 +9,7 @@
 
 #include "endure/core/geometry.hpp"
 #include "endure/core/rng.hpp"
+#include "endure/motion/shape_tests.hpp"
 
 namespace endure {
 namespace {
@@ -362,6 +363,63 @@ TEST(PathPlanner, TheSparseGraphKeepsOnlyTangentPairs) {
   const double len = planner.path_length_m({-9.45, -7.0}, {8.55, 5.6});
   EXPECT_GE(len, distance(Vec2{-9.45, -7.0}, Vec2{8.55, 5.6}));
   EXPECT_LT(len, 1.01 * distance(Vec2{-9.45, -7.0}, Vec2{8.55, 5.6}));
+}
+
+// A star polygon of `vertices` vertices alternating between radii r_out and r_out / 2 around c.
+PolygonObstacleDef star(int vertices, Vec2 c, double r_out) {
+  PolygonObstacleDef p;
+  for (int k = 0; k < vertices; ++k) {
+    const double r = k % 2 == 0 ? r_out : 0.5 * r_out;
+    const double a = 2.0 * kPi * k / vertices;
+    p.vertices_m.push_back(c + r * Vec2{std::cos(a), std::sin(a)});
+  }
+  return p;
+}
+
+TEST(PathPlanner, TheSparseMethodFindsTheReferencesPathsAroundALargePolygon) {
+  // 160 vertices: the sparse planner indexes the inflated star's edges, the reference walks them.
+  ObstaclesDef obs;
+  obs.clearance_m = 0.005;
+  obs.polygons.push_back(star(160, {0.2, 0.0}, 0.6));
+  obs.discs.push_back({{-1.2, 0.5}, 0.1});
+  const PathPlanner reference(ArenaDef{}, obs, {}, PathPlanner::Method::kReference);
+  const PathPlanner sparse(ArenaDef{}, obs);
+  ASSERT_EQ(sparse.vertex_count(), reference.vertex_count());
+  ASSERT_GT(reference.inflated_obstacles().at(1).size(), 160u);
+  const auto pts = random_free_points(reference, 60, 5);
+  int around = 0;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Vec2 s = pts[k], g = pts[(k + 1) % pts.size()];
+    const double want = reference.path_length_m(s, g);
+    EXPECT_NEAR(sparse.path_length_m(s, g), want, 1e-9 * (1.0 + want)) << "query " << k;
+    around += reference.shortest_path(s, g).size() > 2 ? 1 : 0;
+    const Vec2 q = pts[(k + 7) % pts.size()];
+    EXPECT_EQ(sparse.segment_is_free(s, q), reference.segment_is_free(s, q)) << "query " << k;
+    const Vec2 m = 0.5 * (s + q);
+    EXPECT_EQ(sparse.is_free(m), reference.is_free(m)) << "query " << k;
+  }
+  EXPECT_GT(around, 20);
+}
+
+TEST(PathPlanner, ALargePolygonCostsAboutTheEdgesNearEachTestNotAllOfThem) {
+  // A 2000-vertex star in a 40 m x 26 m arena: the set-up tests the tangent pairs of its 4000
+  // corners. Walking all of the inflated star's 5000 edges in every test took 1.0e10 edge
+  // tests; through its edge grid a test looks at the edges near the segment (4.4e7 in all).
+  ObstaclesDef obs;
+  obs.clearance_m = 0.01;
+  obs.polygons.push_back(star(2000, {12.0, 0.0}, 5.0));
+  const ArenaDef arena{-20.0, 20.0, -13.0, 13.0};
+  const std::uint64_t before = shape_edge_tests_on_this_thread();
+  const PathPlanner planner(arena, obs);
+  const std::uint64_t tests = shape_edge_tests_on_this_thread() - before;
+  ASSERT_GT(planner.vertex_count(), 1500u);
+  EXPECT_GT(tests, 0u);
+  EXPECT_LT(tests, 200'000'000u);
+  // Still a correct planner: around the star, not through it.
+  const Vec2 from{5.0, 0.0}, to{19.0, 0.0};
+  EXPECT_FALSE(planner.segment_is_free(from, to));
+  EXPECT_GT(planner.path_length_m(from, to), distance(from, to));
+  EXPECT_LT(planner.path_length_m(from, to), 2.0 * distance(from, to));
 }
 
 }  // namespace

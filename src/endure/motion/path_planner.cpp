@@ -8,17 +8,17 @@
 #include <utility>
 
 #include "endure/core/geometry.hpp"
+#include "endure/motion/shape_tests.hpp"
 
 namespace endure {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// A point counts as inside an inflated obstacle only if it is deeper than this (m), so points on
-// the boundary (path vertices, edges the path slides along) stay free despite rounding.
-constexpr double kInsideTolM = 1e-9;
 // How far past the boundary (m) a blocked point is pushed when it is moved to free space.
 constexpr double kEscapePushM = 1e-6;
+// Shapes with more edges than this get an edge index (sparse method); smaller ones are walked.
+constexpr std::size_t kIndexedShapeEdges = 32;
 // Largest arc (rad) one circumscribing segment replaces when rounding a convex corner.
 constexpr double kMaxArcStepRad = kPi / 4.0;
 
@@ -106,43 +106,6 @@ Vec2 clamp_to_arena(Vec2 p, const ArenaDef& a) {
   return {std::clamp(p.x, a.x_min_m, a.x_max_m), std::clamp(p.y, a.y_min_m, a.y_max_m)};
 }
 
-// Parameters t along [a, a + r] where the segment meets edge [c, d]; collinear overlaps add
-// both ends of the overlap.
-template <class Out>
-void edge_hits(Vec2 a, Vec2 r, double rr, Vec2 c, Vec2 d, Out& ts) {
-  constexpr double kEps = 1e-9;
-  const Vec2 e = d - c;
-  const Vec2 qp = c - a;
-  const double den = cross(r, e);
-  if (den * den > 1e-28 * rr * norm_sq(e)) {
-    const double t = cross(qp, e) / den;
-    const double u = cross(qp, r) / den;
-    if (t >= -kEps && t <= 1.0 + kEps && u >= -kEps && u <= 1.0 + kEps)
-      ts.push_back(std::clamp(t, 0.0, 1.0));
-    return;
-  }
-  if (std::abs(cross(qp, r)) > 1e-12 * std::sqrt(rr) * (1.0 + norm(qp))) return;  // parallel
-  const double t0 = dot(qp, r) / rr;
-  const double t1 = dot(d - a, r) / rr;
-  if (std::max(t0, t1) < 0.0 || std::min(t0, t1) > 1.0) return;
-  ts.push_back(std::clamp(t0, 0.0, 1.0));
-  ts.push_back(std::clamp(t1, 0.0, 1.0));
-}
-
-// True if p is inside the polygon deeper than kInsideTolM. Crossing number first (cheap); the
-// boundary distance only for points found inside.
-bool deep_inside(Vec2 p, const std::vector<Vec2>& pts) {
-  bool inside = false;
-  const std::size_t n = pts.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Vec2 a = pts[i];
-    const Vec2 b = pts[j];
-    if ((a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y))
-      inside = !inside;
-  }
-  return inside && distance(p, closest_point_on_polygon(p, pts)) > kInsideTolM;
-}
-
 }  // namespace
 
 // Other goals' trees kept by the sparse method (robots' own positions, escape points).
@@ -166,11 +129,13 @@ PathPlanner::PathPlanner(const ArenaDef& arena, const ObstaclesDef& obstacles,
     inflated.push_back(inflate_polygon(p.vertices_m, clearance_m_));
   for (Inflated& inf : inflated) {
     if (inf.pts.size() < 3) continue;
-    Shape s{inf.pts, inf.pts[0], inf.pts[0]};
+    Shape s{inf.pts, inf.pts[0], inf.pts[0], nullptr};
     for (const Vec2 p : inf.pts) {
       s.lo = {std::min(s.lo.x, p.x), std::min(s.lo.y, p.y)};
       s.hi = {std::max(s.hi.x, p.x), std::max(s.hi.y, p.y)};
     }
+    if (method_ == Method::kSparse && s.pts.size() > kIndexedShapeEdges)
+      s.edges = std::make_shared<const PolygonEdgeIndex>(s.pts);
     shapes_.push_back(std::move(s));
   }
   if (method_ == Method::kSparse) build_grid();
@@ -265,7 +230,7 @@ void PathPlanner::build_reference_tables(std::span<const Vec2> landmarks) {
 bool PathPlanner::blocked(Vec2 p) const {
   const auto inside = [&](const Shape& s) {
     return !(p.x <= s.lo.x || p.x >= s.hi.x || p.y <= s.lo.y || p.y >= s.hi.y) &&
-           deep_inside(p, s.pts);
+           shape_deep_inside(s, p);
   };
   if (method_ == Method::kSparse)
     return any_shape_along(p, p, [&](std::int32_t k) { return inside(shapes_[k]); });
@@ -451,23 +416,11 @@ bool PathPlanner::is_free(Vec2 p) const {
 }
 
 bool PathPlanner::shape_blocks_segment(const Shape& s, Vec2 a, Vec2 b) const {
-  // Split the segment wherever it meets the shape's boundary; each piece is then wholly inside
-  // or outside, and its midpoint tells which. Handles grazing corners and sliding along edges.
-  thread_local std::vector<double> ts;
-  ts.clear();
-  ts.push_back(0.0);
-  ts.push_back(1.0);
-  const Vec2 r = b - a;
-  const double rr = norm_sq(r);
-  const std::size_t n = s.pts.size();
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) edge_hits(a, r, rr, s.pts[j], s.pts[i], ts);
-  std::sort(ts.begin(), ts.end());
-  for (std::size_t k = 0; k + 1 < ts.size(); ++k) {
-    if (ts[k + 1] - ts[k] <= 1e-9) continue;
-    const Vec2 m = a + (0.5 * (ts[k] + ts[k + 1])) * r;
-    if (deep_inside(m, s.pts)) return true;
-  }
-  return false;
+  return s.edges ? s.edges->blocks_segment(a, b) : polygon_blocks_segment(s.pts, a, b);
+}
+
+bool PathPlanner::shape_deep_inside(const Shape& s, Vec2 p) {
+  return s.edges ? s.edges->deep_inside(p) : polygon_deep_inside(p, s.pts);
 }
 
 bool PathPlanner::segment_is_free(Vec2 a, Vec2 b) const {
@@ -499,7 +452,7 @@ Vec2 PathPlanner::nearest_free(Vec2 p) const {
     const Shape* inside = nullptr;
     for (const Shape& s : shapes_) {
       if (q.x <= s.lo.x || q.x >= s.hi.x || q.y <= s.lo.y || q.y >= s.hi.y) continue;
-      if (deep_inside(q, s.pts)) {
+      if (shape_deep_inside(s, q)) {
         inside = &s;
         break;
       }

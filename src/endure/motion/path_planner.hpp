@@ -14,7 +14,8 @@
 // Two methods give the same paths (lengths agree to rounding):
 // - kSparse (the default): a shortest path bends only around corners, and leaves each corner
 //   along a line that keeps the corner's obstacle on one side, so only such tangent pairs of
-//   vertices are tested for visibility, through a grid of the shapes. h comes from a Dijkstra
+//   vertices are tested for visibility, through a grid of the shapes (and, within a shape of
+//   many edges, a grid of its edges: shape_tests.hpp). h comes from a Dijkstra
 //   search from the goal over these edges: done once per landmark (sites), and on demand,
 //   with a small cache, for other goals. Work grows with the tangent pairs, not V^3.
 // - kReference: every pair of vertices is tested against every shape and all-pairs distances
@@ -31,6 +32,8 @@
 #include "endure/scenario/scenario_def.hpp"
 
 namespace endure {
+
+class PolygonEdgeIndex;
 
 /// Shortest paths around inflated static obstacles inside the arena. Immutable after
 /// construction: const queries are safe to run from several threads at once.
@@ -87,6 +90,7 @@ class PathPlanner {
     std::vector<Vec2> pts;  // counter-clockwise
     Vec2 lo;                // bounding box
     Vec2 hi;
+    std::shared_ptr<const PolygonEdgeIndex> edges;  // sparse method, shapes of many edges
   };
   // Shortest-path tree toward one goal (sparse method): graph distance to the goal and the
   // next vertex on the way (-1: the goal itself is next).
@@ -109,6 +113,7 @@ class PathPlanner {
 
   bool blocked(Vec2 p) const;
   bool shape_blocks_segment(const Shape& s, Vec2 a, Vec2 b) const;
+  static bool shape_deep_inside(const Shape& s, Vec2 p);
   bool segment_is_free_plain(Vec2 a, Vec2 b) const;
   Vec2 nearest_free(Vec2 p) const;
   Plan plan(Vec2 from, Vec2 to) const;

@@ -3,5 +3,6 @@ list(APPEND ENDURE_SOURCES
   motion/robotarium_profile.cpp
   motion/robotarium.cpp
   motion/path_planner.cpp
+  motion/shape_tests.cpp
   motion/model.cpp
 )
