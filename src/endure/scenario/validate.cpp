@@ -36,13 +36,12 @@ constexpr double kMaxArenaCoordinateM = 1e6;
 constexpr double kMaxDtS = 1.0;
 // The simple-polygon check compares every pair of edges.
 constexpr std::size_t kMaxPolygonVertices = 10000;
-// The path planner's visibility graph takes time with the cube of its corners and memory with
-// the square, all before the first iteration: 1600 corners took 7 s of CPU, 3200 took 47 s
-// (docs/reliability.md). Counted as kDiscSides per disc and vertices + 8 per polygon (its
-// convex corners are rounded by arcs of at most 45 degrees).
+// The path planner's set-up tests pairs of obstacle corners before the first iteration. Counted
+// as kDiscSides per disc and vertices + 8 per polygon (its convex corners are rounded by arcs of
+// at most 45 degrees).
 /// The path planner's set-up work, corners^2 x the largest obstacle's corners
-/// (validate_obstacles()): 1000 discs (16,000 corners) take 8 s, a polygon of 2000 vertices 29 s
-/// (docs/reliability.md).
+/// (validate_obstacles()): 1000 discs (16,000 corners) take 8 s; a polygon of 2000 vertices about
+/// 1 s, as its visibility tests look only at the edges near them (docs/reliability.md).
 constexpr double kMaxPlannerWork = 1e10;
 /// Pairs of robots within the communication range (validate_comm_pairs()).
 constexpr double kMaxCommPairs = 1e7;
@@ -446,7 +445,7 @@ std::optional<std::string> self_intersection(const std::vector<Vec2>& v) {
 void validate_obstacles(const ObstaclesDef& o, Problems& p) {
   require_non_negative(p, "obstacles.clearance_m", o.clearance_m);
   // The path planner tests the tangent pairs of corners, each against the shapes along it:
-  // about corners^2 x the largest shape's corners of work.
+  // at most about corners^2 x the largest shape's corners of work.
   std::size_t largest = o.discs.empty() ? 0 : static_cast<std::size_t>(PathPlanner::kDiscSides);
   std::size_t corners = o.discs.size() * static_cast<std::size_t>(PathPlanner::kDiscSides);
   for (const auto& polygon : o.polygons) {
