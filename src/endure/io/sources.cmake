@@ -10,6 +10,7 @@ list(APPEND ENDURE_SOURCES
   io/scenario_toml.cpp
   io/toml_limits.cpp
   io/recording.cpp
+  io/recording_reader.cpp
   io/render.cpp
   io/replay_html.cpp
 )
