@@ -12,6 +12,7 @@ list(APPEND ENDURE_SOURCES
   io/recording.cpp
   io/recording_reader.cpp
   io/render.cpp
+  io/render_video.cpp
   io/replay_html.cpp
 )
 
