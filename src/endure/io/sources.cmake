@@ -8,6 +8,8 @@ list(APPEND ENDURE_SOURCES
   io/temp_cleanup.cpp
   io/input_file.cpp
   io/scenario_toml.cpp
+  io/scenario_toml_set.cpp
+  io/scenario_toml_writer.cpp
   io/toml_limits.cpp
   io/recording.cpp
   io/recording_reader.cpp
