@@ -21,11 +21,11 @@
 #include "endure/policy/policy.hpp"
 #include "endure/scenario/fields.hpp"
 #include "endure/scenario/scenario.hpp"
+#include "endure/scenario/validate_internal.hpp"
 
 namespace endure {
 namespace {
 
-constexpr std::int64_t kMaxRobots = 100000;
 constexpr std::int64_t kMaxIterations = 1000000000;
 constexpr std::int64_t kMaxRoundsPerIteration = 1000;
 // Magnitude bounds: far beyond any sensible robot world, and far enough from the double range
@@ -43,33 +43,70 @@ constexpr std::size_t kMaxPolygonVertices = 10000;
 /// (validate_obstacles()): 1000 discs (16,000 corners) take 8 s; a polygon of 2000 vertices about
 /// 1 s, as its visibility tests look only at the edges near them (docs/reliability.md).
 constexpr double kMaxPlannerWork = 1e10;
-/// Pairs of robots within the communication range (validate_comm_pairs()).
-constexpr double kMaxCommPairs = 1e7;
-constexpr std::array<std::string_view, 2> kProfileNames = {"v1", "v2"};
 
-/// Collects problems, all stamped with the same file name.
-class Problems {
- public:
-  explicit Problems(const std::string& file) : file_(file) {}
-  void add(std::string key, std::string message) {
-    list_.push_back({file_, std::move(key), std::move(message)});
+}  // namespace
+
+namespace validate_detail {
+
+void require_positive(Problems& p, const std::string& key, double x) {
+  if (std::isfinite(x) && x <= 0.0) p.add(key, "must be positive, got " + fmt_num(x));
+}
+
+void require_non_negative(Problems& p, const std::string& key, double x) {
+  if (std::isfinite(x) && x < 0.0) p.add(key, "must not be negative, got " + fmt_num(x));
+}
+
+void require_in_range(Problems& p, const std::string& key, double x, double lo, double hi) {
+  if (std::isfinite(x) && (x < lo || x > hi))
+    p.add(key, "must be in [" + fmt_num(lo) + ", " + fmt_num(hi) + "], got " + fmt_num(x));
+}
+
+void require_count_in_range(Problems& p, const std::string& key, std::int64_t n, std::int64_t lo,
+                            std::int64_t hi) {
+  if (n < lo || n > hi)
+    p.add(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                   std::to_string(n));
+}
+
+bool arena_is_usable(const ArenaDef& a) {
+  for (double v : {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m})
+    if (!std::isfinite(v) || std::abs(v) > kMaxArenaCoordinateM) return false;
+  return a.x_min_m < a.x_max_m && a.y_min_m < a.y_max_m;
+}
+
+bool inside_arena(Vec2 q, const ArenaDef& a) {
+  return q.x >= a.x_min_m && q.x <= a.x_max_m && q.y >= a.y_min_m && q.y <= a.y_max_m;
+}
+
+/// The obstacle containing q, as a key path ("obstacles.discs[0]"), or nullopt.
+std::optional<std::string> obstacle_containing(Vec2 q, const ObstaclesDef& o) {
+  for (std::size_t i = 0; i < o.discs.size(); ++i)
+    if (distance(q, o.discs[i].center_m) < o.discs[i].radius_m)
+      return indexed("obstacles.discs", i);
+  for (std::size_t i = 0; i < o.polygons.size(); ++i)
+    if (o.polygons[i].vertices_m.size() >= 3 && point_in_polygon(q, o.polygons[i].vertices_m))
+      return indexed("obstacles.polygons", i);
+  return std::nullopt;
+}
+
+/// A point the robots must reach or start from: inside the arena and outside every obstacle.
+void validate_point(const ScenarioDef& d, Problems& p, const std::string& key, Vec2 q) {
+  if (!std::isfinite(q.x) || !std::isfinite(q.y)) return;
+  if (!inside_arena(q, d.arena)) {
+    p.add(key, "(" + fmt_num(q.x) + ", " + fmt_num(q.y) + ") is outside the arena");
+    return;
   }
-  std::vector<InputProblem> take() { return std::move(list_); }
-  const std::string& file() const { return file_; }
-
- private:
-  const std::string& file_;
-  std::vector<InputProblem> list_;
-};
-
-/// Shortest text that reads back as `x` (1e+308, not 309 digits; 0.5, not 0.500000).
-std::string fmt_num(double x) {
-  return fmt::format("{}", x);
+  if (auto obstacle = obstacle_containing(q, d.obstacles))
+    p.add(key, "(" + fmt_num(q.x) + ", " + fmt_num(q.y) + ") is inside " + *obstacle);
 }
 
-std::string indexed(std::string_view key, std::size_t i) {
-  return std::string(key) + "[" + std::to_string(i) + "]";
-}
+/// Range checks shared by the [robots] defaults and the resolved parameters of each robot.
+
+}  // namespace validate_detail
+
+namespace {
+
+using namespace validate_detail;
 
 /// Reports every non-finite double anywhere in the def, with its exact key path.
 class NonFiniteFinder {
@@ -135,26 +172,6 @@ class NonFiniteFinder {
   std::string prefix_;
 };
 
-void require_positive(Problems& p, const std::string& key, double x) {
-  if (std::isfinite(x) && x <= 0.0) p.add(key, "must be positive, got " + fmt_num(x));
-}
-
-void require_non_negative(Problems& p, const std::string& key, double x) {
-  if (std::isfinite(x) && x < 0.0) p.add(key, "must not be negative, got " + fmt_num(x));
-}
-
-void require_in_range(Problems& p, const std::string& key, double x, double lo, double hi) {
-  if (std::isfinite(x) && (x < lo || x > hi))
-    p.add(key, "must be in [" + fmt_num(lo) + ", " + fmt_num(hi) + "], got " + fmt_num(x));
-}
-
-void require_count_in_range(Problems& p, const std::string& key, std::int64_t n, std::int64_t lo,
-                            std::int64_t hi) {
-  if (n < lo || n > hi)
-    p.add(key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                   std::to_string(n));
-}
-
 template <std::size_t N>
 void require_one_of(Problems& p, const std::string& key, const std::string& value,
                     const std::array<std::string_view, N>& names) {
@@ -190,11 +207,6 @@ void validate_top_level(const ScenarioDef& d, Problems& p) {
 
 /// True if the arena's bounds are finite, within the coordinate limit and not empty, so its
 /// width and height are finite positive numbers that later checks may compute with.
-bool arena_is_usable(const ArenaDef& a) {
-  for (double v : {a.x_min_m, a.x_max_m, a.y_min_m, a.y_max_m})
-    if (!std::isfinite(v) || std::abs(v) > kMaxArenaCoordinateM) return false;
-  return a.x_min_m < a.x_max_m && a.y_min_m < a.y_max_m;
-}
 
 void validate_arena(const ArenaDef& a, Problems& p) {
   const std::pair<const char*, double> bounds[] = {{"arena.x_min_m", a.x_min_m},
@@ -209,182 +221,6 @@ void validate_arena(const ArenaDef& a, Problems& p) {
     p.add("arena.x_max_m", "arena is empty: x_max_m must exceed x_min_m");
   if (std::isfinite(a.y_min_m) && std::isfinite(a.y_max_m) && a.y_min_m >= a.y_max_m)
     p.add("arena.y_max_m", "arena is empty: y_max_m must exceed y_min_m");
-}
-
-bool inside_arena(Vec2 q, const ArenaDef& a) {
-  return q.x >= a.x_min_m && q.x <= a.x_max_m && q.y >= a.y_min_m && q.y <= a.y_max_m;
-}
-
-/// The obstacle containing q, as a key path ("obstacles.discs[0]"), or nullopt.
-std::optional<std::string> obstacle_containing(Vec2 q, const ObstaclesDef& o) {
-  for (std::size_t i = 0; i < o.discs.size(); ++i)
-    if (distance(q, o.discs[i].center_m) < o.discs[i].radius_m)
-      return indexed("obstacles.discs", i);
-  for (std::size_t i = 0; i < o.polygons.size(); ++i)
-    if (o.polygons[i].vertices_m.size() >= 3 && point_in_polygon(q, o.polygons[i].vertices_m))
-      return indexed("obstacles.polygons", i);
-  return std::nullopt;
-}
-
-/// A point the robots must reach or start from: inside the arena and outside every obstacle.
-void validate_point(const ScenarioDef& d, Problems& p, const std::string& key, Vec2 q) {
-  if (!std::isfinite(q.x) || !std::isfinite(q.y)) return;
-  if (!inside_arena(q, d.arena)) {
-    p.add(key, "(" + fmt_num(q.x) + ", " + fmt_num(q.y) + ") is outside the arena");
-    return;
-  }
-  if (auto obstacle = obstacle_containing(q, d.obstacles))
-    p.add(key, "(" + fmt_num(q.x) + ", " + fmt_num(q.y) + ") is inside " + *obstacle);
-}
-
-/// Range checks shared by the [robots] defaults and the resolved parameters of each robot.
-void validate_params(const RobotParamsDef& r, Problems& p, const std::string& prefix) {
-  require_positive(p, prefix + "battery_capacity_pct", r.battery_capacity_pct);
-  require_non_negative(p, prefix + "initial_energy_pct", r.initial_energy_pct);
-  require_positive(p, prefix + "max_speed_mps", r.max_speed_mps);
-  require_non_negative(p, prefix + "static_drain_pct", r.static_drain_pct);
-  require_non_negative(p, prefix + "move_drain_pct_per_m", r.move_drain_pct_per_m);
-  require_non_negative(p, prefix + "carry_drain_pct", r.carry_drain_pct);
-  require_positive(p, prefix + "charge_pct", r.charge_pct);
-  if (r.initial_energy_pct > r.battery_capacity_pct)
-    p.add(prefix + "initial_energy_pct", "initial energy " + fmt_num(r.initial_energy_pct) +
-                                             " is above battery_capacity_pct " +
-                                             fmt_num(r.battery_capacity_pct));
-}
-
-/// True if the override sets the parameter called `name` (a key under [robots]).
-bool overrides_param(const RobotOverrideDef& o, std::string_view name) {
-  struct Find {
-    std::string_view name;
-    bool set = false;
-    void field(std::string_view key, const std::optional<double>& x) {
-      if (key == name) set = x.has_value();
-    }
-  } find{name};
-  visit_robot_params(o, find, "");
-  return find.set;
-}
-
-/// Each override names an existing robot once; its values are checked as the robot ends up.
-void validate_overrides(const RobotsDef& robots, Problems& p) {
-  std::set<std::int64_t> seen;
-  for (std::size_t i = 0; i < robots.overrides.size(); ++i) {
-    const RobotOverrideDef& o = robots.overrides[i];
-    const std::string key = indexed("robots.overrides", i);
-    if (o.robot < 0 || o.robot >= robots.count) {
-      p.add(key + ".robot", "robot " + std::to_string(o.robot) +
-                                " does not exist (robots.count is " + std::to_string(robots.count) +
-                                ")");
-    } else if (!seen.insert(o.robot).second) {
-      p.add(key + ".robot", "robot " + std::to_string(o.robot) + " is overridden twice");
-    }
-    // Range-check only what the override sets (defaults are checked once, under robots.), but
-    // the energy bound on the merged parameters: E_0 must fit this robot's own E_max.
-    Problems local(p.file());
-    validate_params(merge_robot_params(robots.params, o), local, key + ".");
-    for (InputProblem& problem : local.take()) {
-      const std::string name = problem.key.substr(key.size() + 1);
-      // "E_0 above E_max" is keyed on initial_energy_pct but also arises from a lower capacity.
-      const bool sets_it = overrides_param(o, name) ||
-                           (name == "initial_energy_pct" && o.battery_capacity_pct.has_value());
-      if (sets_it) p.add(std::move(problem.key), std::move(problem.message));
-    }
-  }
-}
-
-void validate_placement(const RobotsDef& r, Problems& p) {
-  require_count_in_range(p, "robots.placement_tiles_x", r.placement_tiles_x, 0, kMaxRobots);
-  require_count_in_range(p, "robots.placement_tiles_y", r.placement_tiles_y, 0, kMaxRobots);
-  if ((r.placement_tiles_x == 0) != (r.placement_tiles_y == 0))
-    p.add("robots.placement_tiles_y",
-          "must be 0 exactly when robots.placement_tiles_x is (both 0: the whole arena)");
-  else if (r.placement_tiles_x > 0 && r.placement_tiles_x <= kMaxRobots &&
-           r.placement_tiles_y <= kMaxRobots && r.placement_tiles_x * r.placement_tiles_y > r.count)
-    p.add("robots.placement_tiles_x",
-          "gives " + std::to_string(r.placement_tiles_x * r.placement_tiles_y) + " tiles for " +
-              std::to_string(r.count) + " robots; use at most one tile per robot");
-}
-
-void validate_spacing(const ScenarioDef& d, Problems& p) {
-  const RobotsDef& r = d.robots;
-  require_non_negative(p, "robots.min_spacing_m", r.min_spacing_m);
-  if (!r.initial_poses.empty() || !std::isfinite(r.min_spacing_m) || r.min_spacing_m <= 0.0) return;
-  // With a bad arena (reported on its own keys) the areas below would be meaningless.
-  if (!arena_is_usable(d.arena) || r.count < 1 || r.count > kMaxRobots) return;
-  // Random sequential placement jams near 55% disc coverage; refuse well before it, so that the
-  // pose drawer always terminates. With tiles, the fullest tile is the one that counts.
-  const bool tiled = r.placement_tiles_x > 0 && r.placement_tiles_y > 0 &&
-                     r.placement_tiles_x * r.placement_tiles_y <= r.count;
-  const std::int64_t cols = tiled ? r.placement_tiles_x : 1;
-  const std::int64_t rows = tiled ? r.placement_tiles_y : 1;
-  const std::int64_t per_tile = (r.count + cols * rows - 1) / (cols * rows);
-  const double w =
-      (d.arena.x_max_m - d.arena.x_min_m) / static_cast<double>(cols) - 2.0 * r.min_spacing_m;
-  const double h =
-      (d.arena.y_max_m - d.arena.y_min_m) / static_cast<double>(rows) - 2.0 * r.min_spacing_m;
-  const double disc_area = kPi * 0.25 * r.min_spacing_m * r.min_spacing_m;
-  const double needed = static_cast<double>(per_tile) * disc_area;
-  if (w <= 0.0 || h <= 0.0 || needed > 0.3 * w * h)
-    p.add("robots.min_spacing_m", "cannot place " + std::to_string(r.count) + " robots " +
-                                      fmt_num(r.min_spacing_m) + " m apart in the arena" +
-                                      (tiled ? "'s placement tiles" : "") +
-                                      "; lower it or give initial_poses");
-}
-
-/// Robots the arena holds at the barrier's safety distance Ds: one per square of side Ds (221
-/// in the paper arena). The barrier's cost is bounded by the team size whatever the crowding
-/// (oversized clusters are solved robot by robot), but the pairs within the communication
-/// range, and the policies' messages over them, grow with the density, so a denser team is
-/// refused before any work.
-void validate_density(const ScenarioDef& d, Problems& p) {
-  const RobotsDef& r = d.robots;
-  if (!arena_is_usable(d.arena) || r.count < 1 || r.count > kMaxRobots) return;
-  if (std::find(kProfileNames.begin(), kProfileNames.end(), d.robotarium_profile) ==
-      kProfileNames.end())
-    return;
-  const double ds = robotarium_profile(d.robotarium_profile).barrier_safety_radius_m;
-  const double width = d.arena.x_max_m - d.arena.x_min_m;
-  const double height = d.arena.y_max_m - d.arena.y_min_m;
-  const auto most = static_cast<std::int64_t>(width * height / (ds * ds));
-  if (r.count > most)
-    p.add("robots.count", fmt::format("{} robots do not fit the {} m x {} m arena: at one robot "
-                                      "per square of the safety distance ({} m) it holds at most "
-                                      "{}; enlarge the arena",
-                                      r.count, width, height, ds, most));
-}
-
-/// Pairs of robots within the communication range for a team spread evenly over the arena
-/// (every pair once the range spans it): each iteration finds them, and the communication
-/// graph, the collision count and the barrier start from them. A range that makes too many
-/// neighbours is refused before any work.
-void validate_comm_pairs(const ScenarioDef& d, Problems& p) {
-  const double range = d.comms.comm_range_m;
-  if (!arena_is_usable(d.arena) || d.robots.count < 2 || d.robots.count > kMaxRobots ||
-      !(range > 0.0) || !std::isfinite(range))
-    return;
-  const double area = (d.arena.x_max_m - d.arena.x_min_m) * (d.arena.y_max_m - d.arena.y_min_m);
-  const auto n = static_cast<double>(d.robots.count);
-  const double pairs = 0.5 * n * (n - 1.0) * std::min(1.0, kPi * range * range / area);
-  if (pairs > kMaxCommPairs)
-    p.add("comms.comm_range_m",
-          fmt::format("a range of {} m makes about {:.2g} pairs of the {} robots neighbours in "
-                      "this arena; the limit is {:.0g}: lower the range",
-                      range, pairs, d.robots.count, kMaxCommPairs));
-}
-
-void validate_robots(const ScenarioDef& d, Problems& p) {
-  const RobotsDef& r = d.robots;
-  require_count_in_range(p, "robots.count", r.count, 1, kMaxRobots);
-  validate_placement(r, p);
-  validate_spacing(d, p);
-  validate_density(d, p);
-  if (!r.initial_poses.empty() && static_cast<std::int64_t>(r.initial_poses.size()) != r.count)
-    p.add("robots.initial_poses", "has " + std::to_string(r.initial_poses.size()) +
-                                      " poses but robots.count is " + std::to_string(r.count));
-  for (std::size_t i = 0; i < r.initial_poses.size(); ++i)
-    validate_point(d, p, indexed("robots.initial_poses", i), r.initial_poses[i].position());
-  validate_params(r.params, p, "robots.");
-  validate_overrides(r, p);
 }
 
 void validate_sites(const ScenarioDef& d, Problems& p) {
