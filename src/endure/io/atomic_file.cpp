@@ -20,24 +20,14 @@
 #include <vector>
 
 #include "endure/core/errors.hpp"
+#include "endure/io/atomic_file_internal.hpp"
 #include "endure/io/temp_cleanup.hpp"
 
 namespace endure {
+namespace atomic_detail {
 namespace {
 
 namespace fs = std::filesystem;
-
-[[noreturn]] void fail(const std::string& path, const std::string& what, int err) {
-  throw std::runtime_error("cannot write " + path + ": " + what + ": " + std::strerror(err));
-}
-
-enum class TargetKind { kMissing, kRegular, kStream, kDirectory, kUnwritable };
-
-struct Target {
-  std::string path;  ///< after following every symbolic link
-  TargetKind kind = TargetKind::kMissing;
-  mode_t mode = 0;
-};
 
 TargetKind kind_of(mode_t mode) {
   if (S_ISREG(mode)) return TargetKind::kRegular;
@@ -46,8 +36,12 @@ TargetKind kind_of(mode_t mode) {
   return TargetKind::kUnwritable;  // block device, socket
 }
 
-/// Follows `path` through symbolic links (relative ones from the link's folder) to what it
-/// names; `requested` is the path the user gave, for messages.
+}  // namespace
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, int err) {
+  throw std::runtime_error("cannot write " + path + ": " + what + ": " + std::strerror(err));
+}
+
 Target resolve_target(const std::string& path, const std::string& requested) {
   // What the path finally names, as the kernel follows it: a device, pipe or folder is used
   // through the path as given, which also covers /proc's magic links (/dev/stdout ->
@@ -72,25 +66,11 @@ Target resolve_target(const std::string& path, const std::string& requested) {
   fail(requested, "following its links", ELOOP);
 }
 
-void refuse_unwritable(const Target& t, const std::string& requested) {
-  const std::string what = S_ISBLK(t.mode)    ? "a block device"
-                           : S_ISSOCK(t.mode) ? "a socket"
-                                              : "not a regular file";
-  const std::string where = t.path == requested ? "" : " (it links to " + t.path + ")";
-  if (t.kind == TargetKind::kDirectory)
-    throw InputError(requested, "", "is a folder" + where + "; give a file name");
-  throw InputError(
-      requested, "",
-      "is " + what + where + "; endure writes regular files, character devices and pipes only");
-}
-
 std::string parent_of(const std::string& path) {
   const fs::path p(path);
   return p.has_parent_path() ? p.parent_path().string() : std::string(".");
 }
 
-/// Writes all of `data`, retrying short writes and EINTR; returns 0 or the errno. SIGPIPE is
-/// blocked meanwhile, so a pipe whose reader went away gives EPIPE instead of killing us.
 int write_all(int fd, std::string_view data) {
   sigset_t pipe_only;
   sigset_t previous;
@@ -116,30 +96,47 @@ int write_all(int fd, std::string_view data) {
   return err;
 }
 
-/// Holds SIGINT, SIGTERM and SIGHUP back while a temporary path is created and registered for
-/// cleanup, so a signal cannot arrive between the two and leave the path behind.
-class CleanupSignalsHeld {
- public:
-  CleanupSignalsHeld() {
-    sigset_t held;
-    sigemptyset(&held);
-    for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&held, sig);
-    ::pthread_sigmask(SIG_BLOCK, &held, &previous_);
-  }
-  ~CleanupSignalsHeld() { ::pthread_sigmask(SIG_SETMASK, &previous_, nullptr); }
-  CleanupSignalsHeld(const CleanupSignalsHeld&) = delete;
-  CleanupSignalsHeld& operator=(const CleanupSignalsHeld&) = delete;
-
- private:
-  sigset_t previous_;
-};
-
 void sync_directory(const std::string& dir) {
   // Best effort: some file systems refuse fsync on directories; the data is already renamed.
   const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) return;
   ::fsync(fd);
   ::close(fd);
+}
+
+std::vector<std::string> create_missing_parents(const std::string& dir) {
+  std::vector<std::string> missing;
+  for (std::filesystem::path p = std::filesystem::path(dir).parent_path();
+       !p.empty() && !std::filesystem::exists(p); p = p.parent_path()) {
+    missing.insert(missing.begin(), p.string());
+    if (p == p.parent_path()) break;
+  }
+  for (const std::string& p : missing)
+    if (::mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) {
+      const int err = errno;
+      for (auto it = missing.rbegin(); it != missing.rend(); ++it) ::rmdir(it->c_str());
+      fail(dir, "cannot create the folder " + p, err);
+    }
+  return missing;
+}
+
+}  // namespace atomic_detail
+
+namespace {
+
+using namespace atomic_detail;
+namespace fs = std::filesystem;
+
+void refuse_unwritable(const Target& t, const std::string& requested) {
+  const std::string what = S_ISBLK(t.mode)    ? "a block device"
+                           : S_ISSOCK(t.mode) ? "a socket"
+                                              : "not a regular file";
+  const std::string where = t.path == requested ? "" : " (it links to " + t.path + ")";
+  if (t.kind == TargetKind::kDirectory)
+    throw InputError(requested, "", "is a folder" + where + "; give a file name");
+  throw InputError(
+      requested, "",
+      "is " + what + where + "; endure writes regular files, character devices and pipes only");
 }
 
 }  // namespace
@@ -270,23 +267,6 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
 
 namespace {
 
-/// Creates the missing folders of `dir` (not `dir` itself) and returns them, outermost first.
-std::vector<std::string> create_missing_parents(const std::string& dir) {
-  std::vector<std::string> missing;
-  for (fs::path p = fs::path(dir).parent_path(); !p.empty() && !fs::exists(p);
-       p = p.parent_path()) {
-    missing.insert(missing.begin(), p.string());
-    if (p == p.parent_path()) break;
-  }
-  for (const std::string& p : missing)
-    if (::mkdir(p.c_str(), 0755) != 0 && errno != EEXIST) {
-      const int err = errno;
-      for (auto it = missing.rbegin(); it != missing.rend(); ++it) ::rmdir(it->c_str());
-      fail(dir, "cannot create the folder " + p, err);
-    }
-  return missing;
-}
-
 /// A missing `dir`: build it as a sibling temporary folder, then rename it into place.
 void write_new_folder(const std::string& requested, const std::string& dir,
                       const std::vector<FolderFile>& files) {
@@ -363,136 +343,6 @@ void write_folder_atomically(const std::string& dir, const std::vector<FolderFil
     throw;
   }
   for (auto& s : staged) s->publish();
-}
-
-namespace {
-
-/// fsyncs every file and folder under `root` (best effort for folders, as sync_directory()).
-void sync_tree(const std::string& requested, const fs::path& root) {
-  for (const fs::directory_entry& e : fs::recursive_directory_iterator(root)) {
-    if (e.is_directory()) {
-      sync_directory(e.path().string());
-      continue;
-    }
-    const int fd = ::open(e.path().c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) fail(requested, "cannot open " + e.path().string(), errno);
-    const int err = ::fsync(fd) == 0 ? 0 : errno;
-    ::close(fd);
-    if (err != 0) fail(requested, "fsync " + e.path().string(), err);
-  }
-  sync_directory(root.string());
-}
-
-}  // namespace
-
-struct StagedFolder::State {
-  std::string requested;
-  std::string dir;  ///< after following symbolic links
-  std::string tmp;
-  bool merge = false;                ///< dir existed: entries are moved into it one by one
-  std::vector<std::string> created;  ///< missing parents created, outermost first
-  std::vector<std::unique_ptr<TempPathGuard>> guards;
-  bool done = false;
-
-  void remove_staging() {
-    std::error_code ec;
-    if (!tmp.empty()) fs::remove_all(tmp, ec);
-    for (auto it = created.rbegin(); it != created.rend(); ++it) ::rmdir(it->c_str());
-    guards.clear();
-    done = true;
-  }
-};
-
-StagedFolder::StagedFolder(const std::string& dir) : state_(std::make_unique<State>()) {
-  State& s = *state_;
-  s.requested = dir;
-  const Target target = resolve_target(dir, dir);
-  if (target.kind != TargetKind::kMissing && target.kind != TargetKind::kDirectory)
-    throw InputError(dir, "", "exists and is not a folder; give a folder name");
-  s.dir = target.path;
-  s.merge = target.kind == TargetKind::kDirectory;
-  // From the first folder created to the staging folder's registration, no cleanup signal.
-  const CleanupSignalsHeld held;
-  std::string pattern;
-  if (s.merge) {
-    pattern = (fs::path(s.dir) / ".stage.tmp.XXXXXX").string();
-  } else {
-    s.created = create_missing_parents(s.dir);
-    for (const std::string& p : s.created)
-      s.guards.push_back(std::make_unique<TempPathGuard>(p, true));
-    pattern =
-        (fs::path(parent_of(s.dir)) / ("." + fs::path(s.dir).filename().string() + ".tmp.XXXXXX"))
-            .string();
-  }
-  std::vector<char> name(pattern.begin(), pattern.end());
-  name.push_back('\0');
-  if (::mkdtemp(name.data()) == nullptr) {
-    const int err = errno;
-    s.remove_staging();
-    fail(dir, "cannot create a temporary folder for it", err);
-  }
-  s.tmp = name.data();
-  s.guards.push_back(std::make_unique<TempPathGuard>(s.tmp, true, true));
-  ::chmod(s.tmp.c_str(), 0755);
-}
-
-StagedFolder::~StagedFolder() {
-  if (!state_->done) state_->remove_staging();
-}
-
-const std::string& StagedFolder::path() const {
-  return state_->tmp;
-}
-
-void StagedFolder::commit() {
-  State& s = *state_;
-  try {
-    sync_tree(s.requested, s.tmp);
-    if (!s.merge) {
-      if (::rename(s.tmp.c_str(), s.dir.c_str()) != 0)
-        fail(s.requested, "rename the folder into place", errno);
-      s.tmp.clear();
-      s.guards.clear();
-      sync_directory(parent_of(s.dir));
-      s.done = true;
-      return;
-    }
-    // Every namesake must be a file or folder that may be replaced, before the first rename.
-    std::vector<fs::path> entries;
-    for (const fs::directory_entry& e : fs::directory_iterator(s.tmp)) {
-      const fs::path target = fs::path(s.dir) / e.path().filename();
-      struct stat st = {};
-      if (::lstat(target.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
-        fail(s.requested, target.string() + " is not a regular file or folder; not replaced",
-             EEXIST);
-      entries.push_back(e.path());
-    }
-    for (const fs::path& from : entries) {
-      const fs::path to = fs::path(s.dir) / from.filename();
-      if (fs::is_directory(fs::symlink_status(to))) {
-        // A folder cannot be renamed over a non-empty one: move the old one aside first.
-        const fs::path old =
-            fs::path(s.tmp).parent_path() /
-            ("." + from.filename().string() + ".old" + fs::path(s.tmp).extension().string());
-        if (::rename(to.c_str(), old.c_str()) != 0)
-          fail(s.requested, "move aside " + to.string(), errno);
-        if (::rename(from.c_str(), to.c_str()) != 0)
-          fail(s.requested, "rename " + to.string(), errno);
-        std::error_code ec;
-        fs::remove_all(old, ec);
-      } else if (::rename(from.c_str(), to.c_str()) != 0) {
-        fail(s.requested, "rename " + to.string(), errno);
-      }
-    }
-    ::rmdir(s.tmp.c_str());
-    s.tmp.clear();
-    s.guards.clear();
-    sync_directory(s.dir);
-    s.done = true;
-  } catch (...) {
-    s.remove_staging();
-    throw;
-  }
 }
 
 }  // namespace endure

@@ -5,6 +5,7 @@ list(APPEND ENDURE_SOURCES
   io/timeseries.cpp
   io/trace_input.cpp
   io/atomic_file.cpp
+  io/staged_folder.cpp
   io/temp_cleanup.cpp
   io/input_file.cpp
   io/scenario_toml.cpp
