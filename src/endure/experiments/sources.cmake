@@ -6,6 +6,7 @@ list(APPEND ENDURE_SOURCES
   experiments/stats.cpp
   experiments/runner.cpp
   experiments/sweep.cpp
+  experiments/sweep_summary.cpp
   experiments/reproduce.cpp
   experiments/battery_trace.cpp
   io/sweep_toml.cpp
