@@ -89,6 +89,31 @@ TEST(World, StationServesOneRobotAtATimeAndQueuesTheRest) {
   EXPECT_EQ(robot_target(s.scenario, s.world, 2), queue_slot_position(s.scenario, StationId{0}, 0));
 }
 
+TEST(World, WaitingSlotsAndParkingSpotsKeepClearOfObstacles) {
+  // A small disc on station 0's second waiting slot: a robot sent there stopped at the disc's
+  // clearance and never joined the queue.
+  ScenarioDef def = paper_scenario_def();
+  const Vec2 pad = def.sites.stations[0].position_m;
+  const Scenario plain = make_scenario(def);
+  const Vec2 covered = queue_slot_position(plain, StationId{0}, 1);
+  def.obstacles.discs.push_back({covered, 0.02});
+  const Scenario scenario = make_scenario(def);
+  const double keep_m = def.obstacles.clearance_m + kSpotObstacleMarginM;
+  std::vector<Vec2> spots;
+  for (std::size_t k = 0; k < 6; ++k) {
+    for (const Vec2 p : {queue_slot_position(scenario, StationId{0}, k),
+                         park_position(scenario, StationId{0}, k)}) {
+      EXPECT_GE(distance(p, covered), 0.02 + keep_m) << "spot " << k;
+      for (const Vec2 q : spots) EXPECT_GT(distance(p, q), 0.0) << "spot " << k << " repeats";
+      spots.push_back(p);
+    }
+  }
+  // The first slot was clear and stays where it was; without obstacles nothing moves.
+  EXPECT_EQ(queue_slot_position(scenario, StationId{0}, 0),
+            queue_slot_position(plain, StationId{0}, 0));
+  EXPECT_GT(distance(queue_slot_position(scenario, StationId{0}, 1), pad), 0.0);
+}
+
 TEST(World, DeadRobotFreesItsStationAndDropsItsLoad) {
   Situation s(paper_with_robots({{-1.3, 0.8, 0.0}, {-1.1, 0.6, 0.0}}));
   StepEvents events;

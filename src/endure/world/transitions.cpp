@@ -51,8 +51,8 @@ namespace {
 // Spots on an arc around a station, inside the quadrant that faces away from the two nearest
 // walls, so each robot drives to the pad along its own radius and no spot lies on another's
 // way in. Waiting slots and parking spots alternate in angle.
-Vec2 arc_spot(const Scenario& scenario, StationId s, std::size_t k, double radius_m,
-              double first_deg) {
+Vec2 arc_candidate(const Scenario& scenario, StationId s, std::size_t k, double radius_m,
+                   double first_deg) {
   const ScenarioDef& def = scenario.def();
   const ArenaDef& a = def.arena;
   const Vec2 station = def.sites.stations[s.index()].position_m;
@@ -67,6 +67,52 @@ Vec2 arc_spot(const Scenario& scenario, StationId s, std::size_t k, double radiu
   constexpr double kWallMarginM = 0.12;
   return {std::clamp(p.x, a.x_min_m + kWallMarginM, a.x_max_m - kWallMarginM),
           std::clamp(p.y, a.y_min_m + kWallMarginM, a.y_max_m - kWallMarginM)};
+}
+
+// Distance (m) from p to the segment [a, b].
+double segment_distance_m(Vec2 p, Vec2 a, Vec2 b) {
+  const Vec2 ab = b - a;
+  const double len_sq = norm_sq(ab);
+  const double t = len_sq > 0.0 ? std::clamp(dot(p - a, ab) / len_sq, 0.0, 1.0) : 0.0;
+  return distance(p, a + t * ab);
+}
+
+// True if a robot at p keeps `clearance_m` from every obstacle (outside each polygon too).
+bool clear_of_obstacles(const ObstaclesDef& obstacles, Vec2 p, double clearance_m) {
+  for (const DiscObstacleDef& d : obstacles.discs)
+    if (distance(p, d.center_m) < d.radius_m + clearance_m) return false;
+  for (const PolygonObstacleDef& poly : obstacles.polygons) {
+    const std::vector<Vec2>& v = poly.vertices_m;
+    bool inside = false;
+    for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
+      if (segment_distance_m(p, v[j], v[i]) < clearance_m) return false;
+      if ((v[i].y > p.y) != (v[j].y > p.y) &&
+          p.x < v[j].x + (p.y - v[j].y) * (v[i].x - v[j].x) / (v[i].y - v[j].y))
+        inside = !inside;
+    }
+    if (inside) return false;
+  }
+  return true;
+}
+
+// Candidates looked at beyond k for the k-th spot clear of obstacles.
+constexpr std::size_t kSpotSearchCandidates = 64;
+
+// The k-th arc spot that a robot can stand on: spots inside an obstacle's clearance (where a
+// robot sent to them stops short, never joins the queue and runs dry) are skipped. Without
+// obstacles, or if too few are clear, the k-th candidate.
+Vec2 arc_spot(const Scenario& scenario, StationId s, std::size_t k, double radius_m,
+              double first_deg) {
+  const ObstaclesDef& obstacles = scenario.def().obstacles;
+  if (obstacles.discs.empty() && obstacles.polygons.empty())
+    return arc_candidate(scenario, s, k, radius_m, first_deg);
+  const double clearance_m = obstacles.clearance_m + kSpotObstacleMarginM;
+  std::size_t clear = 0;
+  for (std::size_t c = 0; c < k + kSpotSearchCandidates; ++c) {
+    const Vec2 p = arc_candidate(scenario, s, c, radius_m, first_deg);
+    if (clear_of_obstacles(obstacles, p, clearance_m) && clear++ == k) return p;
+  }
+  return arc_candidate(scenario, s, k, radius_m, first_deg);
 }
 }  // namespace
 

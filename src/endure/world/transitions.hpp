@@ -22,6 +22,8 @@ inline constexpr double kParkSpacingM = 0.85;
 /// Angle between neighbouring spots on an arc, and spots per arc before the next ring.
 inline constexpr double kSpotArcStepDeg = 30.0;
 inline constexpr std::size_t kSpotsPerArc = 3;
+/// Waiting slots and parking spots keep this much (m) more than the obstacle clearance.
+inline constexpr double kSpotObstacleMarginM = 0.05;
 /// Parking spots per station.
 inline constexpr std::size_t kParkSpotsPerStation = 3;
 
