@@ -41,7 +41,8 @@ TEST(AgentView, AnEnergyAwareAgentChargesAtAStationItKnowsToBeInService) {
   LoneRobot lone;
   const auto agent = [&] {
     return EnergyAwareAgent(0, seed_estimates(lone.model.scenario(), lone.model.planner(), 0),
-                            Rng(1, RngPurpose::kDeadlockNoise, 0));
+                            Rng(1, RngPurpose::kDeadlockNoise, 0),
+                            site_utility_bound(lone.model.scenario()));
   };
   EnergyAwareAgent a = agent();
   const Command near = first_command(a, lone.view(15.0));  // below E_min: a forced charge
@@ -60,13 +61,13 @@ TEST(AgentView, AnEnergyAwareAgentChargesAtAStationItKnowsToBeInService) {
 TEST(AgentView, ACbaaAgentChargesAtTheNearestStationInService) {
   LoneRobot lone;
   const double low = lone.model.def().policy.cbaa_low_battery_pct - 1.0;
-  CbaaAgent a(0);
+  CbaaAgent a(0, site_utility_bound(lone.model.scenario()));
   EXPECT_EQ(first_command(a, lone.view(low)).station, StationId{0});
   lone.in_service = {0, 1};
-  CbaaAgent b(0);
+  CbaaAgent b(0, site_utility_bound(lone.model.scenario()));
   EXPECT_EQ(first_command(b, lone.view(low)).station, StationId{1});
   lone.in_service = {0, 0};
-  CbaaAgent c(0);
+  CbaaAgent c(0, site_utility_bound(lone.model.scenario()));
   EXPECT_NE(first_command(c, lone.view(low)).kind, Command::Kind::kCharge);
 }
 

@@ -4,8 +4,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
+#include "endure/core/rng.hpp"
 #include "endure/energy/energy.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/scenario/scenario.hpp"
@@ -198,6 +202,118 @@ TEST(BestOption, PicksTheHighestFeasibleAllowedUtilityTiesToTheLowerIndex) {
   EXPECT_EQ(best_option(options), 1);
   EXPECT_EQ(best_option(options, {1, 0, 1, 1}), 2);
   EXPECT_EQ(best_option(options, {0, 0, 0, 1}), -1);
+}
+
+// The plain answer NearestSites must give: every site within energy reach scored, the feasible
+// ones kept, best_option() over those `allowed` accepts.
+struct PlainSites {
+  std::vector<TreasureOption> feasible;
+
+  PlainSites(const Scenario& scenario, const PathPlanner& planner, Vec2 p, double energy_pct,
+             double extra_pct) {
+    std::vector<std::int32_t> within;
+    scenario.treasures_within(p, energy_reach_m(scenario, 0, energy_pct), within);
+    evaluate_treasure_list(scenario, planner, 0, p, energy_pct, extra_pct, within, feasible);
+    std::erase_if(feasible, [](const TreasureOption& o) { return !o.feasible; });
+  }
+  template <class Allowed>
+  const TreasureOption* best(Allowed&& allowed) const {
+    std::vector<std::uint8_t> mask;
+    for (const TreasureOption& o : feasible) mask.push_back(allowed(o) ? 1 : 0);
+    const std::int64_t b = best_option(feasible, mask);
+    return b < 0 ? nullptr : &feasible[static_cast<std::size_t>(b)];
+  }
+};
+
+bool same_option(const TreasureOption* a, const TreasureOption* b) {
+  if (a == nullptr || b == nullptr) return a == b;
+  return a->treasure == b->treasure && a->utility == b->utility && a->tau_pct == b->tau_pct &&
+         a->carry_pct == b->carry_pct && a->reserve_pct == b->reserve_pct &&
+         a->task_iterations == b->task_iterations && a->feasible == b->feasible;
+}
+
+// Random robots on a scene: NearestSites answers every question as the plain functions do,
+// bit for bit, ties included, whatever it has scored before. Returns how many trials stopped
+// short of the reach (so a test can check the bound was exercised).
+int expect_nearest_sites_match_plain(const ScenarioDef& def, std::uint64_t seed) {
+  const Scenario scenario = make_scenario(def);
+  const PathPlanner planner(def.arena, def.obstacles);
+  const SiteUtilityBound top = site_utility_bound(scenario);
+  Rng rng(seed, RngPurpose::kPolicy);
+  NearestSites sites;
+  int stopped_early = 0;  // trials whose best site was found before the reach was scored
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec2 p{rng.uniform(def.arena.x_min_m, def.arena.x_max_m),
+                 rng.uniform(def.arena.y_min_m, def.arena.y_max_m)};
+    // Low energies too: reach shorter than the first ring, no feasible site at all.
+    const double energy = trial % 4 == 0 ? rng.uniform(0.0, 25.0) : rng.uniform(20.0, 100.0);
+    const double extra = trial % 3 == 0 ? rng.uniform(0.0, 10.0) : 0.0;
+    const PlainSites plain(scenario, planner, p, energy, extra);
+    sites.start(scenario, planner, 0, p, energy, extra, top);
+    // Sites it may not take: a pseudo-random third of them, or all but the worst ones.
+    const std::uint64_t salt = rng();
+    const auto some = [&](const TreasureOption& o) {
+      return mix64(salt ^ o.treasure.index()) % 3 != 0;
+    };
+    const auto few = [&](const TreasureOption& o) { return o.utility < -1.0; };
+    const auto all = [](const TreasureOption&) { return true; };
+    if (trial % 2 == 0) {
+      EXPECT_EQ(sites.any_feasible(), !plain.feasible.empty());
+    }
+    EXPECT_TRUE(same_option(sites.best(some), plain.best(some))) << "trial " << trial;
+    EXPECT_TRUE(same_option(sites.best(few), plain.best(few))) << "trial " << trial;
+    EXPECT_TRUE(same_option(sites.best(all), plain.best(all))) << "trial " << trial;
+    if (sites.radius_m() < energy_reach_m(scenario, 0, energy)) ++stopped_early;
+    EXPECT_EQ(sites.any_feasible(), !plain.feasible.empty());
+    for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
+      const auto it =
+          std::find_if(plain.feasible.begin(), plain.feasible.end(),
+                       [&](const TreasureOption& o) { return o.treasure.index() == j; });
+      EXPECT_TRUE(
+          same_option(sites.option(TreasureId{j}), it == plain.feasible.end() ? nullptr : &*it))
+          << "trial " << trial << " site " << j;
+    }
+  }
+  return stopped_early;
+}
+
+TEST(NearestSites, AnswersAsScoringEverySiteWithinReachOnASwarmScene) {
+  EXPECT_GT(expect_nearest_sites_match_plain(scaled_paper_scenario_def(300), 1), 100);
+}
+
+TEST(NearestSites, AnswersAsScoringEverySiteWithinReachAtTheLiteralRatesWithTiedValues) {
+  // Ten times the energy per metre: reach of a few metres; equal values make ties common.
+  ScenarioDef def = test::with_literal_rates(scaled_paper_scenario_def(200));
+  for (TreasureDef& t : def.sites.treasures) t.value = 4.0;
+  EXPECT_GT(expect_nearest_sites_match_plain(def, 2), 30);
+}
+
+TEST(NearestSites, AnswersAsScoringEverySiteWithinReachWhenValueOutweighsDistance) {
+  // Sites on a 1 m grid, each with its bin 0.3 m east (every carry the same, so the bound is
+  // tight) and a station within 3 m, values 1-9 worth about a metre of driving each: a valuable
+  // site rings farther out often beats a near one.
+  ScenarioDef def = paper_scenario_def();
+  def.policy.value_weight = 2.0;
+  def.arena = {0.0, 16.0, 0.0, 16.0};
+  def.sites.treasures.clear();
+  def.sites.bins.clear();
+  def.sites.stations.clear();
+  Rng values(7, RngPurpose::kPolicy);
+  for (int x = 1; x < 15; ++x)
+    for (int y = 1; y < 15; ++y) {
+      const Vec2 at{x + 0.1 * values.uniform01(), y + 0.1 * values.uniform01()};
+      def.sites.treasures.push_back({at, std::floor(values.uniform(1.0, 10.0))});
+      def.sites.bins.push_back({at + Vec2{0.3, 0.0}});
+    }
+  for (int x = 0; x < 4; ++x)
+    for (int y = 0; y < 4; ++y) def.sites.stations.push_back({{2.5 + 4.0 * x, 2.5 + 4.0 * y}});
+  EXPECT_GT(expect_nearest_sites_match_plain(def, 4), 30);
+}
+
+TEST(NearestSites, AnswersAsScoringEverySiteWithinReachAroundObstacles) {
+  ScenarioDef def = scaled_paper_scenario_def(20);
+  def.obstacles.discs = {{{0.4, 0.4}, 0.15}, {{3.6, 0.4}, 0.15}};
+  expect_nearest_sites_match_plain(def, 3);
 }
 
 }  // namespace

@@ -104,12 +104,11 @@ bool merge(CbaaEntry& mine, const CbaaEntry& theirs, std::int64_t now, bool keep
 
 namespace {
 
-// Scratch of receive() and bundle_phase() (no allocation per call; one thread-local lookup per
+// Scratch of receive() (no allocation per call; one thread-local lookup per
 // call, not per access).
 struct Scratch {
   std::vector<CbaaHeldEntry> additions;  // entries new to a receiver
   std::vector<CbaaHeldEntry> merged;     // a receiver's list with the additions
-  std::vector<std::uint8_t> allowed;     // the options a bid may take
 };
 Scratch& scratch() {
   thread_local Scratch s;
@@ -132,7 +131,9 @@ StationId nearest_in_service(const AgentView& view, Vec2 p) {
 }  // namespace
 
 CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed)
-    : AgentHost("cbaa", model, seed, [](std::size_t i) { return CbaaAgent(i); }) {}
+    : AgentHost("cbaa", model, seed, [bound = site_utility_bound(model.scenario())](std::size_t i) {
+        return CbaaAgent(i, bound);
+      }) {}
 
 const CbaaEntry& CbaaAgent::belief(std::size_t j) const {
   const auto treasure = static_cast<std::int32_t>(j);
@@ -161,20 +162,21 @@ Command CbaaAgent::begin(const AgentView& view) {
     std::erase_if(
         list_, [&](const CbaaHeldEntry& e) { return e.entry.stamp < now - kCbaaForgetIterations; });
   Command command;
-  // Only the sites within energy reach can be feasible, so only those are scored.
+  // Only the sites within energy reach can be feasible; they are scored nearest first, as far
+  // as a question needs (NearestSites).
   const Vec2 p = own.pose.position();
-  view.scenario.treasures_within(p, energy_reach_m(view.scenario, self_, own.energy_pct), near_);
-  evaluate_treasure_list(view.scenario, view.planner, self_, p, own.energy_pct, 0.0, near_,
-                         options_);
+  sites_.start(view.scenario, view.planner, self_, p, own.energy_pct, 0.0, bound_);
   if (own.carrying.valid()) give_up_claim(now);  // picked up: the task is done
   bidding_ = !own.carrying.valid() && own.task.kind != Task::Kind::kCharge;
   // The fixed threshold, checked only by an available robot (it finishes a task it holds).
   const bool available = bidding_ && own.task.kind == Task::Kind::kNone;
   const bool low = own.energy_pct < def.policy.cbaa_low_battery_pct;
-  const bool stuck = best_option(options_) < 0 &&
-                     own.energy_pct < def.policy.cbaa_charge_target_pct - kCbaaTopUpMarginPct;
+  const auto stuck = [&] {
+    return own.energy_pct < def.policy.cbaa_charge_target_pct - kCbaaTopUpMarginPct &&
+           !sites_.any_feasible();
+  };
   // With every station out the robot carries on.
-  const StationId s = available && (low || stuck) ? nearest_in_service(view, p) : StationId{};
+  const StationId s = available && (low || stuck()) ? nearest_in_service(view, p) : StationId{};
   if (s.valid()) {
     give_up_claim(now);
     command = Command::charge(s, def.policy.cbaa_charge_target_pct);
@@ -206,23 +208,14 @@ bool CbaaAgent::bundle_phase(std::int64_t now) {
     }
   }
   if (claim_.valid()) return claim_ != before;
-  // Both lists ascend by site, so one walk pairs each option with the entry for its site.
-  std::vector<std::uint8_t>& allowed = scratch().allowed;
-  allowed.assign(options_.size(), 0);
-  auto held_it = list_.cbegin();
-  for (std::size_t m = 0; m < options_.size(); ++m) {
-    const std::int32_t j = near_[m];
-    while (held_it != list_.cend() && held_it->treasure < j) ++held_it;
-    const CbaaEntry& e =
-        held_it != list_.cend() && held_it->treasure == j ? held_it->entry : kNoEntry;
-    allowed[m] = outbids(options_[m].utility, id, e, now) ? 1 : 0;
-  }
-  const std::int64_t best = best_option(options_, allowed);
-  if (best < 0) return claim_ != before;
-  const auto m = static_cast<std::size_t>(best);
-  CbaaEntry& e = entry_for(list_, near_[m]);
-  e = CbaaEntry{e.epoch, options_[m].utility, now, id, 0};
-  claim_ = options_[m].treasure;
+  // Its best site where its bid beats the winning bid it holds (nearest first, NearestSites).
+  const TreasureOption* best = sites_.best([&](const TreasureOption& o) {
+    return outbids(o.utility, id, belief(o.treasure.index()), now);
+  });
+  if (best == nullptr) return claim_ != before;
+  CbaaEntry& e = entry_for(list_, site_of(best->treasure));
+  e = CbaaEntry{e.epoch, best->utility, now, id, 0};
+  claim_ = best->treasure;
   changed_ = true;
   ++claim_changes_;
   return claim_ != before;

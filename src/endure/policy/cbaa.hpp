@@ -64,7 +64,8 @@ class CbaaAgent {
  public:
   using Item = CbaaHeldEntry;
 
-  explicit CbaaAgent(std::size_t self) : self_(self) {}
+  /// `bound` is site_utility_bound(scenario), for its nearest-first search.
+  CbaaAgent(std::size_t self, const SiteUtilityBound& bound) : self_(self), bound_(bound) {}
 
   /// The fixed-threshold charge check, then the bundle phase on what it heard before.
   Command begin(const AgentView& view);
@@ -90,15 +91,15 @@ class CbaaAgent {
   void give_up_claim(std::int64_t now);
 
   std::size_t self_;
-  std::int64_t now_ = 0;                 ///< the current iteration (set by begin)
-  bool keep_shortest_ = false;           ///< a record horizon: keep the shortest hop count
-  std::vector<CbaaHeldEntry> list_;      ///< y and z: the entries heard, by ascending site
-  std::vector<std::int32_t> near_;       ///< sites within energy reach this iteration, ascending
-  std::vector<TreasureOption> options_;  ///< this iteration's bids c_ij and feasibility, as near_
-  TreasureId claim_;                     ///< the treasure it believes it won
-  TreasureId sent_claim_;                ///< its claim when it last sent its list
-  bool bidding_ = false;                 ///< idle (or heading to its claim) and not charging
-  bool changed_ = true;                  ///< list changed since it last sent it
+  std::int64_t now_ = 0;             ///< the current iteration (set by begin)
+  bool keep_shortest_ = false;       ///< a record horizon: keep the shortest hop count
+  std::vector<CbaaHeldEntry> list_;  ///< y and z: the entries heard, by ascending site
+  SiteUtilityBound bound_;
+  NearestSites sites_;     ///< this iteration's bids c_ij and feasibility, scored nearest first
+  TreasureId claim_;       ///< the treasure it believes it won
+  TreasureId sent_claim_;  ///< its claim when it last sent its list
+  bool bidding_ = false;   ///< idle (or heading to its claim) and not charging
+  bool changed_ = true;    ///< list changed since it last sent it
   std::int64_t claim_changes_ = 0;
   std::int64_t self_assignments_ = 0;
   std::int64_t recharges_ = 0;

@@ -27,15 +27,10 @@ bool beats(double utility_a, std::size_t id_a, double utility_b, std::size_t id_
 }  // namespace
 
 void EnergyAwareAgent::score_options(const AgentView& view) {
-  const Vec2 p = view.own.pose.position();
-  view.scenario.treasures_within(p, energy_reach_m(view.scenario, self_, view.own.energy_pct),
-                                 treasures_near_);
-  evaluate_treasure_list(view.scenario, view.planner, self_, p, view.own.energy_pct, wait_pct_,
-                         treasures_near_, options_);
-  // Only feasible options are kept: an infeasible one is never bid on, and a claim on it is
-  // dropped as one on a site out of reach is (option_slot -1), so the auction is unchanged while
-  // every pass over the options reads a fraction of them.
-  std::erase_if(options_, [](const TreasureOption& o) { return !o.feasible; });
+  // Sites are scored nearest first, only as far as a question needs (NearestSites): the same
+  // options as scoring every site within reach and keeping the feasible ones.
+  sites_.start(view.scenario, view.planner, self_, view.own.pose.position(), view.own.energy_pct,
+               wait_pct_, bound_);
   options_scored_ = true;
 }
 
@@ -52,34 +47,45 @@ bool EnergyAwareAgent::is_bidding(const AgentView& view) const {
 bool EnergyAwareAgent::auction_step(const AgentView& view) {
   const std::int64_t now = view.iteration;
   if (!bidding_) return false;
-  const std::size_t treasures = options_.size();
-  std::vector<std::uint8_t>& allowed = allowed_;
-  allowed.assign(treasures, 1);
+  // The claims of others it trusts (fresh, by robots not dead), by site.
+  claims_.clear();
   bool heard_anyone = false;
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
     if (!is_fresh(rec, now)) return;
     heard_anyone = true;
     if (!rec.claim.valid() || rec.state == RobotState::kDead) return;
-    const std::int64_t m = option_slot(rec.claim);  // out of reach: not competing for it
-    if (m >= 0 && beats(rec.bid_utility, k, options_[static_cast<std::size_t>(m)].utility, self_))
-      allowed[static_cast<std::size_t>(m)] = 0;
+    claims_.push_back({static_cast<std::int32_t>(rec.claim.index()), static_cast<std::int32_t>(k),
+                       rec.bid_utility});
   });
+  std::sort(claims_.begin(), claims_.end(),
+            [](const HeardClaim& a, const HeardClaim& b) { return a.site < b.site; });
+  // A site it may bid on: no claim it trusts beats its own bid there.
+  const auto allowed = [&](const TreasureOption& o) {
+    const auto site = static_cast<std::int32_t>(o.treasure.index());
+    auto it = std::lower_bound(claims_.begin(), claims_.end(), site,
+                               [](const HeardClaim& c, std::int32_t j) { return c.site < j; });
+    for (; it != claims_.end() && it->site == site; ++it)
+      if (beats(it->bid_utility, static_cast<std::size_t>(it->robot), o.utility, self_))
+        return false;
+    return true;
+  };
   const TreasureId before = claim_;
+  claim_utility_ = 0.0;
   if (claim_.valid()) {
-    const std::int64_t m = option_slot(claim_);
-    if (m < 0 || !allowed[static_cast<std::size_t>(m)] ||
-        !options_[static_cast<std::size_t>(m)].feasible)
+    const TreasureOption* held = sites_.option(claim_);
+    if (held == nullptr || !allowed(*held))
       claim_ = TreasureId{};  // outbid (or no longer affordable): exclude it and bid again
+    else
+      claim_utility_ = held->utility;
   }
   if (!claim_.valid()) {
-    const std::int64_t b = best_option(options_, allowed);
-    if (b >= 0) {
-      claim_ = options_[static_cast<std::size_t>(b)].treasure;
+    const TreasureOption* best = sites_.best(allowed);
+    if (best != nullptr) {
+      claim_ = best->treasure;
+      claim_utility_ = best->utility;
       if (!heard_anyone) ++self_assignments_;
     }
   }
-  claim_utility_ =
-      claim_.valid() ? options_[static_cast<std::size_t>(option_slot(claim_))].utility : 0.0;
   if (claim_ != before) ++claim_changes_;
   return claim_ != before;
 }

@@ -22,21 +22,9 @@
 namespace endure {
 
 EnergyAwareAgent::EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates,
-                                   Rng noise)
-    : self_(self), book_(self), noise_(noise) {
+                                   Rng noise, const SiteUtilityBound& bound)
+    : self_(self), book_(self), bound_(bound), noise_(noise) {
   tracker_.estimates = seed_estimates;
-}
-
-std::int64_t EnergyAwareAgent::option_slot(TreasureId j) const {
-  const auto it =
-      std::lower_bound(options_.begin(), options_.end(), j,
-                       [](const TreasureOption& o, TreasureId t) { return o.treasure < t; });
-  return it != options_.end() && it->treasure == j ? it - options_.begin() : -1;
-}
-
-bool EnergyAwareAgent::feasible(TreasureId j) const {
-  const std::int64_t m = option_slot(j);
-  return m >= 0 && options_[static_cast<std::size_t>(m)].feasible;
 }
 
 std::size_t EnergyAwareAgent::station_count(const AgentView& view) const {
@@ -94,7 +82,6 @@ void EnergyAwareAgent::start_iteration(const AgentView& view) {
   wait_pct_ = recharge_.wait_pct;
   // A loaded robot and one with a charge task neither bid nor plan a charge from the options:
   // they are scored for them only if needed (give_way_en_route), with the same inputs.
-  options_.clear();
   options_scored_ = false;
   if (!view.own.carrying.valid() && view.own.task.kind != Task::Kind::kCharge) score_options(view);
 }
@@ -156,8 +143,9 @@ void EnergyAwareAgent::add_counters(PolicyCounters& total) const {
 EnergyAwarePolicy::EnergyAwarePolicy(const Model& model, std::uint64_t seed)
     : AgentHost("energy-aware", model, seed,
                 [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
-                 seed](std::size_t i) {
-                  return EnergyAwareAgent(i, seeds[i], Rng(seed, RngPurpose::kDeadlockNoise, i));
+                 bound = site_utility_bound(model.scenario()), seed](std::size_t i) {
+                  return EnergyAwareAgent(i, seeds[i], Rng(seed, RngPurpose::kDeadlockNoise, i),
+                                          bound);
                 }) {}
 
 void EnergyAwarePolicy::observe(const PolicyView& view, const std::vector<Command>&) {

@@ -53,7 +53,9 @@ class EnergyAwareAgent {
  public:
   using Item = SentRecord;
 
-  EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates, Rng noise);
+  /// `bound` is site_utility_bound(scenario), for its nearest-first search.
+  EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates, Rng noise,
+                   const SiteUtilityBound& bound);
 
   /// Estimates, the recharging planner and station yields, on last iteration's knowledge; then
   /// it broadcasts its record.
@@ -103,13 +105,12 @@ class EnergyAwareAgent {
   std::int64_t station_slot(StationId s) const;
 
   // The auction (energy_auction.cpp).
-  /// Scores the treasure sites within its energy reach into its options.
+  /// Starts this iteration's scoring of the treasure sites within its energy reach (sites_).
   void score_options(const AgentView& view);
   bool is_bidding(const AgentView& view) const;
   bool auction_step(const AgentView& view);
-  /// Index into options_ of treasure j's option, -1 if j is out of reach or infeasible.
-  std::int64_t option_slot(TreasureId j) const;
-  bool feasible(TreasureId j) const;
+  /// Whether treasure j is within reach and feasible.
+  bool feasible(TreasureId j) { return sites_.option(j) != nullptr; }
 
   // Deadlocks (energy_deadlock.cpp) and connectivity (energy_connectivity.cpp).
   void detect_deadlock(const AgentView& view, Command& command);
@@ -120,10 +121,10 @@ class EnergyAwareAgent {
   std::size_t self_;
   RecordBook book_;
   EstimateTracker tracker_;
-  bool begun_charge_ = false;            ///< its command this iteration is a charge
-  std::vector<TreasureOption> options_;  ///< this iteration's feasible options, by site id
-  bool options_scored_ = false;          ///< options_ hold this iteration's (see score_options)
-  std::vector<std::int32_t> treasures_near_;  ///< scratch: treasure sites within energy reach
+  bool begun_charge_ = false;  ///< its command this iteration is a charge
+  SiteUtilityBound bound_;
+  NearestSites sites_;           ///< this iteration's options, scored nearest first on demand
+  bool options_scored_ = false;  ///< sites_ started this iteration (see score_options)
   /// Stations it plans with, ascending: empty = all (no record horizon), else those within
   /// energy reach this iteration (or the nearest one).
   std::vector<std::int32_t> stations_;
@@ -132,7 +133,13 @@ class EnergyAwareAgent {
   double wait_pct_ = 0.0;    ///< energy the shortest expected station wait would cost
   RechargeInputs recharge_;  ///< this iteration's planner inputs (any_feasible_task unset)
   bool bidding_ = false;     ///< takes part in this iteration's auction
-  std::vector<std::uint8_t> allowed_;    ///< scratch: treasures it may bid on this round
+  /// Scratch of auction_step: the fresh claims of others it heard, by site, best bid first.
+  struct HeardClaim {
+    std::int32_t site;
+    std::int32_t robot;
+    double bid_utility;
+  };
+  std::vector<HeardClaim> claims_;
   std::vector<CloseSince> near_;         ///< scratch: robots too close this iteration
   std::vector<CloseSince> close_since_;  ///< robots too close at its last check
   std::int32_t deadlock_with_ = -1;

@@ -83,6 +83,113 @@ void evaluate_treasure_list(const Scenario& scenario, const PathPlanner& planner
                                static_cast<std::size_t>(treasures[m]));
 }
 
+SiteUtilityBound site_utility_bound(const Scenario& scenario) {
+  const ScenarioDef& def = scenario.def();
+  SiteUtilityBound b;
+  b.max_value_utility = -std::numeric_limits<double>::infinity();
+  b.min_carry_m = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
+    b.max_value_utility =
+        std::max(b.max_value_utility, def.policy.value_weight * def.sites.treasures[j].value);
+    b.min_carry_m = std::min(b.min_carry_m, scenario.treasure_carry_m(j));
+  }
+  if (def.sites.treasures.empty()) b.min_carry_m = 0.0;
+  return b;
+}
+
+namespace {
+
+// Squared distance from p to q, as SpatialGrid measures it (so reach tests agree bit for bit).
+double grid_dist_sq(Vec2 q, Vec2 p) {
+  const Vec2 d = q - p;
+  return d.x * d.x + d.y * d.y;
+}
+
+// The first ring's radius: about two site spacings at the scenario's site density.
+double first_ring_m(const ScenarioDef& def) {
+  const double area_m2 =
+      (def.arena.x_max_m - def.arena.x_min_m) * (def.arena.y_max_m - def.arena.y_min_m);
+  const auto sites = static_cast<double>(std::max<std::size_t>(1, def.sites.treasures.size()));
+  return 2.0 * std::sqrt(area_m2 / sites);
+}
+
+}  // namespace
+
+void NearestSites::start(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
+                         Vec2 position, double energy_pct, double extra_reserve_pct,
+                         const SiteUtilityBound& bound) {
+  scenario_ = &scenario;
+  planner_ = &planner;
+  robot_ = robot;
+  position_ = position;
+  energy_pct_ = energy_pct;
+  extra_reserve_pct_ = extra_reserve_pct;
+  bound_ = bound;
+  reach_m_ = energy_reach_m(scenario, robot, energy_pct);
+  radius_m_ = -1.0;
+  seen_ = 0;
+  scored_.clear();
+}
+
+double NearestSites::bound() const {
+  if (radius_m_ < 0.0) return std::numeric_limits<double>::infinity();
+  const ScenarioDef& def = scenario_->def();
+  const RobotParamsDef& params = scenario_->robot(robot_);
+  // The straight line is a lower bound on the way only without obstacles, and energy grows
+  // with the distance only while no drain is negative.
+  if (planner_->has_obstacles() || params.static_drain_pct < 0.0 || params.carry_drain_pct < 0.0 ||
+      params.move_drain_pct_per_m < 0.0)
+    return std::numeric_limits<double>::infinity();
+  const double speed = cruise_speed_mps(*scenario_, robot_);
+  const double tau_pct = travel_energy_pct(params, radius_m_, speed, def.dt_s, false);
+  const double carry_pct = travel_energy_pct(params, bound_.min_carry_m, speed, def.dt_s, true);
+  const double u = bound_.max_value_utility - (tau_pct + carry_pct);
+  // A hair above, so rounding in a site's own sums never lets it beat the bound.
+  return u + 1e-9 * (1.0 + std::abs(u));
+}
+
+bool NearestSites::extend() {
+  const ScenarioDef& def = scenario_->def();
+  const std::size_t sites = def.sites.treasures.size();
+  if (radius_m_ >= reach_m_ || seen_ == sites) return false;
+  double next_m = radius_m_ < 0.0 ? first_ring_m(def) : 2.0 * radius_m_;
+  if (planner_->has_obstacles() || !(next_m < reach_m_)) next_m = reach_m_;
+  scenario_->treasures_within(position_, next_m, ring_);
+  const double inner_sq = radius_m_ * radius_m_;
+  for (const std::int32_t j : ring_) {
+    const auto site = static_cast<std::size_t>(j);
+    if (radius_m_ >= 0.0 &&
+        grid_dist_sq(def.sites.treasures[site].position_m, position_) <= inner_sq)
+      continue;  // scored in an inner ring
+    ++seen_;
+    const TreasureOption o = evaluate_treasure(*scenario_, *planner_, robot_, position_,
+                                               energy_pct_, extra_reserve_pct_, site);
+    if (o.feasible) scored_.push_back(o);
+  }
+  radius_m_ = seen_ == sites ? reach_m_ : next_m;
+  return true;
+}
+
+bool NearestSites::any_feasible() {
+  while (scored_.empty())
+    if (!extend()) return false;
+  return true;
+}
+
+const TreasureOption* NearestSites::option(TreasureId j) {
+  const std::size_t site = j.index();
+  const double d_sq = grid_dist_sq(scenario_->def().sites.treasures[site].position_m, position_);
+  if (!(d_sq <= reach_m_ * reach_m_)) return nullptr;
+  if (radius_m_ >= 0.0 && d_sq <= radius_m_ * radius_m_) {
+    for (const TreasureOption& o : scored_)
+      if (o.treasure == j) return &o;
+    return nullptr;  // scored and infeasible
+  }
+  single_ = evaluate_treasure(*scenario_, *planner_, robot_, position_, energy_pct_,
+                              extra_reserve_pct_, site);
+  return single_.feasible ? &single_ : nullptr;
+}
+
 double energy_reach_m(const Scenario& scenario, std::size_t robot, double energy_pct) {
   // travel_energy_pct is linear in the distance: (alpha / (v dt) + beta) per metre.
   const RobotParamsDef& params = scenario.robot(robot);

@@ -47,6 +47,83 @@ void evaluate_treasure_list(const Scenario& scenario, const PathPlanner& planner
 /// shorter than the straight line). Infinite if driving costs nothing.
 double energy_reach_m(const Scenario& scenario, std::size_t robot, double energy_pct);
 
+/// What bounds any site's utility, from the scenario alone: U_ij <= max_value_utility -
+/// (tau(straight distance) + carry energy of min_carry_m).
+struct SiteUtilityBound {
+  double max_value_utility = 0.0;  ///< the highest value_weight x v_j of any site
+  double min_carry_m = 0.0;        ///< the shortest straight carry leg of any site
+};
+/// The bound of `scenario`'s sites (max_value_utility -inf without sites).
+SiteUtilityBound site_utility_bound(const Scenario& scenario);
+
+/// The treasure sites one robot scores in one iteration, nearest first and only as far as an
+/// answer needs: the fast variant of evaluate_treasure_list() over the sites within energy reach
+/// followed by best_option(). Sites are scored ring by ring (radius doubling, up to the energy
+/// reach) and kept if feasible; a search stops once no site beyond the rings scored could beat
+/// the best found: its utility is at most max value_weight x v_j - (tau(ring radius) + the
+/// shortest carry's energy) (SiteUtilityBound; a planned path is never shorter than the straight
+/// line). With obstacles every site within reach is scored
+/// at the first search (no bound is assumed for planned paths). Same answers as the plain
+/// functions, ties included (tests/policy/energy_planning_test.cpp pins it).
+class NearestSites {
+ public:
+  /// Starts an iteration for robot `robot` at `position` with `energy_pct`, keeping
+  /// `extra_reserve_pct` for a station wait; forgets what it scored before. `bound` is
+  /// site_utility_bound(scenario).
+  void start(const Scenario& scenario, const PathPlanner& planner, std::size_t robot, Vec2 position,
+             double energy_pct, double extra_reserve_pct, const SiteUtilityBound& bound);
+
+  /// Site j's option if it is within energy reach and feasible, else null (as a lookup in the
+  /// plain functions' feasible options).
+  const TreasureOption* option(TreasureId j);
+  /// True if some site within reach is feasible (best_option(...) >= 0).
+  bool any_feasible();
+  /// The feasible option with the highest utility (ties: lower site) among those `allowed(o)`
+  /// accepts, or null: best_option() over the plain functions' options. The pointers returned
+  /// stay valid until the next call.
+  template <class Allowed>
+  const TreasureOption* best(Allowed&& allowed);
+
+  /// The feasible options scored so far (every site within radius_m() of the position).
+  std::span<const TreasureOption> scored() const { return scored_; }
+  double radius_m() const { return radius_m_; }
+
+ private:
+  /// Scores the next ring of sites; false if every site within reach is scored already.
+  bool extend();
+  /// The highest utility any site not yet scored could have.
+  double bound() const;
+
+  const Scenario* scenario_ = nullptr;
+  const PathPlanner* planner_ = nullptr;
+  std::size_t robot_ = 0;
+  Vec2 position_;
+  double energy_pct_ = 0.0;
+  double extra_reserve_pct_ = 0.0;
+  SiteUtilityBound bound_;
+  double reach_m_ = 0.0;
+  double radius_m_ = -1.0;              ///< every site within it is scored (-1: none yet)
+  std::size_t seen_ = 0;                ///< sites within radius_m_ (feasible or not)
+  std::vector<TreasureOption> scored_;  ///< feasible options of the sites scored, in ring order
+  std::vector<std::int32_t> ring_;      ///< scratch: the sites of one ring query
+  TreasureOption single_;               ///< option() of a site beyond the rings scored
+};
+
+template <class Allowed>
+const TreasureOption* NearestSites::best(Allowed&& allowed) {
+  for (;;) {
+    const TreasureOption* found = nullptr;
+    for (const TreasureOption& o : scored_)
+      if ((found == nullptr || o.utility > found->utility ||
+           (o.utility == found->utility && o.treasure < found->treasure)) &&
+          allowed(o))
+        found = &o;
+    // A site beyond the rings could at best tie a site found only if its bound reaches it.
+    if (found != nullptr && found->utility > bound()) return found;
+    if (!extend()) return found;
+  }
+}
+
 /// A station as one robot sees it.
 struct StationChoice {
   StationId station;

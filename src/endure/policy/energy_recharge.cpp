@@ -202,7 +202,7 @@ void EnergyAwareAgent::maybe_recharge(const AgentView& view, Command& command) {
   RechargeInputs in = recharge_;  // gathered this iteration by start_iteration()
   const bool heading_to_treasure = view.own.task.kind == Task::Kind::kTreasure;
   in.any_feasible_task =
-      heading_to_treasure ? feasible(view.own.task.treasure) : best_option(options_) >= 0;
+      heading_to_treasure ? feasible(view.own.task.treasure) : sites_.any_feasible();
 
   RechargeDecision d;
   if (def.policy.recharge_planner) {
@@ -258,7 +258,7 @@ void EnergyAwareAgent::give_way_en_route(const AgentView& view, Command& command
   if (!lower_bound_there) return;
   if (!options_scored_) score_options(view);
   RechargeInputs in = recharge_;
-  in.any_feasible_task = best_option(options_) >= 0;
+  in.any_feasible_task = sites_.any_feasible();
   if (plan_recharge(in).forced) return;
   command = Command::release();  // parks from the next iteration
   planned_charge_ = false;
