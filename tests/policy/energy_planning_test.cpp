@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "endure/core/rng.hpp"
@@ -314,6 +315,67 @@ TEST(NearestSites, AnswersAsScoringEverySiteWithinReachAroundObstacles) {
   ScenarioDef def = scaled_paper_scenario_def(20);
   def.obstacles.discs = {{{0.4, 0.4}, 0.15}, {{3.6, 0.4}, 0.15}};
   expect_nearest_sites_match_plain(def, 3);
+}
+
+// cheapest_station_nearest_first() picks what cheapest_station() picks among the stations within
+// the radius, on random positions, waits and outages, ties included.
+void expect_nearest_station_matches_plain(const ScenarioDef& def, std::uint64_t seed) {
+  const Scenario scenario = make_scenario(def);
+  const PathPlanner planner(def.arena, def.obstacles);
+  Rng rng(seed, RngPurpose::kPolicy);
+  const std::size_t count = def.sites.stations.size();
+  std::vector<double> waits(count);
+  std::vector<std::uint8_t> in_service(count);
+  for (int trial = 0; trial < 300; ++trial) {
+    const Vec2 p{rng.uniform(def.arena.x_min_m, def.arena.x_max_m),
+                 rng.uniform(def.arena.y_min_m, def.arena.y_max_m)};
+    for (std::size_t s = 0; s < count; ++s) {
+      // A few with no queue, most with queues worth up to 20 m of driving; equal
+      // waits make ties between equidistant stations.
+      waits[s] = rng.uniform01() < 0.3 ? 0.0 : std::floor(rng.uniform(0.0, 8.0)) * 400.0;
+      in_service[s] = rng.uniform01() < 0.9 ? 1 : 0;
+    }
+    const auto wait = [&](StationId s) { return waits[s.index()]; };
+    const auto usable = [&](StationId s) { return in_service[s.index()] != 0; };
+    const double within_m =
+        trial % 3 == 0 ? std::numeric_limits<double>::infinity() : rng.uniform(0.5, 12.0);
+    std::vector<std::int32_t> candidates;
+    if (std::isinf(within_m)) {
+      for (std::size_t s = 0; s < count; ++s) candidates.push_back(static_cast<std::int32_t>(s));
+    } else {
+      scenario.stations_within(p, within_m, candidates);
+    }
+    const StationChoice plain =
+        candidates.empty() ? StationChoice{}
+                           : cheapest_station(scenario, planner, 0, p, wait, usable, candidates);
+    const StationChoice fast =
+        cheapest_station_nearest_first(scenario, planner, 0, p, wait, usable, within_m);
+    EXPECT_EQ(fast.station, plain.station) << "trial " << trial;
+    EXPECT_EQ(fast.travel_pct, plain.travel_pct) << "trial " << trial;
+    EXPECT_EQ(fast.wait_iterations, plain.wait_iterations) << "trial " << trial;
+  }
+}
+
+TEST(CheapestStationNearestFirst, PicksAsTheScanOnASwarmScene) {
+  expect_nearest_station_matches_plain(scaled_paper_scenario_def(500), 5);
+}
+
+TEST(CheapestStationNearestFirst, PicksAsTheScanOnAStationGridWithTies) {
+  // Stations on a regular grid: a robot on a grid line is equally far from two.
+  ScenarioDef def = paper_scenario_def();
+  def.arena = {0.0, 12.0, 0.0, 12.0};
+  def.sites.stations.clear();
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y) def.sites.stations.push_back({{1.0 + 2.0 * x, 1.0 + 2.0 * y}});
+  def.sites.bins = {{{0.5, 0.5}}};
+  def.sites.treasures = {{{11.5, 11.5}, 1.0}};
+  expect_nearest_station_matches_plain(def, 6);
+}
+
+TEST(CheapestStationNearestFirst, PicksAsTheScanAroundObstacles) {
+  ScenarioDef def = scaled_paper_scenario_def(20);
+  def.obstacles.discs = {{{0.4, 0.4}, 0.15}, {{3.6, 0.4}, 0.15}};
+  expect_nearest_station_matches_plain(def, 7);
 }
 
 }  // namespace

@@ -35,11 +35,13 @@ std::size_t EnergyAwareAgent::station_at(std::size_t m) const {
   return stations_.empty() ? m : static_cast<std::size_t>(stations_[m]);
 }
 
-std::int64_t EnergyAwareAgent::station_slot(StationId s) const {
-  if (stations_.empty()) return static_cast<std::int64_t>(s.index());
-  const auto id = static_cast<std::int32_t>(s.index());
-  const auto it = std::lower_bound(stations_.begin(), stations_.end(), id);
-  return it != stations_.end() && *it == id ? it - stations_.begin() : -1;
+bool EnergyAwareAgent::plans_with(const AgentView& view, StationId s) const {
+  if (stations_.empty()) return true;
+  if (station_fallback_) return s.index() == static_cast<std::size_t>(stations_.front());
+  // Within reach, measured as Scenario::stations_within() measures it.
+  const Vec2 d =
+      view.scenario.def().sites.stations[s.index()].position_m - view.own.pose.position();
+  return d.x * d.x + d.y * d.y <= reach_m_ * reach_m_;
 }
 
 RobotRecord EnergyAwareAgent::own_record(const AgentView& view) const {
@@ -72,10 +74,11 @@ void EnergyAwareAgent::start_iteration(const AgentView& view) {
   // those within reach are scored. With a record horizon the agent also plans only with the
   // stations within reach (the nearest one if none is): the robots it hears are near too.
   const Vec2 p = view.own.pose.position();
-  const double reach_m = energy_reach_m(view.scenario, self_, view.own.energy_pct);
+  reach_m_ = energy_reach_m(view.scenario, self_, view.own.energy_pct);
   if (view.scenario.def().comms.record_horizon_hops > 0) {
-    view.scenario.stations_within(p, reach_m, stations_);
-    if (stations_.empty())
+    view.scenario.stations_within(p, reach_m_, stations_);
+    station_fallback_ = stations_.empty();
+    if (station_fallback_)
       stations_.push_back(static_cast<std::int32_t>(view.scenario.nearest_station(p).index()));
   }
   recharge_ = recharge_inputs(view);

@@ -46,6 +46,12 @@ inline bool is_believed_alive(const RobotRecord& rec) {
   return rec.stamp >= 0 && rec.state != RobotState::kDead && rec.energy_pct > 0.0;
 }
 
+/// A station some record is bound for, and the wait (iterations) its robots add up to there.
+struct StationWait {
+  std::int32_t station;
+  double wait_iterations;
+};
+
 /// One robot's mind: its record book, its estimates, its claim in the auction and what it
 /// remembers between iterations. Its per-robot lists hold only the few robots concerned, so an
 /// agent's size does not grow with N.
@@ -95,14 +101,13 @@ class EnergyAwareAgent {
   Vec2 park_spot(const AgentView& view, StationId s) const;
   /// Algorithm 1's inputs from what it knows (any_feasible_task left true).
   RechargeInputs recharge_inputs(const AgentView& view) const;
-  /// Expected wait (iterations) at each of its stations (station_at order) by its records;
-  /// valid until the next call on this thread.
-  const std::vector<double>& expected_waits(const AgentView& view) const;
-  /// The stations it plans with: how many, the m-th one, and where station s is (-1: not among
-  /// them).
+  /// Expected wait at each station it plans with that some record is bound for, by its records
+  /// (the others: none); valid until the next call on this thread.
+  const std::vector<StationWait>& expected_waits(const AgentView& view) const;
+  /// The stations it plans with: how many, the m-th one, and whether station s is among them.
   std::size_t station_count(const AgentView& view) const;
   std::size_t station_at(std::size_t m) const;
-  std::int64_t station_slot(StationId s) const;
+  bool plans_with(const AgentView& view, StationId s) const;
 
   // The auction (energy_auction.cpp).
   /// Starts this iteration's scoring of the treasure sites within its energy reach (sites_).
@@ -126,9 +131,11 @@ class EnergyAwareAgent {
   NearestSites sites_;           ///< this iteration's options, scored nearest first on demand
   bool options_scored_ = false;  ///< sites_ started this iteration (see score_options)
   /// Stations it plans with, ascending: empty = all (no record horizon), else those within
-  /// energy reach this iteration (or the nearest one).
+  /// energy reach this iteration (or the nearest one: station_fallback_).
   std::vector<std::int32_t> stations_;
-  TreasureId claim_;  ///< the treasure it holds in the auction
+  bool station_fallback_ = false;
+  double reach_m_ = 0.0;  ///< this iteration's energy reach (m)
+  TreasureId claim_;      ///< the treasure it holds in the auction
   double claim_utility_ = 0.0;
   double wait_pct_ = 0.0;    ///< energy the shortest expected station wait would cost
   RechargeInputs recharge_;  ///< this iteration's planner inputs (any_feasible_task unset)

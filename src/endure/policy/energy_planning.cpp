@@ -228,6 +228,61 @@ StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& plan
   return best;
 }
 
+StationChoice cheapest_station_nearest_first(
+    const Scenario& scenario, const PathPlanner& planner, std::size_t robot, Vec2 position,
+    const std::function<double(StationId)>& wait_iterations,
+    const std::function<bool(StationId)>& usable, double within_m) {
+  const ScenarioDef& def = scenario.def();
+  const RobotParamsDef& params = scenario.robot(robot);
+  const double speed = cruise_speed_mps(scenario, robot);
+  const std::size_t count = def.sites.stations.size();
+  // The travel energy of the ring radius bounds what any station beyond it costs only without
+  // obstacles (the straight line is then the way) and with no negative drain.
+  const bool bounded = !planner.has_obstacles() && params.static_drain_pct >= 0.0 &&
+                       params.move_drain_pct_per_m >= 0.0;
+  thread_local std::vector<std::int32_t> ring;
+  StationChoice best;
+  double best_cost = std::numeric_limits<double>::infinity();
+  double inner_m = -1.0;  // every station within it is visited (-1: none yet)
+  std::size_t seen = 0;
+  const double first_m = 2.0 * std::sqrt((def.arena.x_max_m - def.arena.x_min_m) *
+                                         (def.arena.y_max_m - def.arena.y_min_m) /
+                                         static_cast<double>(std::max<std::size_t>(1, count)));
+  while (seen < count && inner_m < within_m) {
+    double radius_m = inner_m < 0.0 ? first_m : 2.0 * inner_m;
+    if (!bounded || !(radius_m < within_m)) radius_m = within_m;
+    if (std::isinf(radius_m)) {
+      ring.resize(count);
+      for (std::size_t s = 0; s < count; ++s) ring[s] = static_cast<std::int32_t>(s);
+    } else {
+      scenario.stations_within(position, radius_m, ring);
+    }
+    const double inner_sq = inner_m * inner_m;
+    for (const std::int32_t k : ring) {
+      const auto s = static_cast<std::size_t>(k);
+      if (inner_m >= 0.0 && grid_dist_sq(def.sites.stations[s].position_m, position) <= inner_sq)
+        continue;  // visited in an inner ring
+      ++seen;
+      const StationId id{s};
+      if (usable && !usable(id)) continue;
+      const double path_m = planner.path_length_m(position, def.sites.stations[s].position_m);
+      const double wait = wait_iterations(id);
+      const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
+      const double cost = travel_pct + wait * params.static_drain_pct;
+      if (cost < best_cost || (cost == best_cost && best.station.valid() && id < best.station)) {
+        best_cost = cost;
+        best = StationChoice{id, travel_pct, wait};
+      }
+    }
+    inner_m = radius_m;
+    if (!bounded || !best.station.valid()) continue;
+    // A hair below, so rounding in a station's own sums never lets it undercut the bound.
+    const double floor_pct = travel_energy_pct(params, inner_m, speed, def.dt_s, false);
+    if (best_cost < floor_pct - 1e-9 * (1.0 + std::abs(floor_pct))) break;
+  }
+  return best;
+}
+
 std::int64_t best_option(const std::vector<TreasureOption>& options,
                          const std::vector<std::uint8_t>& allowed) {
   std::int64_t best = -1;

@@ -141,6 +141,17 @@ StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& plan
                                const std::function<bool(StationId)>& usable = {},
                                std::span<const std::int32_t> candidates = {});
 
+/// cheapest_station() over the stations within `within_m` of `position` (infinite: all), found
+/// nearest first: stations are visited ring by ring (radius doubling) and the search stops once
+/// no station beyond the rings could cost less than the cheapest found (its cost is at least
+/// the travel energy of the ring radius, as `wait_iterations` is never negative). With
+/// obstacles every candidate is visited. Same choice as cheapest_station() with those stations
+/// as candidates, ties included.
+StationChoice cheapest_station_nearest_first(
+    const Scenario& scenario, const PathPlanner& planner, std::size_t robot, Vec2 position,
+    const std::function<double(StationId)>& wait_iterations,
+    const std::function<bool(StationId)>& usable, double within_m);
+
 /// Index into `options` of the feasible option with the highest utility (ties: lower
 /// treasure index) among those with allowed[j] != 0 (empty: all allowed); -1 if none.
 std::int64_t best_option(const std::vector<TreasureOption>& options,

@@ -20,34 +20,42 @@ namespace endure {
 
 namespace {
 
-// Per-station scratch of expected_waits() and recharge_inputs() (no allocation per call; one
-// thread-local lookup per call, not per access).
-std::vector<double>& station_wait_scratch() {
-  thread_local std::vector<double> scratch;
+// Scratch of expected_waits() and recharge_inputs() (no allocation per call; one thread-local
+// lookup per call, not per access).
+std::vector<StationWait>& station_wait_scratch() {
+  thread_local std::vector<StationWait> scratch;
   return scratch;
 }
 // A charging robot this much fuller than one waiting for its pad gives the pad up.
 constexpr double kHogMarginPct = 40.0;
 
-std::vector<std::uint8_t>& station_busy_scratch() {
-  thread_local std::vector<std::uint8_t> scratch;
+std::vector<std::int32_t>& station_busy_scratch() {
+  thread_local std::vector<std::int32_t> scratch;
   return scratch;
+}
+
+// The wait of station s in `waits` (0 if no record is bound for it).
+double wait_at(const std::vector<StationWait>& waits, StationId s) {
+  for (const StationWait& w : waits)
+    if (static_cast<std::size_t>(w.station) == s.index()) return w.wait_iterations;
+  return 0.0;
 }
 
 }  // namespace
 
-const std::vector<double>& EnergyAwareAgent::expected_waits(const AgentView& view) const {
+const std::vector<StationWait>& EnergyAwareAgent::expected_waits(const AgentView& view) const {
   // Per station, the time until every robot known to be bound for it has charged: what a
   // newcomer would wait. One pass over its robot's records, each adding to its station's sum
-  // (in record order, so the sums are the same as station by station).
+  // (in record order, so the sums are the same as station by station); only the stations some
+  // record is bound for are listed (the others wait 0).
   // A robot that hears nobody counts its stale records too, less the time since they were
   // written: a charge lasts hundreds of iterations, so a queue heard of before it was cut off is
   // still mostly there, and a robot alone would otherwise see every queue empty. While it hears
   // others it counts fresh records only: stale ones there (robots in another component, which
   // may have left the station) would make it avoid stations that are free.
   const std::int64_t now = view.iteration;
-  std::vector<double>& station_wait = station_wait_scratch();
-  station_wait.assign(station_count(view), 0.0);
+  std::vector<StationWait>& station_wait = station_wait_scratch();
+  station_wait.clear();
   bool hears_anyone = false;
   for_each_other(book_, self_, [&](std::size_t, const RobotRecord& rec) {
     hears_anyone = hears_anyone || is_fresh(rec, now);
@@ -55,8 +63,7 @@ const std::vector<double>& EnergyAwareAgent::expected_waits(const AgentView& vie
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
     if (rec.stamp < 0 || (hears_anyone && !is_fresh(rec, now))) return;
     if (!rec.station.valid() || rec.state == RobotState::kDead) return;
-    const std::int64_t slot = station_slot(rec.station);
-    if (slot < 0) return;
+    if (!plans_with(view, rec.station)) return;
     const double age_iterations = static_cast<double>(now - rec.stamp);
     const RobotParamsDef& p = view.scenario.robot(k);
     const double net = p.charge_pct - p.static_drain_pct;
@@ -68,9 +75,13 @@ const std::vector<double>& EnergyAwareAgent::expected_waits(const AgentView& vie
       arrival_pct -= travel_energy_pct(p, path_m, cruise_speed_mps(view.scenario, k),
                                        view.scenario.def().dt_s, false);
     }
-    if (net > 0.0)
-      station_wait[static_cast<std::size_t>(slot)] +=
-          std::max(0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
+    if (net <= 0.0) return;
+    const auto s = static_cast<std::int32_t>(rec.station.index());
+    auto at = std::find_if(station_wait.begin(), station_wait.end(),
+                           [&](const StationWait& w) { return w.station == s; });
+    if (at == station_wait.end()) at = station_wait.insert(at, StationWait{s, 0.0});
+    at->wait_iterations +=
+        std::max(0.0, (rec.charge_to_pct - std::max(0.0, arrival_pct)) / net - age_iterations);
   });
   return station_wait;
 }
@@ -78,14 +89,18 @@ const std::vector<double>& EnergyAwareAgent::expected_waits(const AgentView& vie
 StationChoice EnergyAwareAgent::best_station(const AgentView& view) const {
   // By what its robot knows of the queues. Stations out of service are known to all (they
   // report it, docs/paper-map.md): none is chosen while out.
+  // The stations it plans with are searched nearest first (all of them without a record horizon,
+  // those within reach with one), or its one fallback station.
   const bool planner = view.scenario.def().policy.recharge_planner;
-  const std::vector<double>* waits = planner ? &expected_waits(view) : nullptr;
-  return cheapest_station(
-      view.scenario, view.planner, self_, view.own.pose.position(),
-      [&](StationId s) {
-        return waits ? (*waits)[static_cast<std::size_t>(station_slot(s))] : 0.0;
-      },
-      [&](StationId s) { return view.stations_in_service[s.index()]; }, stations_);
+  const std::vector<StationWait>* waits = planner ? &expected_waits(view) : nullptr;
+  const auto wait = [&](StationId s) { return waits ? wait_at(*waits, s) : 0.0; };
+  const auto usable = [&](StationId s) { return view.stations_in_service[s.index()] != 0; };
+  const Vec2 p = view.own.pose.position();
+  if (station_fallback_)
+    return cheapest_station(view.scenario, view.planner, self_, p, wait, usable, stations_);
+  return cheapest_station_nearest_first(
+      view.scenario, view.planner, self_, p, wait, usable,
+      stations_.empty() ? std::numeric_limits<double>::infinity() : reach_m_);
 }
 
 StationId EnergyAwareAgent::home_station(const AgentView& view) const {
@@ -161,23 +176,25 @@ RechargeInputs EnergyAwareAgent::recharge_inputs(const AgentView& view) const {
   in.alive_robots = 1;  // itself
   in.rank = 0;
   // A station is busy if another robot, by a fresh record, is bound for it.
-  std::vector<std::uint8_t>& station_busy = station_busy_scratch();
-  station_busy.assign(station_count(view), 0);
+  std::vector<std::int32_t>& station_busy = station_busy_scratch();
+  station_busy.clear();
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
-    const std::int64_t slot = rec.station.valid() ? station_slot(rec.station) : -1;
-    if (is_fresh(rec, now) && slot >= 0) station_busy[static_cast<std::size_t>(slot)] = 1;
+    if (rec.station.valid() && is_fresh(rec, now) && plans_with(view, rec.station))
+      station_busy.push_back(static_cast<std::int32_t>(rec.station.index()));
     if (!is_believed_alive(rec)) return;
     ++in.alive_robots;
     if (!rec.station.valid() &&
         (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < self_)))
       ++in.rank;
   });
-  in.free_stations = 0;
-  for (std::size_t m = 0; m < station_count(view); ++m) {
-    if (!view.stations_in_service[station_at(m)]) continue;
-    ++in.stations;
-    in.free_stations += station_busy[m] ? 0 : 1;
-  }
+  for (std::size_t m = 0; m < station_count(view); ++m)
+    if (view.stations_in_service[station_at(m)]) ++in.stations;
+  // Free: in service and no fresh record bound for it.
+  std::sort(station_busy.begin(), station_busy.end());
+  station_busy.erase(std::unique(station_busy.begin(), station_busy.end()), station_busy.end());
+  in.free_stations = in.stations;
+  for (const std::int32_t s : station_busy)
+    if (view.stations_in_service[static_cast<std::size_t>(s)]) --in.free_stations;
   const StationChoice station = best_station(view);
   in.to_station_pct = station.travel_pct;
   const double queue_wait = station.wait_iterations;
