@@ -3,6 +3,7 @@
 // world into views.
 #include <gtest/gtest.h>
 
+#include <memory>
 #include <vector>
 
 #include "endure/motion/model.hpp"
@@ -40,9 +41,10 @@ Command first_command(A& agent, const AgentView& view) {
 TEST(AgentView, AnEnergyAwareAgentChargesAtAStationItKnowsToBeInService) {
   LoneRobot lone;
   const auto agent = [&] {
-    return EnergyAwareAgent(0, seed_estimates(lone.model.scenario(), lone.model.planner(), 0),
-                            Rng(1, RngPurpose::kDeadlockNoise, 0),
-                            site_utility_bound(lone.model.scenario()));
+    return EnergyAwareAgent(
+        0, seed_estimates(lone.model.scenario(), lone.model.planner(), 0),
+        Rng(1, RngPurpose::kDeadlockNoise, 0), site_utility_bound(lone.model.scenario()),
+        std::make_shared<const PointCounter>(station_counter(lone.model.scenario())));
   };
   EnergyAwareAgent a = agent();
   const Command near = first_command(a, lone.view(15.0));  // below E_min: a forced charge

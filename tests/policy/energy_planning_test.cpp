@@ -378,5 +378,42 @@ TEST(CheapestStationNearestFirst, PicksAsTheScanAroundObstacles) {
   expect_nearest_station_matches_plain(def, 7);
 }
 
+// PointCounter counts what Scenario::stations_within() lists, at every radius from none to all,
+// on points placed at random and on a grid (points on cell edges and on the query's rim).
+TEST(PointCounter, CountsWhatStationsWithinLists) {
+  for (const bool on_grid : {false, true}) {
+    ScenarioDef def = scaled_paper_scenario_def(500);
+    Rng rng(on_grid ? 9 : 8, RngPurpose::kPolicy);
+    if (on_grid) {
+      def.sites.stations.clear();
+      for (int x = 0; x < 20; ++x)
+        for (int y = 0; y < 15; ++y)
+          def.sites.stations.push_back(
+              {{def.arena.x_min_m + 0.25 + 0.5 * x, def.arena.y_min_m + 0.25 + 0.5 * y}});
+    }
+    const Scenario scenario = make_scenario(def);
+    const PointCounter counter = station_counter(scenario);
+    ASSERT_EQ(counter.size(), def.sites.stations.size());
+    std::vector<std::int32_t> listed;
+    for (int trial = 0; trial < 2000; ++trial) {
+      Vec2 p{rng.uniform(def.arena.x_min_m - 2.0, def.arena.x_max_m + 2.0),
+             rng.uniform(def.arena.y_min_m - 2.0, def.arena.y_max_m + 2.0)};
+      double radius_m = rng.uniform(0.0, trial % 5 == 0 ? 60.0 : 8.0);
+      if (trial % 7 == 0) {  // exactly through a station
+        const Vec2 q =
+            def.sites.stations[static_cast<std::size_t>(trial) % def.sites.stations.size()]
+                .position_m;
+        radius_m = std::sqrt((q.x - p.x) * (q.x - p.x) + (q.y - p.y) * (q.y - p.y));
+      }
+      if (trial % 11 == 0) p = def.sites.stations[0].position_m;  // on a station
+      scenario.stations_within(p, radius_m, listed);
+      EXPECT_EQ(counter.count_within(p, radius_m), listed.size())
+          << "trial " << trial << " at (" << p.x << ", " << p.y << ") r " << radius_m;
+    }
+    EXPECT_EQ(counter.count_within({0.0, 0.0}, std::numeric_limits<double>::infinity()),
+              def.sites.stations.size());
+  }
+}
+
 }  // namespace
 }  // namespace endure

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "endure/comms/comm_graph.hpp"
@@ -22,26 +23,52 @@
 namespace endure {
 
 EnergyAwareAgent::EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates,
-                                   Rng noise, const SiteUtilityBound& bound)
-    : self_(self), book_(self), bound_(bound), noise_(noise) {
+                                   Rng noise, const SiteUtilityBound& bound,
+                                   std::shared_ptr<const PointCounter> station_counter)
+    : self_(self),
+      book_(self),
+      bound_(bound),
+      station_counter_(std::move(station_counter)),
+      noise_(noise) {
   tracker_.estimates = seed_estimates;
 }
 
-std::size_t EnergyAwareAgent::station_count(const AgentView& view) const {
-  return stations_.empty() ? view.scenario.def().sites.stations.size() : stations_.size();
-}
-
-std::size_t EnergyAwareAgent::station_at(std::size_t m) const {
-  return stations_.empty() ? m : static_cast<std::size_t>(stations_[m]);
+const std::vector<std::int32_t>& EnergyAwareAgent::planned_stations(const AgentView& view) const {
+  if (plan_all_stations_) {
+    stations_.resize(view.scenario.def().sites.stations.size());
+    for (std::size_t s = 0; s < stations_.size(); ++s) stations_[s] = static_cast<std::int32_t>(s);
+  } else if (station_fallback_) {
+    stations_.assign(1, fallback_station_);
+  } else {
+    view.scenario.stations_within(view.own.pose.position(), reach_m_, stations_);
+  }
+  return stations_;
 }
 
 bool EnergyAwareAgent::plans_with(const AgentView& view, StationId s) const {
-  if (stations_.empty()) return true;
-  if (station_fallback_) return s.index() == static_cast<std::size_t>(stations_.front());
+  if (plan_all_stations_) return true;
+  if (station_fallback_) return s.index() == static_cast<std::size_t>(fallback_station_);
   // Within reach, measured as Scenario::stations_within() measures it.
   const Vec2 d =
       view.scenario.def().sites.stations[s.index()].position_m - view.own.pose.position();
   return d.x * d.x + d.y * d.y <= reach_m_ * reach_m_;
+}
+
+std::size_t EnergyAwareAgent::planned_in_service(const AgentView& view) const {
+  const std::span<const std::uint8_t> in_service = view.stations_in_service;
+  if (station_fallback_) return in_service[static_cast<std::size_t>(fallback_station_)] ? 1 : 0;
+  std::size_t out = 0;  // planned stations out of service: few, found by a scan for zeros
+  const std::uint8_t* const first = in_service.data();
+  const std::uint8_t* const last = first + in_service.size();
+  for (const std::uint8_t* at = first;
+       (at = static_cast<const std::uint8_t*>(
+            std::memchr(at, 0, static_cast<std::size_t>(last - at)))) != nullptr;
+       ++at)
+    if (plans_with(view, StationId{static_cast<std::size_t>(at - first)})) ++out;
+  const std::size_t planned =
+      plan_all_stations_ ? in_service.size()
+                         : station_counter_->count_within(view.own.pose.position(), reach_m_);
+  return planned - out;
 }
 
 RobotRecord EnergyAwareAgent::own_record(const AgentView& view) const {
@@ -75,12 +102,10 @@ void EnergyAwareAgent::start_iteration(const AgentView& view) {
   // stations within reach (the nearest one if none is): the robots it hears are near too.
   const Vec2 p = view.own.pose.position();
   reach_m_ = energy_reach_m(view.scenario, self_, view.own.energy_pct);
-  if (view.scenario.def().comms.record_horizon_hops > 0) {
-    view.scenario.stations_within(p, reach_m_, stations_);
-    station_fallback_ = stations_.empty();
-    if (station_fallback_)
-      stations_.push_back(static_cast<std::int32_t>(view.scenario.nearest_station(p).index()));
-  }
+  plan_all_stations_ = view.scenario.def().comms.record_horizon_hops <= 0;
+  station_fallback_ = !plan_all_stations_ && station_counter_->count_within(p, reach_m_) == 0;
+  if (station_fallback_)
+    fallback_station_ = static_cast<std::int32_t>(view.scenario.nearest_station(p).index());
   recharge_ = recharge_inputs(view);
   wait_pct_ = recharge_.wait_pct;
   // A loaded robot and one with a charge task neither bid nor plan a charge from the options:
@@ -146,9 +171,11 @@ void EnergyAwareAgent::add_counters(PolicyCounters& total) const {
 EnergyAwarePolicy::EnergyAwarePolicy(const Model& model, std::uint64_t seed)
     : AgentHost("energy-aware", model, seed,
                 [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
-                 bound = site_utility_bound(model.scenario()), seed](std::size_t i) {
+                 bound = site_utility_bound(model.scenario()),
+                 stations = std::make_shared<const PointCounter>(station_counter(model.scenario())),
+                 seed](std::size_t i) {
                   return EnergyAwareAgent(i, seeds[i], Rng(seed, RngPurpose::kDeadlockNoise, i),
-                                          bound);
+                                          bound, stations);
                 }) {}
 
 void EnergyAwarePolicy::observe(const PolicyView& view, const std::vector<Command>&) {

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -59,9 +60,11 @@ class EnergyAwareAgent {
  public:
   using Item = SentRecord;
 
-  /// `bound` is site_utility_bound(scenario), for its nearest-first search.
+  /// `bound` is site_utility_bound(scenario), for its nearest-first search, and
+  /// `station_counter` station_counter(scenario).
   EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates, Rng noise,
-                   const SiteUtilityBound& bound);
+                   const SiteUtilityBound& bound,
+                   std::shared_ptr<const PointCounter> station_counter);
 
   /// Estimates, the recharging planner and station yields, on last iteration's knowledge; then
   /// it broadcasts its record.
@@ -104,10 +107,13 @@ class EnergyAwareAgent {
   /// Expected wait at each station it plans with that some record is bound for, by its records
   /// (the others: none); valid until the next call on this thread.
   const std::vector<StationWait>& expected_waits(const AgentView& view) const;
-  /// The stations it plans with: how many, the m-th one, and whether station s is among them.
-  std::size_t station_count(const AgentView& view) const;
-  std::size_t station_at(std::size_t m) const;
+  /// The stations it plans with: all without a record horizon, else those within energy reach
+  /// (or the nearest station if none is), ascending; valid until the next call.
+  const std::vector<std::int32_t>& planned_stations(const AgentView& view) const;
+  /// Whether station s is among the stations it plans with.
   bool plans_with(const AgentView& view, StationId s) const;
+  /// How many of the stations it plans with report being in service.
+  std::size_t planned_in_service(const AgentView& view) const;
 
   // The auction (energy_auction.cpp).
   /// Starts this iteration's scoring of the treasure sites within its energy reach (sites_).
@@ -130,12 +136,14 @@ class EnergyAwareAgent {
   SiteUtilityBound bound_;
   NearestSites sites_;           ///< this iteration's options, scored nearest first on demand
   bool options_scored_ = false;  ///< sites_ started this iteration (see score_options)
-  /// Stations it plans with, ascending: empty = all (no record horizon), else those within
-  /// energy reach this iteration (or the nearest one: station_fallback_).
-  std::vector<std::int32_t> stations_;
-  bool station_fallback_ = false;
-  double reach_m_ = 0.0;  ///< this iteration's energy reach (m)
-  TreasureId claim_;      ///< the treasure it holds in the auction
+  /// Counts the stations within a radius (shared by the team's agents, built with the policy).
+  std::shared_ptr<const PointCounter> station_counter_;
+  bool plan_all_stations_ = true;  ///< no record horizon: it plans with every station
+  bool station_fallback_ = false;  ///< no station within reach: it plans with the nearest one
+  std::int32_t fallback_station_ = -1;
+  double reach_m_ = 0.0;                        ///< this iteration's energy reach (m)
+  mutable std::vector<std::int32_t> stations_;  ///< scratch of planned_stations()
+  TreasureId claim_;                            ///< the treasure it holds in the auction
   double claim_utility_ = 0.0;
   double wait_pct_ = 0.0;    ///< energy the shortest expected station wait would cost
   RechargeInputs recharge_;  ///< this iteration's planner inputs (any_feasible_task unset)

@@ -124,6 +124,37 @@ const TreasureOption* NearestSites::best(Allowed&& allowed) {
   }
 }
 
+/// Counts fixed points (stations, say) within a radius without listing them: the fast variant
+/// of Scenario::stations_within(...).size(). Points lie in a grid of square cells; a query adds
+/// whole the cells well inside the disc and tests the points of the cells on its rim, as
+/// stations_within() measures (squared distance against radius squared).
+class PointCounter {
+ public:
+  PointCounter() = default;
+  /// Over `points`, with cells of about `cell_m` (> 0).
+  PointCounter(std::span<const Vec2> points, double cell_m);
+
+  /// How many points lie within `radius_m` of p.
+  std::size_t count_within(Vec2 p, double radius_m) const;
+  std::size_t size() const { return points_.size(); }
+
+ private:
+  std::int64_t cell_x(double x) const;
+  std::int64_t cell_y(double y) const;
+  /// Points of cells [first, last] of row cy within radius (squared: r2) of p.
+  std::size_t count_tested(std::int64_t cy, std::int64_t first, std::int64_t last, Vec2 p,
+                           double r2) const;
+
+  double cell_m_ = 1.0;
+  double x0_ = 0.0, y0_ = 0.0;
+  std::int64_t nx_ = 0, ny_ = 0;
+  std::vector<std::int32_t> cell_start_;  ///< points of cell c: points_[start[c], start[c + 1])
+  std::vector<Vec2> points_;              ///< by cell, row-major
+};
+
+/// A PointCounter over the stations of `scenario`, cells about two station spacings wide.
+PointCounter station_counter(const Scenario& scenario);
+
 /// A station as one robot sees it.
 struct StationChoice {
   StationId station;

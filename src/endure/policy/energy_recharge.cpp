@@ -97,10 +97,11 @@ StationChoice EnergyAwareAgent::best_station(const AgentView& view) const {
   const auto usable = [&](StationId s) { return view.stations_in_service[s.index()] != 0; };
   const Vec2 p = view.own.pose.position();
   if (station_fallback_)
-    return cheapest_station(view.scenario, view.planner, self_, p, wait, usable, stations_);
+    return cheapest_station(view.scenario, view.planner, self_, p, wait, usable,
+                            std::span<const std::int32_t>(&fallback_station_, 1));
   return cheapest_station_nearest_first(
       view.scenario, view.planner, self_, p, wait, usable,
-      stations_.empty() ? std::numeric_limits<double>::infinity() : reach_m_);
+      plan_all_stations_ ? std::numeric_limits<double>::infinity() : reach_m_);
 }
 
 StationId EnergyAwareAgent::home_station(const AgentView& view) const {
@@ -110,8 +111,8 @@ StationId EnergyAwareAgent::home_station(const AgentView& view) const {
   const double speed = cruise_speed_mps(view.scenario, self_);
   StationId best = nearest_station(view.scenario, p);
   double best_score = std::numeric_limits<double>::infinity();
-  for (std::size_t m = 0; m < station_count(view); ++m) {
-    const std::size_t s = station_at(m);
+  for (const std::int32_t k : planned_stations(view)) {
+    const auto s = static_cast<std::size_t>(k);
     if (!view.stations_in_service[s]) continue;
     const Vec2 pad = def.sites.stations[s].position_m;
     const double travel_pct =
@@ -187,8 +188,7 @@ RechargeInputs EnergyAwareAgent::recharge_inputs(const AgentView& view) const {
         (rec.energy_pct < in.energy_pct || (rec.energy_pct == in.energy_pct && k < self_)))
       ++in.rank;
   });
-  for (std::size_t m = 0; m < station_count(view); ++m)
-    if (view.stations_in_service[station_at(m)]) ++in.stations;
+  in.stations = static_cast<std::int64_t>(planned_in_service(view));
   // Free: in service and no fresh record bound for it.
   std::sort(station_busy.begin(), station_busy.end());
   station_busy.erase(std::unique(station_busy.begin(), station_busy.end()), station_busy.end());
