@@ -26,8 +26,10 @@ void BM_BuildCommGraph(benchmark::State& state) {
   const std::vector<std::uint8_t> alive(n, 1);
   CommGraph graph;
   SpatialGrid grid;
+  NearPairs near;
   for (auto _ : state) {
-    build_comm_graph(poses, alive, 1.0, graph, grid);
+    find_near_pairs(poses, 1.0, grid, near);
+    build_comm_graph(near, alive, graph);
     benchmark::DoNotOptimize(graph.component_count);
   }
   state.counters["edges"] = static_cast<double>(graph.edge_count());
@@ -35,17 +37,16 @@ void BM_BuildCommGraph(benchmark::State& state) {
 }
 BENCHMARK(BM_BuildCommGraph)->Arg(100)->Arg(1000)->Arg(10000)->Complexity(benchmark::oN);
 
-void BM_BuildCommGraphBruteForce(benchmark::State& state) {
+void BM_CommGraphReference(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   const auto poses = paper_density_poses(n);
   const std::vector<std::uint8_t> alive(n, 1);
-  CommGraph graph;
   for (auto _ : state) {
-    build_comm_graph_brute_force(poses, alive, 1.0, graph);
+    const CommGraph graph = comm_graph_reference(poses, alive, 1.0);
     benchmark::DoNotOptimize(graph.component_count);
   }
 }
-BENCHMARK(BM_BuildCommGraphBruteForce)->Arg(10)->Arg(100)->Arg(1000);
+BENCHMARK(BM_CommGraphReference)->Arg(10)->Arg(100)->Arg(1000);
 
 }  // namespace
 }  // namespace endure

@@ -21,8 +21,11 @@ void BM_PolicyDecide(benchmark::State& state, const char* policy_name) {
   Simulation sim(scenario, policy_name, 1);
   for (int k = 0; k < 60; ++k) sim.step();
   const WorldState world = sim.world();
+  SpatialGrid grid;
+  NearPairs near;
+  find_near_pairs(world.robots.pose, scenario.def().comms.comm_range_m, grid, near);
   CommGraph graph;
-  build_comm_graph(world.robots.pose, world.robots.alive, scenario.def().comms.comm_range_m, graph);
+  build_comm_graph(near, world.robots.alive, graph);
   std::unique_ptr<Policy> policy = make_policy(policy_name, model, 1);
   std::vector<Command> commands(world.robots.size());
   for (auto _ : state) {

@@ -15,6 +15,21 @@ std::vector<std::int32_t> ids(std::span<const std::int32_t> s) {
   return {s.begin(), s.end()};
 }
 
+// The graph as the simulation builds it: pairs within range from the grid, then the rows.
+void fast_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive, double range_m,
+                CommGraph& out) {
+  SpatialGrid grid;
+  NearPairs near;
+  find_near_pairs(poses, range_m, grid, near);
+  build_comm_graph(near, alive, out);
+}
+CommGraph fast_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                     double range_m) {
+  CommGraph g;
+  fast_graph(poses, alive, range_m, g);
+  return g;
+}
+
 std::vector<Pose> chain(std::size_t n, double spacing_m) {
   std::vector<Pose> poses;
   for (std::size_t i = 0; i < n; ++i)
@@ -25,7 +40,7 @@ std::vector<Pose> chain(std::size_t n, double spacing_m) {
 TEST(CommGraph, ChainOfFourIsThreeHopsEndToEnd) {
   const auto poses = chain(4, 0.9);
   const std::vector<std::uint8_t> alive(4, 1);
-  const CommGraph g = build_comm_graph(poses, alive, 1.0);
+  const CommGraph g = fast_graph(poses, alive, 1.0);
   EXPECT_EQ(g.robot_count(), 4u);
   EXPECT_EQ(g.edge_count(), 3u);
   EXPECT_EQ(ids(g.neighbors_of(0)), (std::vector<std::int32_t>{1}));
@@ -39,8 +54,8 @@ TEST(CommGraph, ChainOfFourIsThreeHopsEndToEnd) {
 TEST(CommGraph, RangeIsInclusive) {
   const std::vector<Pose> poses{{0.0, 0.0, 0.0}, {0.5, 0.0, 0.0}};
   const std::vector<std::uint8_t> alive(2, 1);
-  EXPECT_EQ(build_comm_graph(poses, alive, 0.5).edge_count(), 1u);
-  EXPECT_EQ(build_comm_graph(poses, alive, 0.4999).edge_count(), 0u);
+  EXPECT_EQ(fast_graph(poses, alive, 0.5).edge_count(), 1u);
+  EXPECT_EQ(fast_graph(poses, alive, 0.4999).edge_count(), 0u);
 }
 
 TEST(CommGraph, TwoClustersAreTwoComponentsNumberedBySmallestMember) {
@@ -48,7 +63,7 @@ TEST(CommGraph, TwoClustersAreTwoComponentsNumberedBySmallestMember) {
   const std::vector<Pose> poses{
       {1.0, 0.0, 0.0}, {-1.0, 0.0, 0.0}, {1.2, 0.1, 0.0}, {-1.1, 0.2, 0.0}, {1.3, -0.2, 0.0}};
   const std::vector<std::uint8_t> alive(5, 1);
-  const CommGraph g = build_comm_graph(poses, alive, 0.5);
+  const CommGraph g = fast_graph(poses, alive, 0.5);
   EXPECT_EQ(g.component_count, 2);
   EXPECT_EQ(g.component, (std::vector<std::int32_t>{0, 1, 0, 1, 0}));
   EXPECT_FALSE(g.same_component(0, 1));
@@ -60,7 +75,7 @@ TEST(CommGraph, DeadRelaySplitsAChain) {
   const auto poses = chain(5, 0.9);
   std::vector<std::uint8_t> alive(5, 1);
   alive[2] = 0;
-  const CommGraph g = build_comm_graph(poses, alive, 1.0);
+  const CommGraph g = fast_graph(poses, alive, 1.0);
   EXPECT_TRUE(g.neighbors_of(2).empty());
   EXPECT_EQ(ids(g.neighbors_of(1)), (std::vector<std::int32_t>{0}));
   EXPECT_EQ(g.edge_count(), 2u);
@@ -74,13 +89,13 @@ TEST(CommGraph, DeadRelaySplitsAChain) {
 TEST(CommGraph, DeadRobotsOnTheSameSpotAreStillSeparate) {
   const std::vector<Pose> poses(3, Pose{0.2, 0.2, 0.0});
   const std::vector<std::uint8_t> alive{0, 0, 1};
-  const CommGraph g = build_comm_graph(poses, alive, 1.0);
+  const CommGraph g = fast_graph(poses, alive, 1.0);
   EXPECT_EQ(g.edge_count(), 0u);
   EXPECT_EQ(g.component_count, 3);
 }
 
 TEST(CommGraph, EmptyTeam) {
-  const CommGraph g = build_comm_graph({}, {}, 1.0);
+  const CommGraph g = fast_graph({}, {}, 1.0);
   EXPECT_EQ(g.robot_count(), 0u);
   EXPECT_EQ(g.component_count, 0);
   EXPECT_TRUE(hop_distances(g, 0).empty());
@@ -106,7 +121,7 @@ void expect_same_graph(const CommGraph& a, const CommGraph& b) {
   EXPECT_EQ(a.component_count, b.component_count);
 }
 
-TEST(CommGraph, GridAndBruteForceAgreeOnRandomTeams) {
+TEST(CommGraph, FastAndReferenceAgreeOnRandomTeams) {
   for (const std::size_t n : {10u, 47u, 48u, 200u, 1500u}) {
     Rng rng(7, RngPurpose::kInitialPoses, n);
     // Paper-like density: the Robotarium arena grows with the team (5 robots per 6.4 m^2).
@@ -119,10 +134,9 @@ TEST(CommGraph, GridAndBruteForceAgreeOnRandomTeams) {
       alive[i] = rng.bernoulli(0.9) ? 1 : 0;
     }
     for (const double range : {0.3, 1.0}) {
-      CommGraph brute;
-      build_comm_graph_brute_force(poses, alive, range, brute);
+      const CommGraph brute = comm_graph_reference(poses, alive, range);
       CommGraph grid;
-      build_comm_graph(poses, alive, range, grid);
+      fast_graph(poses, alive, range, grid);
       SCOPED_TRACE(testing::Message() << "n " << n << " range " << range);
       expect_same_graph(brute, grid);
       // Every edge joins two alive robots within range, both rows list it, rows ascend.
@@ -152,10 +166,10 @@ TEST(CommGraph, RebuildingIntoTheSameGraphGivesTheSameResult) {
   const auto poses = chain(60, 0.5);
   const std::vector<std::uint8_t> alive(60, 1);
   CommGraph g;
-  build_comm_graph(poses, alive, 1.0, g);
+  fast_graph(poses, alive, 1.0, g);
   const CommGraph first = g;
-  build_comm_graph(chain(100, 0.1), std::vector<std::uint8_t>(100, 1), 1.0, g);
-  build_comm_graph(poses, alive, 1.0, g);
+  fast_graph(chain(100, 0.1), std::vector<std::uint8_t>(100, 1), 1.0, g);
+  fast_graph(poses, alive, 1.0, g);
   expect_same_graph(first, g);
   EXPECT_EQ(g.edge_count(), 59u + 58u);
 }

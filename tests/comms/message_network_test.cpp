@@ -27,7 +27,7 @@ CommGraph line_graph(const std::vector<double>& xs, double range_m) {
   std::vector<Pose> poses;
   for (double x : xs) poses.push_back(Pose{x, 0.0, 0.0});
   const std::vector<std::uint8_t> alive(xs.size(), 1);
-  return build_comm_graph(poses, alive, range_m);
+  return comm_graph_reference(poses, alive, range_m);
 }
 
 // Each robot sends what it holds and has not sent yet; a delivery is logged as

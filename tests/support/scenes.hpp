@@ -49,8 +49,8 @@ struct Situation {
     refresh_graph();
   }
   void refresh_graph() {
-    graph =
-        build_comm_graph(world.robots.pose, world.robots.alive, scenario.def().comms.comm_range_m);
+    graph = comm_graph_reference(world.robots.pose, world.robots.alive,
+                                 scenario.def().comms.comm_range_m);
   }
   /// One decision of `policy` on the current world, applied to it.
   std::vector<Command> decide_and_apply(Policy& policy) {

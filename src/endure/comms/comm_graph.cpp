@@ -11,7 +11,6 @@ namespace {
 
 // Per-thread scratch buffers, so that rebuilding a graph every iteration allocates nothing.
 struct Scratch {
-  NearPairs near;                    // the pairs within range, when the caller gives none
   std::vector<std::int32_t> cursor;  // write cursor per row
   std::vector<std::int32_t> parent;  // component union-find
 };
@@ -21,7 +20,7 @@ Scratch& scratch() {
 }
 
 bool in_range(Vec2 a, Vec2 b, double range_sq) {
-  // Same expression as SpatialGrid, so brute force and grid agree bit for bit at the boundary.
+  // Same expression as SpatialGrid, so reference and grid agree bit for bit at the boundary.
   const Vec2 d = b - a;
   return d.x * d.x + d.y * d.y <= range_sq;
 }
@@ -84,19 +83,35 @@ void check_inputs(std::span<const Pose> poses, std::span<const std::uint8_t> ali
 
 }  // namespace
 
-void build_comm_graph_brute_force(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                                  double range_m, CommGraph& out) {
+CommGraph comm_graph_reference(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                               double range_m) {
   check_inputs(poses, alive, range_m);
   const std::size_t n = poses.size();
   const double range_sq = range_m * range_m;
-  NearPairs& near = scratch().near;
-  near.radius_m = range_m;
-  near.pairs.clear();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j)
-      if (in_range(poses[i].position(), poses[j].position(), range_sq))
-        near.pairs.push_back({static_cast<std::int32_t>(i), static_cast<std::int32_t>(j)});
-  build_comm_graph(near, alive, out);
+  CommGraph g;
+  g.offsets.push_back(0);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j)
+      if (j != i && alive[i] && alive[j] &&
+          in_range(poses[i].position(), poses[j].position(), range_sq))
+        g.neighbors.push_back(static_cast<std::int32_t>(j));
+    g.offsets.push_back(static_cast<std::int32_t>(g.neighbors.size()));
+  }
+  // Components in order of their smallest robot: each unlabelled robot starts the next one.
+  g.component.assign(n, -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (g.component[i] >= 0) continue;
+    const std::int32_t id = g.component_count++;
+    std::vector<std::size_t> queue{i};
+    g.component[i] = id;
+    for (std::size_t head = 0; head < queue.size(); ++head)
+      for (const std::int32_t k : g.neighbors_of(queue[head]))
+        if (g.component[static_cast<std::size_t>(k)] < 0) {
+          g.component[static_cast<std::size_t>(k)] = id;
+          queue.push_back(static_cast<std::size_t>(k));
+        }
+  }
+  return g;
 }
 
 void build_comm_graph(const NearPairs& near, std::span<const std::uint8_t> alive, CommGraph& out) {
@@ -107,27 +122,6 @@ void build_comm_graph(const NearPairs& near, std::span<const std::uint8_t> alive
                 "near pairs ascending by (i, j)");
   fill_adjacency(alive.size(), near.pairs, alive, scratch().cursor, out);
   label_components(near.pairs, alive, scratch().parent, out);
-}
-
-void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                      double range_m, CommGraph& out, SpatialGrid& grid) {
-  check_inputs(poses, alive, range_m);
-  NearPairs& near = scratch().near;
-  find_near_pairs(poses, range_m, grid, near);
-  build_comm_graph(near, alive, out);
-}
-
-void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                      double range_m, CommGraph& out) {
-  thread_local SpatialGrid grid;
-  build_comm_graph(poses, alive, range_m, out, grid);
-}
-
-CommGraph build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                           double range_m) {
-  CommGraph g;
-  build_comm_graph(poses, alive, range_m, g);
-  return g;
 }
 
 std::vector<std::int32_t> hop_distances(const CommGraph& graph, std::size_t source) {

@@ -39,23 +39,18 @@ struct CommGraph {
   std::size_t robot_count() const { return component.size(); }
 };
 
-/// Builds the disc graph into `out`, reusing its buffers and `grid` (no allocation once sized).
-/// alive[i] != 0 marks robot i alive; range_m is comm_range_m (edge when distance <= range_m).
-void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                      double range_m, CommGraph& out, SpatialGrid& grid);
-/// As above with a grid scratch owned by the calling thread.
-void build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                      double range_m, CommGraph& out);
-/// Builds the graph from the pairs within the range (near.radius_m = comm_range_m, pairs
-/// ascending by (i, j) as NearPairs promise), keeping those whose robots are both alive;
-/// alive.size() is the robot count.
+/// The plain construction: checks every pair of robots (O(N^2)), lists each robot's neighbours
+/// in ascending order and labels components by breadth-first search from the lowest unlabelled
+/// robot. alive[i] != 0 marks robot i alive; an edge joins two alive robots at most range_m
+/// apart. For tests and small teams; build_comm_graph() gives the same graph.
+CommGraph comm_graph_reference(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
+                               double range_m);
+
+/// The graph every caller builds: from the pairs within the range (near.radius_m =
+/// comm_range_m, pairs ascending by (i, j) as find_near_pairs() gives them), keeping those whose
+/// robots are both alive, into `out` (buffers reused: no allocation once sized); alive.size()
+/// is the robot count. Same graph as comm_graph_reference() (tests/comms/comm_graph_test.cpp).
 void build_comm_graph(const NearPairs& near, std::span<const std::uint8_t> alive, CommGraph& out);
-/// As above, returning a fresh graph.
-CommGraph build_comm_graph(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                           double range_m);
-/// Reference construction by checking every pair, O(N^2); for tests and small teams.
-void build_comm_graph_brute_force(std::span<const Pose> poses, std::span<const std::uint8_t> alive,
-                                  double range_m, CommGraph& out);
 
 /// Hop distance from `source` to every robot over the graph (0 at the source, -1 if
 /// unreachable), by breadth-first search. One hop = one message exchange round.
