@@ -103,9 +103,11 @@ void EnergyAwareAgent::start_iteration(const AgentView& view) {
   const Vec2 p = view.own.pose.position();
   reach_m_ = energy_reach_m(view.scenario, self_, view.own.energy_pct);
   plan_all_stations_ = view.scenario.def().comms.record_horizon_hops <= 0;
-  station_fallback_ = !plan_all_stations_ && station_counter_->count_within(p, reach_m_) == 0;
-  if (station_fallback_)
-    fallback_station_ = static_cast<std::int32_t>(view.scenario.nearest_station(p).index());
+  // No station within reach exactly when the nearest one is not (measured as stations_within).
+  station_fallback_ = false;
+  fallback_station_ = static_cast<std::int32_t>(view.scenario.nearest_station(p).index());
+  station_fallback_ = !plan_all_stations_ &&
+                      !plans_with(view, StationId{static_cast<std::size_t>(fallback_station_)});
   recharge_ = recharge_inputs(view);
   wait_pct_ = recharge_.wait_pct;
   // A loaded robot and one with a charge task neither bid nor plan a charge from the options:
