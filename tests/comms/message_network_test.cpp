@@ -134,8 +134,10 @@ TEST(MessageNetwork, DelayHoldsAMessageInTransit) {
   p.round();
   p.round();
   EXPECT_FALSE(p.heard());
-  p.round();  // sent in round 1, two rounds in transit
+  p.round();  // sent in round 1, two rounds in transit: quiet rounds deliver it too
   EXPECT_TRUE(p.heard());
+  EXPECT_EQ(p.net.rounds(), 3);
+  EXPECT_EQ(p.net.messages_sent(), 1);
 }
 
 TEST(MessageNetwork, ARobotThatDiedInTransitReceivesNothing) {

@@ -71,6 +71,8 @@ class MessageNetwork {
       outbox_.resize(keep);
     }
     outbox_begin_[n] = outbox_.size();
+    // A quiet round (nobody sends anything) only delivers what was delayed.
+    if (outbox_.empty()) return deliver_due(alive, deliver);
     // Sending, sender by sender. A message delivered this round is marked on the receiver's
     // side of the edge, so each receiver then takes its messages in one pass.
     arrives_.assign(graph.neighbors.size(), 0);
