@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "endure/energy/energy.hpp"
 #include "endure/motion/path_planner.hpp"
@@ -201,6 +202,23 @@ double energy_reach_m(const Scenario& scenario, std::size_t robot, double energy
   return std::max(0.0, energy_pct) / per_m * (1.0 + 1e-9) + 1e-9;
 }
 
+namespace {
+
+// Station `id` as a robot with `params` at `position` sees it, and what it costs: travel energy
+// plus alpha times the expected wait.
+std::pair<StationChoice, double> station_cost(
+    const Scenario& scenario, const PathPlanner& planner, const RobotParamsDef& params,
+    double speed, Vec2 position, StationId id,
+    const std::function<double(StationId)>& wait_iterations) {
+  const ScenarioDef& def = scenario.def();
+  const double path_m = planner.path_length_m(position, def.sites.stations[id.index()].position_m);
+  const double wait = wait_iterations(id);
+  const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
+  return {StationChoice{id, travel_pct, wait}, travel_pct + wait * params.static_drain_pct};
+}
+
+}  // namespace
+
 StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& planner,
                                std::size_t robot, Vec2 position,
                                const std::function<double(StationId)>& wait_iterations,
@@ -216,14 +234,9 @@ StationChoice cheapest_station(const Scenario& scenario, const PathPlanner& plan
     const std::size_t s = candidates.empty() ? m : static_cast<std::size_t>(candidates[m]);
     const StationId id{s};
     if (usable && !usable(id)) continue;
-    const double path_m = planner.path_length_m(position, def.sites.stations[s].position_m);
-    const double wait = wait_iterations(id);
-    const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
-    const double cost = travel_pct + wait * params.static_drain_pct;
-    if (cost < best_cost) {
-      best_cost = cost;
-      best = StationChoice{id, travel_pct, wait};
-    }
+    const auto [choice, cost] =
+        station_cost(scenario, planner, params, speed, position, id, wait_iterations);
+    if (cost < best_cost) best_cost = cost, best = choice;
   }
   return best;
 }
@@ -371,14 +384,10 @@ StationChoice cheapest_station_nearest_first(
       ++seen;
       const StationId id{s};
       if (usable && !usable(id)) continue;
-      const double path_m = planner.path_length_m(position, def.sites.stations[s].position_m);
-      const double wait = wait_iterations(id);
-      const double travel_pct = travel_energy_pct(params, path_m, speed, def.dt_s, false);
-      const double cost = travel_pct + wait * params.static_drain_pct;
-      if (cost < best_cost || (cost == best_cost && best.station.valid() && id < best.station)) {
-        best_cost = cost;
-        best = StationChoice{id, travel_pct, wait};
-      }
+      const auto [choice, cost] =
+          station_cost(scenario, planner, params, speed, position, id, wait_iterations);
+      if (cost < best_cost || (cost == best_cost && best.station.valid() && id < best.station))
+        best_cost = cost, best = choice;
     }
     inner_m = radius_m;
     if (!bounded || !best.station.valid()) continue;
