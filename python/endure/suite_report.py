@@ -43,13 +43,20 @@ def read_runs(folder):
     return out
 
 
-def _ci(values):
+def _ci(values, low=None, high=None):
+    """(mean, CI low, CI high, clipped): the interval clipped to the metric's range [low, high]."""
     e = _endure.estimate([float(v) for v in values], CONFIDENCE)
-    return e["mean"], e["ci_low"], e["ci_high"]
+    ci_low, ci_high = e["ci_low"], e["ci_high"]
+    clipped = (low is not None and ci_low < low) or (high is not None and ci_high > high)
+    if low is not None:
+        ci_low = max(ci_low, low)
+    if high is not None:
+        ci_high = min(ci_high, high)
+    return e["mean"], ci_low, ci_high, clipped
 
 
-def _fmt(mean, low, high, digits=1):
-    return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+def _fmt(mean, low, high, clipped=False, digits=1):
+    return f"{mean:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]" + ("*" if clipped else "")
 
 
 def scenario_rows(name, runs, baseline):
@@ -65,10 +72,10 @@ def scenario_rows(name, runs, baseline):
         row = {
             "scenario": name, "policy": policy, "n": len(seeds), "robots": robots,
             "sustainable": sustainable, "feasible": sustainable >= robots,
-            "deaths": _ci([by_seed[s]["deaths"] for s in seeds]),
-            "alive": _ci([by_seed[s]["alive_robots_end"] for s in seeds]),
-            "value": _ci([by_seed[s]["treasure_value_delivered"] for s in seeds]),
-            "fraction": _ci([by_seed[s]["value_fraction_of_bound"] for s in seeds]),
+            "deaths": _ci([by_seed[s]["deaths"] for s in seeds], 0, robots),
+            "alive": _ci([by_seed[s]["alive_robots_end"] for s in seeds], 0, robots),
+            "value": _ci([by_seed[s]["treasure_value_delivered"] for s in seeds], 0),
+            "fraction": _ci([by_seed[s]["value_fraction_of_bound"] for s in seeds], 0, 1),
             "versus": None,
         }
         base = runs.get(baseline)
@@ -110,7 +117,7 @@ def render(rows, baseline, n_note):
             f"95% CI of the value difference against {baseline} lies wholly above / below 0. "
             "The last column: on a feasible scenario (sustainable = robots), whether any robot "
             "died on any seed; on an infeasible one, whether the mean alive at the end reaches "
-            "the sustainable number.")
+            "the sustainable number. *: the interval is clipped to the metric's range.")
     return head + "\n\n" + "\n".join(lines) + "\n"
 
 

@@ -33,10 +33,14 @@ def test_pairs_by_seed_and_flags_deaths_on_a_feasible_scenario(tmp_path):
     assert [r["policy"] for r in rows] == ["greedy", "energy-aware"]
     greedy, ea = rows
     assert greedy["deaths"][0] == pytest.approx(1.0) and greedy["versus"] is None
-    mean, low, high = ea["versus"]
+    mean, low, high, clipped = ea["versus"]
+    assert not clipped
     assert mean == pytest.approx(13 / 3)
     assert low == pytest.approx(13 / 3 - 4.302653 * 1.527525 / 3 ** 0.5, abs=1e-4)
     assert high == pytest.approx(13 / 3 + 4.302653 * 1.527525 / 3 ** 0.5, abs=1e-4)
+    # Greedy's deaths 1, 0, 2: mean 1, CI 1 -+ 2.48, clipped below at 0.
+    assert greedy["deaths"][1] == 0.0 and greedy["deaths"][3]
+    assert "| a | 4 | 4 | greedy | 1.0 [0.0, 3.5]* |" in suite_report.render(rows, "greedy", "3")
     assert suite_report.verdict(greedy) == "**deaths**"
     assert suite_report.verdict(ea) == "no deaths"
 
