@@ -6,7 +6,7 @@ mean deaths, robots alive at the end and treasure value with Student-t 95% CIs o
 the value as a fraction of `endure analyze`'s bound, and each policy's value against greedy's,
 paired by seed. A scenario is feasible when it can sustain its whole team (sustainable_robots).
 
-    python3 -m endure.suite_report OUT [--baseline greedy]
+    python3 -m endure.suite_report OUT [OUT ...] [--baseline greedy]
 """
 
 import argparse
@@ -121,13 +121,21 @@ def render(rows, baseline, n_note):
     return head + "\n\n" + "\n".join(lines) + "\n"
 
 
-def report(out, baseline="greedy"):
-    """The markdown report of every scenario folder below `out` that holds a runs.csv."""
+def report(outs, baseline="greedy"):
+    """The markdown report of every scenario folder below the folders `outs` (one, or a list)
+    that holds a runs.csv. A policy found for a scenario in a later folder replaces it from an
+    earlier one (to rerun some policies or scenarios with a newer binary)."""
+    if isinstance(outs, (str, pathlib.Path)):
+        outs = [outs]
+    merged = collections.defaultdict(dict)
+    for out in outs:
+        for folder in sorted(p for p in pathlib.Path(out).iterdir() if (p / "runs.csv").is_file()):
+            merged[folder.name].update(read_runs(folder))
+    if not merged:
+        raise ValueError(f"{', '.join(map(str, outs))}: no scenario folder with a runs.csv")
     rows = []
-    for folder in sorted(p for p in pathlib.Path(out).iterdir() if (p / "runs.csv").is_file()):
-        rows += scenario_rows(folder.name, read_runs(folder), baseline)
-    if not rows:
-        raise ValueError(f"{out}: no scenario folder with a runs.csv")
+    for name in sorted(merged):
+        rows += scenario_rows(name, merged[name], baseline)
     counts = sorted({r["n"] for r in rows})
     n_note = str(counts[0]) if len(counts) == 1 else f"{counts[0]}-{counts[-1]}"
     return render(rows, baseline, n_note)
@@ -136,7 +144,9 @@ def report(out, baseline="greedy"):
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python3 -m endure.suite_report",
                                      description=__doc__.split("\n\n")[0])
-    parser.add_argument("out", help="the folder scripts/suite wrote (one sweep folder per scenario)")
+    parser.add_argument("out", nargs="+",
+                        help="the folder scripts/suite wrote (one sweep folder per scenario); "
+                        "with several, a later one's policies replace an earlier one's")
     parser.add_argument("--baseline", default="greedy", help="the policy others are paired with")
     args = parser.parse_args(argv)
     try:
@@ -144,7 +154,7 @@ def main(argv=None):
     except (OSError, ValueError) as e:
         print(f"endure.suite_report: error: {e}", file=sys.stderr)
         return 2
-    path = pathlib.Path(args.out) / "report.md"
+    path = pathlib.Path(args.out[-1]) / "report.md"
     _write_atomically(path, text.encode())
     sys.stdout.write(text)
     return 0

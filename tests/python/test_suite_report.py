@@ -71,3 +71,15 @@ def test_a_runs_csv_without_the_columns_is_named(tmp_path, capsys):
     assert suite_report.main([str(tmp_path)]) == 2
     err = capsys.readouterr().err
     assert "runs.csv" in err and "'iterations'" in err
+
+
+def test_a_later_folder_replaces_a_policy_of_an_earlier_one(tmp_path):
+    write_runs(tmp_path / "old" / "a", [row("greedy", 1, 0, 10), row("greedy", 2, 0, 12),
+                                        row("cbaa", 1, 3, 1), row("cbaa", 2, 3, 1)])
+    write_runs(tmp_path / "new" / "a", [row("cbaa", 1, 0, 20), row("cbaa", 2, 0, 22)])
+    text = suite_report.report([tmp_path / "old", tmp_path / "new"])
+    assert "| a | 4 | 4 | cbaa | 0.0 [0.0, 0.0] |" in text
+    assert "| a | 4 | 4 | greedy | 0.0 [0.0, 0.0] |" in text
+    assert "10.0 [10.0, 10.0] ↑" in text
+    assert suite_report.main([str(tmp_path / "old"), str(tmp_path / "new")]) == 0
+    assert (tmp_path / "new" / "report.md").is_file()
