@@ -159,6 +159,7 @@ RunSummary RunMetrics::summary(const Simulation& sim) const {
   m.emplace_back("actuator_violations", static_cast<double>(v.actuator_steps));
   m.emplace_back("min_robot_distance_m", r.size() > 1 && n > 0 ? v.min_distance_m : kNotApplicable);
   m.emplace_back("barrier_failures", static_cast<double>(sim.barrier_stats().failures));
+  m.emplace_back("sufficiency_overrides", static_cast<double>(sim.sufficiency_stats().overrides()));
   m.emplace_back("disconnected_s", static_cast<double>(disconnected_iterations_) * dt_s);
   m.emplace_back("isolated_s", static_cast<double>(isolated_iterations_) * dt_s);
   m.emplace_back("connected_fraction",

@@ -2,4 +2,5 @@
 list(APPEND ENDURE_SOURCES
   safety/qp_solver.cpp
   safety/barrier.cpp
+  safety/energy_sufficiency.cpp
 )

@@ -162,6 +162,7 @@ void visit_fields(D& d, V& v) {
 
   v.field("safety.barrier", d.safety.barrier);
   v.field("safety.barrier_solver", d.safety.barrier_solver);
+  v.field("safety.energy_sufficiency", d.safety.energy_sufficiency);
 
   v.field("policy.name", d.policy.name);
   v.field("policy.value_weight", d.policy.value_weight);

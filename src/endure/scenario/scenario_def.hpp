@@ -190,6 +190,9 @@ struct MotionDef {
 struct SafetyDef {
   bool barrier = true;  ///< unicycle barrier certificate with boundary on/off
   BarrierSolver barrier_solver = BarrierSolver::kClustered;
+  /// Energy-sufficiency layer beneath the policy: overrides a task only when the robot could
+  /// otherwise no longer reach a station with E_min (docs/energy-sufficiency.md).
+  bool energy_sufficiency = false;
 };
 
 /// Policy parameters. One table shared by all policies; each reads the keys it needs.

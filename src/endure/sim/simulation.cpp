@@ -58,6 +58,8 @@ void Simulation::step() {
   build_comm_graph(near_pairs_, robots.alive, graph_);
   std::fill(commands_.begin(), commands_.end(), Command{});
   policy_->decide(PolicyView{scenario, world_, graph_, planner}, commands_);
+  if (scenario.def().safety.energy_sufficiency)
+    sufficiency_.filter(scenario, planner, world_, commands_);  // energy barrier
   apply_commands(scenario, world_, commands_);
   track_goals(scenario, world_, planner, profile, headings_, twists_);
   const PoseContext context{fixed_, headings_, &near_pairs_};  // what the stages below share

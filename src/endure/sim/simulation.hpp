@@ -16,6 +16,7 @@
 #include "endure/motion/robotarium_profile.hpp"
 #include "endure/policy/policy.hpp"
 #include "endure/safety/barrier.hpp"
+#include "endure/safety/energy_sufficiency.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/events.hpp"
 #include "endure/world/faults.hpp"
@@ -31,8 +32,9 @@ class Simulation {
   /// environment's actions: env/foraging_env.hpp).
   Simulation(Scenario scenario, const PolicyFactory& make, std::uint64_t seed);
 
-  /// One iteration: faults, graph, decisions, goals, barrier, motion, energy, arrivals; then,
-  /// in debug and sanitizer builds, every world invariant (world/invariants.hpp).
+  /// One iteration: faults, graph, decisions, energy sufficiency, goals, barrier, motion,
+  /// energy, arrivals; then, in debug and sanitizer builds, every world invariant
+  /// (world/invariants.hpp).
   void step();
 
   const Model& model() const { return *model_; }
@@ -44,6 +46,8 @@ class Simulation {
   const Policy& policy() const { return *policy_; }
   const ViolationCounts& violations() const { return violations_; }
   const BarrierStats& barrier_stats() const { return barrier_stats_; }
+  /// What the energy-sufficiency layer overrode (all zero when safety.energy_sufficiency is off).
+  const SufficiencyStats& sufficiency_stats() const { return sufficiency_.stats(); }
   /// Unicycle commands sent to the robots in the last step (after the barrier).
   const std::vector<Twist>& twists() const { return twists_; }
   /// Distance travelled by each robot so far (m).
@@ -55,6 +59,7 @@ class Simulation {
   std::uint64_t seed_;
   WorldState world_;
   UnicycleBarrier barrier_;
+  EnergySufficiencyFilter sufficiency_;
   std::unique_ptr<Policy> policy_;
   FaultSchedule faults_;
   // Per-iteration buffers, kept to avoid allocation in the loop.
