@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
+#include "endure/io/scenario_toml.hpp"
+#include "endure/metrics/run.hpp"
 #include "endure/policy/greedy_baseline.hpp"
 #include "support/scenes.hpp"
 
@@ -81,6 +85,63 @@ TEST(Centralized, ARobotAtTheMinimumChargesAtOnceAndTheOtherWorks) {
   EXPECT_EQ(commands[0].station, StationId{1});  // (1.3, 0.8): the cheaper one to reach
   EXPECT_EQ(commands[1].kind, Command::Kind::kFetch);
   EXPECT_EQ(policy.counters().at("forced_recharges"), 1.0);
+}
+
+TEST(Centralized, TwoStuckRobotsArePartedAndOnlyOneStepsAside) {
+  // Two robots 0.2 m apart, each fetching the treasure behind the other, held still (the world
+  // is not stepped): after deadlock_time_s the one without right of way escapes.
+  Situation s(paper_with_robots({{0.3, 0.0, 0.0}, {0.5, 0.0, 0.0}}));
+  s.world.robots.task[0] =
+      Task{Task::Kind::kTreasure, TreasureId{3}, StationId{}, 0.0};  // (0.8, 0)
+  s.world.robots.task[1] = Task{Task::Kind::kTreasure, TreasureId{0}, StationId{}, 0.0};  // (0, 0)
+  refresh_state(s.world, 0);
+  refresh_state(s.world, 1);
+  CentralizedPolicy policy(s.model, 1);
+  const double hold = s.scenario.def().policy.deadlock_time_s / s.scenario.def().dt_s;
+  std::vector<Command> commands;
+  for (int k = 0; k <= static_cast<int>(hold) + 1; ++k) {
+    commands = s.decide_and_apply(policy);
+    if (commands[0].kind == Command::Kind::kEscape || commands[1].kind == Command::Kind::kEscape)
+      break;
+    ++s.world.iteration;
+  }
+  EXPECT_GE(static_cast<double>(s.world.iteration), hold - 1.0);
+  EXPECT_EQ(
+      (commands[0].kind == Command::Kind::kEscape) + (commands[1].kind == Command::Kind::kEscape),
+      1);
+  EXPECT_EQ(policy.counters().at("deadlocks_detected"), 1.0);
+}
+
+TEST(Centralized, TwoRobotsThatKeepMovingSideBySideAreNotDeadlocked) {
+  Situation s(paper_with_robots({{0.3, 0.0, 0.0}, {0.5, 0.0, 0.0}}));
+  s.world.robots.task[0] = Task{Task::Kind::kTreasure, TreasureId{3}, StationId{}, 0.0};
+  s.world.robots.task[1] = Task{Task::Kind::kTreasure, TreasureId{0}, StationId{}, 0.0};
+  refresh_state(s.world, 0);
+  refresh_state(s.world, 1);
+  CentralizedPolicy policy(s.model, 1);
+  const int hold =
+      static_cast<int>(s.scenario.def().policy.deadlock_time_s / s.scenario.def().dt_s);
+  for (int k = 0; k <= 2 * hold; ++k) {
+    // Both drive along y together, 0.2 m apart.
+    for (std::size_t i = 0; i < 2; ++i) s.world.robots.pose[i].y = -0.8 + 0.004 * k;
+    const auto commands = s.decide_and_apply(policy);
+    ASSERT_NE(commands[0].kind, Command::Kind::kEscape) << k;
+    ASSERT_NE(commands[1].kind, Command::Kind::kEscape) << k;
+    ++s.world.iteration;
+  }
+  EXPECT_EQ(policy.counters().at("deadlocks_detected"), 0.0);
+}
+
+TEST(CentralizedRun, TheStationScheduleKeepsEveryRobotOnFarStations) {
+  // Far stations (feasible by endure analyze): before the schedule, centralized lost 3.6 robots
+  // a run there; energy-aware loses few.
+  const ScenarioDef def =
+      load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/suite/far-stations.toml");
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const RunSummary run = run_simulation(make_scenario(def), {"centralized", seed, 10000});
+    EXPECT_EQ(run.at("energy_deaths"), 0.0) << seed;
+    EXPECT_GT(run.at("treasures_delivered"), 0.0) << seed;
+  }
 }
 
 }  // namespace

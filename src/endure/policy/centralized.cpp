@@ -7,7 +7,15 @@
 //       get an optimal assignment to the free treasures on U_ij over feasible pairs. Weights are
 //       U_ij plus a shift larger than any spread of totals, so the Hungarian method first keeps
 //       the most robots busy (as energy-aware does: any feasible task beats idling, even one of
-//       negative utility) and then maximises total utility.
+//       negative utility) and then maximises total utility;
+//   (3) deadlocks (paper Sec. 2.3) by energy-aware's rule on the true poses: two moving robots
+//       closer than deadlock_distance_m for deadlock_time_s, neither of which moved
+//       deadlock_distance_m in that time; the one without right of way steps aside for
+//       escape_time_s;
+//   (4) the station schedule on the true bookings: the energy-sufficiency rule
+//       (safety/energy_sufficiency.hpp) over the commands of (1)-(3), so that no robot is left
+//       unable to reach a station with E_min and a robot waiting in danger gets the pad. This
+//       is what energy-aware's give-way, yield and stranded-load rules approximate from records.
 #include "endure/policy/centralized.hpp"
 
 #include <algorithm>
@@ -23,13 +31,123 @@
 
 namespace endure {
 
-CentralizedPolicy::CentralizedPolicy(const Model& model)
+CentralizedPolicy::CentralizedPolicy(const Model& model, std::uint64_t seed)
     : tracks_(model.scenario().robot_count()),
       near_(model.scenario().robot_count()),
-      options_(model.scenario().robot_count()) {
+      options_(model.scenario().robot_count()),
+      close_since_(model.scenario().robot_count()) {
   const std::vector<EnergyEstimates> seeds =
       seed_estimates_for_team(model.scenario(), model.planner());
   for (std::size_t i = 0; i < tracks_.size(); ++i) tracks_[i].estimates = seeds[i];
+  noise_.reserve(tracks_.size());
+  for (std::size_t i = 0; i < tracks_.size(); ++i)
+    noise_.emplace_back(seed, RngPurpose::kDeadlockNoise, i);
+}
+
+namespace {
+
+// States in which a robot drives toward a goal (energy-aware's deadlock rule).
+bool is_moving(RobotState s) {
+  return s == RobotState::kGoToTreasure || s == RobotState::kGoToBin ||
+         s == RobotState::kGoToCharger || s == RobotState::kReconnecting ||
+         s == RobotState::kWaitForCharger;
+}
+
+// Who goes first when two robots block each other, as energy-aware's agents decide: one
+// driving to a station, then one on another errand, then one waiting at a slot; then less
+// energy; then the lower id. True if a goes first.
+bool right_of_way(RobotState state_a, double energy_a, std::size_t id_a, RobotState state_b,
+                  double energy_b, std::size_t id_b) {
+  const auto rank = [](RobotState s) {
+    return s == RobotState::kGoToCharger ? 0 : s == RobotState::kWaitForCharger ? 2 : 1;
+  };
+  if (rank(state_a) != rank(state_b)) return rank(state_a) < rank(state_b);
+  return energy_a < energy_b || (energy_a == energy_b && id_a < id_b);
+}
+
+// Escape goals keep this far (m) from the arena walls.
+constexpr double kEscapeWallMarginM = 0.15;
+
+// A step aside `reach_m` long: perpendicular to the line from the other robot (at heading
+// `away_rad` from it), plus `noise_rad`, on the side the walls cut short less (ties: the left).
+Vec2 sidestep_goal(Vec2 p, double away_rad, double noise_rad, double reach_m,
+                   const ArenaDef& arena) {
+  const auto goal = [&](double heading_rad) {
+    const Vec2 q = p + reach_m * Vec2{std::cos(heading_rad), std::sin(heading_rad)};
+    return Vec2{
+        std::clamp(q.x, arena.x_min_m + kEscapeWallMarginM, arena.x_max_m - kEscapeWallMarginM),
+        std::clamp(q.y, arena.y_min_m + kEscapeWallMarginM, arena.y_max_m - kEscapeWallMarginM)};
+  };
+  const Vec2 left = goal(away_rad + 0.5 * kPi + noise_rad);
+  const Vec2 right = goal(away_rad - 0.5 * kPi + noise_rad);
+  return norm_sq(right - p) > norm_sq(left - p) ? right : left;
+}
+
+}  // namespace
+
+void CentralizedPolicy::part_deadlocks(const PolicyView& view, std::vector<Command>& commands) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotColumns& r = view.world.robots;
+  const std::int64_t now = view.world.iteration;
+  const auto hold_iterations =
+      static_cast<std::int64_t>(std::ceil(def.policy.deadlock_time_s / def.dt_s));
+  detections_.clear();
+  anchor_m_.resize(r.size());
+  anchor_iteration_.resize(r.size(), -1);
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const Vec2 p = r.pose[i].position();
+    if (anchor_iteration_[i] < 0 || distance(p, anchor_m_[i]) >= def.policy.deadlock_distance_m)
+      anchor_m_[i] = p, anchor_iteration_[i] = now;
+  }
+  const auto stuck = [&](std::size_t k) { return now - anchor_iteration_[k] >= hold_iterations; };
+  std::vector<std::pair<std::int32_t, std::int64_t>> near;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    std::vector<std::pair<std::int32_t, std::int64_t>>& close = close_since_[i];
+    if (!def.policy.deadlock_avoidance || !r.alive[i] || !is_moving(r.state[i]) ||
+        commands[i].kind != Command::Kind::kKeep) {
+      close.clear();
+      continue;
+    }
+    const Vec2 p = r.pose[i].position();
+    near.clear();
+    bool escaped = false;
+    // Every robot within the deadlock distance is within the communication range too when the
+    // range is the longer (the whole world is read either way; this only finds them fast).
+    const auto check = [&](std::size_t k) {
+      if (escaped || k == i || !r.alive[k] || !is_moving(r.state[k]) ||
+          distance(p, r.pose[k].position()) >= def.policy.deadlock_distance_m)
+        return;
+      const auto k32 = static_cast<std::int32_t>(k);
+      const auto before =
+          std::find_if(close.begin(), close.end(), [&](const auto& c) { return c.first == k32; });
+      const std::int64_t since = before != close.end() ? before->second : now;
+      near.emplace_back(k32, since);
+      // Two robots that kept close while both made way (side by side) are not deadlocked.
+      if (now - since < hold_iterations || !stuck(i) || !stuck(k)) return;
+      detections_.emplace_back(std::min(static_cast<std::int32_t>(i), k32),
+                               std::max(static_cast<std::int32_t>(i), k32));
+      escaped = true;
+      if (!right_of_way(r.state[k], r.energy_pct[k], k, r.state[i], r.energy_pct[i], i)) return;
+      const double escape_s = def.policy.escape_time_s;
+      const double reach_m = cruise_speed_mps(view.scenario, i) * escape_s;
+      const double noise =
+          noise_[i].uniform(-def.policy.deadlock_noise_rad, def.policy.deadlock_noise_rad);
+      const Vec2 away = p - r.pose[k].position();
+      commands[i] =
+          Command::escape(sidestep_goal(p, std::atan2(away.y, away.x), noise, reach_m, def.arena),
+                          static_cast<std::int64_t>(std::ceil(escape_s / def.dt_s)));
+    };
+    if (def.comms.comm_range_m >= def.policy.deadlock_distance_m) {
+      for (const std::int32_t k : view.graph.neighbors_of(i)) check(static_cast<std::size_t>(k));
+    } else {
+      for (std::size_t k = 0; k < r.size(); ++k) check(k);
+    }
+    if (escaped)
+      close.clear();
+    else
+      std::swap(close, near);
+  }
+  deadlocks_.observe(view, detections_);
 }
 
 bool CentralizedPolicy::feasible(std::size_t i, TreasureId j) const {
@@ -253,12 +371,18 @@ void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& com
     if (idle || unaffordable) pool.push_back(i);
   }
   if (!pool.empty()) assign_treasures(view, pool, commands);
+  part_deadlocks(view, commands);
+  schedule_.filter(view.scenario, view.planner, view.world, commands);
 }
 
 PolicyCounters CentralizedPolicy::counters() const {
   return {{"assignments_solved", static_cast<double>(assignments_solved_)},
           {"planned_recharges", static_cast<double>(planned_recharges_)},
-          {"forced_recharges", static_cast<double>(forced_recharges_)}};
+          {"forced_recharges", static_cast<double>(forced_recharges_)},
+          {"deadlocks_detected", static_cast<double>(deadlocks_.detected())},
+          {"deadlocks_resolved", static_cast<double>(deadlocks_.resolved())},
+          {"station_yields", static_cast<double>(schedule_.stats().yields)},
+          {"schedule_overrides", static_cast<double>(schedule_.stats().overrides())}};
 }
 
 }  // namespace endure

@@ -1,24 +1,33 @@
-// The centralized reference policy: what global knowledge buys. Every
-// iteration a central planner that sees the whole world gives the idle robots an optimal
-// assignment to the free treasures on the energy-aware policy's utilities (paper eq. 2,
-// Hungarian method), and runs the same recharging planner (paper Algorithm 1) on exact inputs.
+// The centralized reference policy: what global knowledge buys. Every iteration a central
+// planner that sees the whole world makes energy-aware's decisions on exact inputs: the
+// recharging planner (paper Algorithm 1), an optimal assignment of the idle robots to the free
+// treasures on the energy-aware utilities (paper eq. 2, Hungarian method), deadlock escapes
+// (paper Sec. 2.3) from the true poses, and a station schedule from the true bookings (the
+// energy-sufficiency rule, safety/energy_sufficiency.hpp).
 #pragma once
 
 #include <cstdint>
 #include <utility>
 #include <vector>
 
+#include "endure/core/rng.hpp"
+#include "endure/policy/energy_aware.hpp"
 #include "endure/policy/energy_planning.hpp"
 #include "endure/policy/policy.hpp"
+#include "endure/safety/energy_sufficiency.hpp"
 #include "endure/world/world_state.hpp"
 
 namespace endure {
 
 /// Among the assignments that keep the most idle robots busy, the one with the highest total
 /// utility; robots left without a feasible task park beside a station (as energy-aware does).
+/// Then two robots blocking each other for deadlock_time_s are parted (the one without right of
+/// way steps aside, as energy-aware's agents do), and the commands pass the station schedule:
+/// a robot that could no longer reach a station with E_min given every booking is sent to the
+/// safest one, and an occupant gives the pad up to a waiting robot in danger.
 class CentralizedPolicy final : public WholeWorldPolicy {
  public:
-  explicit CentralizedPolicy(const Model& model);
+  explicit CentralizedPolicy(const Model& model, std::uint64_t seed = 0);
   std::string_view name() const override { return "centralized"; }
   void decide(const PolicyView& view, std::vector<Command>& commands) override;
   PolicyCounters counters() const override;
@@ -34,6 +43,8 @@ class CentralizedPolicy final : public WholeWorldPolicy {
                       std::vector<Command>& commands);
   void assign_treasures(const PolicyView& view, const std::vector<std::size_t>& pool,
                         std::vector<Command>& commands);
+  /// Deadlock escapes on the true poses and states (energy-aware's rule, whole-world).
+  void part_deadlocks(const PolicyView& view, std::vector<Command>& commands);
 
   /// What every robot's decision reads of the team, gathered once per iteration.
   struct TeamState {
@@ -58,6 +69,16 @@ class CentralizedPolicy final : public WholeWorldPolicy {
 
   std::vector<std::vector<std::int32_t>> near_;       ///< per robot, sites within energy reach
   std::vector<std::vector<TreasureOption>> options_;  ///< per robot, one per near_ site
+  /// Per robot, the robots too close to it and the iteration each came too close.
+  std::vector<std::vector<std::pair<std::int32_t, std::int64_t>>> close_since_;
+  /// Per robot, where it was when it last moved deadlock_distance_m, and when: a robot still
+  /// near that spot deadlock_time_s later is stuck (the true poses tell it; agents cannot).
+  std::vector<Vec2> anchor_m_;
+  std::vector<std::int64_t> anchor_iteration_;
+  std::vector<Rng> noise_;  ///< per robot, the escape angle's noise
+  std::vector<std::pair<std::int32_t, std::int32_t>> detections_;  ///< this iteration's
+  DeadlockMonitor deadlocks_;
+  EnergySufficiencyFilter schedule_;
   std::int64_t assignments_solved_ = 0;
   std::int64_t planned_recharges_ = 0;
   std::int64_t forced_recharges_ = 0;

@@ -51,7 +51,7 @@ std::vector<PolicyEntry> built_in_policies() {
         w,
         {"policy.value_weight", "policy.min_energy_pct", "policy.arrival_reserve_pct",
          "policy.recharge_planner", "policy.greedy_low_battery_pct"}},
-       [](const PolicySetup& s) { return std::make_unique<CentralizedPolicy>(s.model); }},
+       [](const PolicySetup& s) { return std::make_unique<CentralizedPolicy>(s.model, s.seed); }},
   };
 }
 
