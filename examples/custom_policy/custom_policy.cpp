@@ -3,11 +3,15 @@
 // of a closer claimant, and goes to the nearest station to charge full at policy.min_energy_pct.
 // It reads only its AgentView: its own robot, the static scenario and the records it heard.
 //
-// Usage: custom_policy [SCENARIO.toml] [SEED]   (default: the built-in paper scenario, seed 1)
+// Usage: custom_policy [SCENARIO.toml] [SEED] [KEY=VALUE ...]
+//   (default: the built-in paper scenario, seed 1; KEY=VALUE as endure run --set, e.g.
+//   safety.energy_sufficiency=true)
+#include <algorithm>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <endure/io/scenario_toml.hpp>
 #include <endure/metrics/run.hpp>
@@ -100,6 +104,7 @@ int main(int argc, char** argv) {
 
     endure::ScenarioDef def =
         argc > 1 ? endure::load_scenario_file(argv[1]) : endure::paper_scenario_def();
+    endure::apply_overrides(def, std::vector<std::string>(argv + std::min(argc, 3), argv + argc));
     def.policy.name = "nearest-free";  // validate() now knows the name
     const endure::Scenario scenario = endure::make_scenario(def, argc > 1 ? argv[1] : "");
     const std::uint64_t seed = argc > 2 ? std::stoull(argv[2]) : 1;
@@ -107,7 +112,9 @@ int main(int argc, char** argv) {
 
     std::cout << "policy " << summary.policy << ", scenario " << summary.scenario << ", seed "
               << seed << "\n";
-    for (const char* key : {"treasures_delivered", "deaths", "messages_sent", "agent_decisions"})
+    for (const char* key :
+         {"treasures_delivered", "treasure_value_delivered", "deaths", "energy_deaths",
+          "sufficiency_overrides", "messages_sent", "agent_decisions"})
       std::cout << key << " " << summary.at(key) << "\n";
     std::cout << "world_hash " << summary.world_hash << "\n";
     return 0;

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 #include <vector>
 
+#include "endure/core/rng.hpp"
 #include "endure/energy/energy.hpp"
 #include "endure/io/scenario_toml.hpp"
 #include "endure/metrics/run.hpp"
@@ -107,6 +109,35 @@ TEST(EnergySufficiency, BookingsAtTheNearStationSendItToTheFarOne) {
   EXPECT_EQ(
       safest_station(s.scenario, s.planner, 0, {0.3, 0.8}, 30.0, std::vector<double>{0, 0}).station,
       kEast);
+}
+
+TEST(EnergySufficiency, TheBoundedSearchFindsTheReferencesStation) {
+  // Many stations, random waits (some out of service), random positions and energies.
+  ScenarioDef def = paper_with_robots({{0.0, 0.0, 0.0}});
+  def.sites.stations.clear();
+  Rng rng(5, RngPurpose::kInitialPoses);
+  // Two discs, so that planned paths are longer than straight lines; stations clear of them.
+  def.obstacles.discs = {{{0.5, 0.3}, 0.15}, {{-0.6, -0.2}, 0.15}};
+  while (def.sites.stations.size() < 40) {
+    const Vec2 q{rng.uniform(-1.5, 1.5), rng.uniform(-0.9, 0.9)};
+    if (distance(q, {0.5, 0.3}) > 0.4 && distance(q, {-0.6, -0.2}) > 0.4)
+      def.sites.stations.push_back(StationDef{q});
+  }
+  const Situation s(def);
+  std::vector<double> waits(def.sites.stations.size());
+  for (int trial = 0; trial < 500; ++trial) {
+    for (double& w : waits)
+      w = rng.uniform01() < 0.1 ? std::numeric_limits<double>::infinity()
+                                : (rng.uniform01() < 0.5 ? 0.0 : rng.uniform(0.0, 2000.0));
+    const Vec2 p{rng.uniform(-1.5, 1.5), rng.uniform(-0.9, 0.9)};
+    if (distance(p, {0.5, 0.3}) < 0.4 || distance(p, {-0.6, -0.2}) < 0.4) continue;
+    const double energy = rng.uniform(0.0, 100.0);
+    const SafestStation fast = safest_station(s.scenario, s.planner, 0, p, energy, waits);
+    const SafestStation plain =
+        safest_station_reference(s.scenario, s.planner, 0, p, energy, waits);
+    ASSERT_EQ(fast.station, plain.station) << trial;
+    ASSERT_EQ(fast.slack_pct, plain.slack_pct) << trial;
+  }
 }
 
 TEST(EnergySufficiency, AHoldIsCappedByTheYieldHysteresis) {

@@ -346,6 +346,32 @@ void CentralizedPolicy::assign_treasures(const PolicyView& view,
   }
 }
 
+void CentralizedPolicy::score_treasures(const PolicyView& view, std::size_t i,
+                                        const RechargeInputs& in) {
+  // Only the sites within energy reach can be feasible (energy_reach_m), so only those are
+  // scored.
+  const RobotColumns& r = view.world.robots;
+  const Vec2 p = r.pose[i].position();
+  view.scenario.treasures_within(p, energy_reach_m(view.scenario, i, r.energy_pct[i]), near_[i]);
+  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], in.wait_pct, near_[i],
+                         options_[i]);
+}
+
+void CentralizedPolicy::score_own_treasure(const PolicyView& view, std::size_t i,
+                                           const RechargeInputs& in) {
+  // The same option score_treasures() gives the site, by the same within-reach test as the
+  // site grid's (squared distance against the squared reach).
+  const RobotColumns& r = view.world.robots;
+  const Vec2 p = r.pose[i].position();
+  const std::size_t j = r.task[i].treasure.index();
+  const Vec2 d = view.scenario.def().sites.treasures[j].position_m - p;
+  const double reach_m = energy_reach_m(view.scenario, i, r.energy_pct[i]);
+  near_[i].clear();
+  if (d.x * d.x + d.y * d.y <= reach_m * reach_m) near_[i].push_back(static_cast<std::int32_t>(j));
+  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], in.wait_pct, near_[i],
+                         options_[i]);
+}
+
 void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& commands) {
   const RobotColumns& r = view.world.robots;
   const std::size_t n = r.size();
@@ -354,21 +380,23 @@ void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& com
   for (std::size_t i = 0; i < n; ++i) {
     if (!r.alive[i]) continue;
     update_estimates(view, i);
-    const RechargeInputs in = recharge_inputs(view, i);
-    // Only the sites within energy reach can be feasible (energy_reach_m), so only those are
-    // scored.
-    const Vec2 p = r.pose[i].position();
-    view.scenario.treasures_within(p, energy_reach_m(view.scenario, i, r.energy_pct[i]), near_[i]);
-    evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], in.wait_pct,
-                           near_[i], options_[i]);
-    maybe_recharge(view, i, in, commands);
-    if (commands[i].kind == Command::Kind::kCharge || r.carrying[i].valid() ||
+    const Task& task = r.task[i];
+    // A robot carrying, bound for a station or escaping neither takes a task nor plans a charge
+    // (maybe_recharge() passes it by), so nothing is scored for it.
+    if (r.carrying[i].valid() || task.kind == Task::Kind::kCharge ||
         r.state[i] == RobotState::kEscapingDeadlock)
       continue;
-    const Task& task = r.task[i];
-    const bool idle = task.kind == Task::Kind::kNone;
-    const bool unaffordable = task.kind == Task::Kind::kTreasure && !feasible(i, task.treasure);
-    if (idle || unaffordable) pool.push_back(i);
+    const RechargeInputs in = recharge_inputs(view, i);
+    // A robot on its way to a treasure needs that one option (is it still affordable?); an idle
+    // one, or one whose treasure is no longer affordable, all of them.
+    const bool heading = task.kind == Task::Kind::kTreasure;
+    if (heading) score_own_treasure(view, i, in);
+    if (!heading) score_treasures(view, i, in);
+    maybe_recharge(view, i, in, commands);
+    if (commands[i].kind == Command::Kind::kCharge) continue;
+    const bool unaffordable = heading && !feasible(i, task.treasure);
+    if (unaffordable) score_treasures(view, i, in);
+    if (!heading || unaffordable) pool.push_back(i);
   }
   if (!pool.empty()) assign_treasures(view, pool, commands);
   part_deadlocks(view, commands);

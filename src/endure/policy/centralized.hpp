@@ -43,6 +43,10 @@ class CentralizedPolicy final : public WholeWorldPolicy {
                       std::vector<Command>& commands);
   void assign_treasures(const PolicyView& view, const std::vector<std::size_t>& pool,
                         std::vector<Command>& commands);
+  /// Robot i's options on every site within its energy reach (near_[i], options_[i]).
+  void score_treasures(const PolicyView& view, std::size_t i, const RechargeInputs& in);
+  /// Robot i's option on the treasure of its task only.
+  void score_own_treasure(const PolicyView& view, std::size_t i, const RechargeInputs& in);
   /// Deadlock escapes on the true poses and states (energy-aware's rule, whole-world).
   void part_deadlocks(const PolicyView& view, std::vector<Command>& commands);
 

@@ -47,7 +47,8 @@ std::vector<PolicyEntry> built_in_policies() {
          "policy.cbaa_low_battery_pct", "policy.cbaa_charge_target_pct"}},
        [](const PolicySetup& s) { return std::make_unique<CbaaPolicy>(s.model, s.seed); }},
       {{"centralized",
-        "optimal assignment (Hungarian) of the paper's utilities over the true world state",
+        "energy-aware's rules on the true world state: Algorithm 1, optimal assignment "
+        "(Hungarian), deadlock escapes, station schedule from the true bookings",
         w,
         {"policy.value_weight", "policy.min_energy_pct", "policy.arrival_reserve_pct",
          "policy.recharge_planner", "policy.greedy_low_battery_pct"}},

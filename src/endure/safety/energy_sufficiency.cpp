@@ -92,15 +92,49 @@ SafestStation safest_station(const Scenario& scenario, const PathPlanner& planne
   const RobotParamsDef& p = scenario.robot(robot);
   const double speed = cruise_speed_mps(scenario, robot);
   SafestStation best{StationId{}, -kInfinity};
-  for (std::size_t s = 0; s < wait_iterations.size(); ++s) {
-    if (!std::isfinite(wait_iterations[s])) continue;
+  const auto consider = [&](std::size_t s) {
+    if (!std::isfinite(wait_iterations[s])) return;
     // A planned path is never shorter than the straight line: a station whose straight-line
     // slack cannot beat the best so far is not planned.
     const double straight_m = distance(position, def.sites.stations[s].position_m);
     const double upper_pct = energy_pct - def.policy.min_energy_pct -
                              travel_energy_pct(p, straight_m, speed, def.dt_s, false) -
                              p.static_drain_pct * wait_iterations[s];
-    if (best.station.valid() && upper_pct <= best.slack_pct) continue;
+    if (best.station.valid() && upper_pct <= best.slack_pct) return;
+    const double slack = station_slack_pct(scenario, planner, robot, position, energy_pct,
+                                           StationId{s}, wait_iterations[s]);
+    if (!best.station.valid() || slack > best.slack_pct) best = SafestStation{StationId{s}, slack};
+  };
+  // The nearest station's slack bounds the search: a station farther than the distance whose
+  // drive alone costs energy_pct - E_min - that slack cannot beat it (travel energy grows
+  // linearly with the distance), so only the stations within it are tried, in index order as
+  // the whole list would be.
+  const StationId nearest = scenario.nearest_station(position);
+  const double per_m = p.static_drain_pct / (speed * def.dt_s) + p.move_drain_pct_per_m;
+  if (std::isfinite(wait_iterations[nearest.index()]) && per_m > 0.0) {
+    consider(nearest.index());
+    const double budget_pct = energy_pct - def.policy.min_energy_pct - best.slack_pct;
+    thread_local std::vector<std::int32_t> near;
+    scenario.stations_within(position, std::max(0.0, budget_pct) / per_m * (1.0 + 1e-9) + 1e-9,
+                             near);
+    const SafestStation first = best;
+    best = SafestStation{StationId{}, -kInfinity};
+    for (const std::int32_t s : near) consider(static_cast<std::size_t>(s));
+    // The nearest station is always within the radius; this keeps the answer if rounding left
+    // it out.
+    if (!best.station.valid() || first.slack_pct > best.slack_pct) best = first;
+    return best;
+  }
+  for (std::size_t s = 0; s < wait_iterations.size(); ++s) consider(s);
+  return best;
+}
+
+SafestStation safest_station_reference(const Scenario& scenario, const PathPlanner& planner,
+                                       std::size_t robot, Vec2 position, double energy_pct,
+                                       std::span<const double> wait_iterations) {
+  SafestStation best{StationId{}, -kInfinity};
+  for (std::size_t s = 0; s < wait_iterations.size(); ++s) {
+    if (!std::isfinite(wait_iterations[s])) continue;
     const double slack = station_slack_pct(scenario, planner, robot, position, energy_pct,
                                            StationId{s}, wait_iterations[s]);
     if (!best.station.valid() || slack > best.slack_pct) best = SafestStation{StationId{s}, slack};

@@ -61,9 +61,15 @@ struct SafestStation {
   StationId station;
   double slack_pct = 0.0;
 };
+/// Only the stations within the distance the nearest station's slack leaves can beat it, so
+/// only those are planned (found from the scenario's station grid).
 SafestStation safest_station(const Scenario& scenario, const PathPlanner& planner,
                              std::size_t robot, Vec2 position, double energy_pct,
                              std::span<const double> wait_iterations);
+/// The same answer by planning every station: the reference safest_station() is tested against.
+SafestStation safest_station_reference(const Scenario& scenario, const PathPlanner& planner,
+                                       std::size_t robot, Vec2 position, double energy_pct,
+                                       std::span<const double> wait_iterations);
 
 /// Whether `command` leaves robot i bound for a station in service (a charge task that names
 /// one and is not ending on the pad this iteration).
