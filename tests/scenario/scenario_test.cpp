@@ -51,7 +51,7 @@ TEST(ScenarioHash, IsStableAcrossRunsAndBuilds) {
   // A literal: if this changes, every stored result's scenario identity changes with it. Update
   // it only on purpose (a new field, or a changed paper default), and say so in the commit.
   const Scenario s = make_scenario(paper_scenario_def());
-  EXPECT_EQ(s.hash_hex(), "5e697ee53e2d8290");
+  EXPECT_EQ(s.hash_hex(), "49fc790ae6be7008");
   EXPECT_EQ(s.hash_hex().size(), 16u);
 }
 

@@ -32,6 +32,7 @@ const std::vector<CounterKey>& policy_counter_keys() {
                                                 {"planned_recharges", kNotApplicable},
                                                 {"forced_recharges", kNotApplicable},
                                                 {"station_yields", kNotApplicable},
+                                                {"schedule_overrides", kNotApplicable},
                                                 {"turned_back", kNotApplicable}};
   return kKeys;
 }
