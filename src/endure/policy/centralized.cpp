@@ -25,6 +25,7 @@
 #include "endure/energy/energy.hpp"
 #include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
+#include "endure/policy/deadlock_rules.hpp"
 #include "endure/policy/hungarian.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
@@ -43,47 +44,6 @@ CentralizedPolicy::CentralizedPolicy(const Model& model, std::uint64_t seed)
   for (std::size_t i = 0; i < tracks_.size(); ++i)
     noise_.emplace_back(seed, RngPurpose::kDeadlockNoise, i);
 }
-
-namespace {
-
-// States in which a robot drives toward a goal (energy-aware's deadlock rule).
-bool is_moving(RobotState s) {
-  return s == RobotState::kGoToTreasure || s == RobotState::kGoToBin ||
-         s == RobotState::kGoToCharger || s == RobotState::kReconnecting ||
-         s == RobotState::kWaitForCharger;
-}
-
-// Who goes first when two robots block each other, as energy-aware's agents decide: one
-// driving to a station, then one on another errand, then one waiting at a slot; then less
-// energy; then the lower id. True if a goes first.
-bool right_of_way(RobotState state_a, double energy_a, std::size_t id_a, RobotState state_b,
-                  double energy_b, std::size_t id_b) {
-  const auto rank = [](RobotState s) {
-    return s == RobotState::kGoToCharger ? 0 : s == RobotState::kWaitForCharger ? 2 : 1;
-  };
-  if (rank(state_a) != rank(state_b)) return rank(state_a) < rank(state_b);
-  return energy_a < energy_b || (energy_a == energy_b && id_a < id_b);
-}
-
-// Escape goals keep this far (m) from the arena walls.
-constexpr double kEscapeWallMarginM = 0.15;
-
-// A step aside `reach_m` long: perpendicular to the line from the other robot (at heading
-// `away_rad` from it), plus `noise_rad`, on the side the walls cut short less (ties: the left).
-Vec2 sidestep_goal(Vec2 p, double away_rad, double noise_rad, double reach_m,
-                   const ArenaDef& arena) {
-  const auto goal = [&](double heading_rad) {
-    const Vec2 q = p + reach_m * Vec2{std::cos(heading_rad), std::sin(heading_rad)};
-    return Vec2{
-        std::clamp(q.x, arena.x_min_m + kEscapeWallMarginM, arena.x_max_m - kEscapeWallMarginM),
-        std::clamp(q.y, arena.y_min_m + kEscapeWallMarginM, arena.y_max_m - kEscapeWallMarginM)};
-  };
-  const Vec2 left = goal(away_rad + 0.5 * kPi + noise_rad);
-  const Vec2 right = goal(away_rad - 0.5 * kPi + noise_rad);
-  return norm_sq(right - p) > norm_sq(left - p) ? right : left;
-}
-
-}  // namespace
 
 void CentralizedPolicy::part_deadlocks(const PolicyView& view, std::vector<Command>& commands) {
   const ScenarioDef& def = view.scenario.def();

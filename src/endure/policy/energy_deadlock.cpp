@@ -10,58 +10,12 @@
 #include "endure/energy/energy.hpp"
 #include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
+#include "endure/policy/deadlock_rules.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
 #include "endure/world/world_state.hpp"
 
 namespace endure {
-
-namespace {
-
-// States in which a robot drives toward a goal. Waiting robots move up their queue too, so
-// they count: two robots swapping places at a station deadlock like any other pair.
-bool is_moving(RobotState s) {
-  return s == RobotState::kGoToTreasure || s == RobotState::kGoToBin ||
-         s == RobotState::kGoToCharger || s == RobotState::kReconnecting ||
-         s == RobotState::kWaitForCharger;
-}
-
-// Who goes first when two robots block each other: a robot driving to a station (it can least
-// afford a delay) before one on any other errand, which goes before one waiting at a slot (it
-// has nowhere to be); then the one with less energy; then the lower id. True if a goes first.
-bool right_of_way(RobotState state_a, double energy_a, std::size_t id_a, RobotState state_b,
-                  double energy_b, std::size_t id_b) {
-  const auto rank = [](RobotState s) {
-    return s == RobotState::kGoToCharger ? 0 : s == RobotState::kWaitForCharger ? 2 : 1;
-  };
-  if (rank(state_a) != rank(state_b)) return rank(state_a) < rank(state_b);
-  return energy_a < energy_b || (energy_a == energy_b && id_a < id_b);
-}
-
-Vec2 clamp_to_arena(Vec2 p, const ArenaDef& arena, double margin_m) {
-  return {std::clamp(p.x, arena.x_min_m + margin_m, arena.x_max_m - margin_m),
-          std::clamp(p.y, arena.y_min_m + margin_m, arena.y_max_m - margin_m)};
-}
-
-// Escape goals keep this far (m) from the arena walls.
-constexpr double kEscapeWallMarginM = 0.15;
-
-// The point `reach_m` from p at heading `heading_rad`, kept inside the arena.
-Vec2 escape_goal(Vec2 p, double heading_rad, double reach_m, const ArenaDef& arena) {
-  return clamp_to_arena(p + reach_m * Vec2{std::cos(heading_rad), std::sin(heading_rad)}, arena,
-                        kEscapeWallMarginM);
-}
-
-// A step aside: perpendicular to the line from the other robot (at heading `away_rad` from it),
-// plus `noise_rad`, on whichever side the walls cut short less (ties: the left).
-Vec2 sidestep_goal(Vec2 p, double away_rad, double noise_rad, double reach_m,
-                   const ArenaDef& arena) {
-  const Vec2 left = escape_goal(p, away_rad + 0.5 * kPi + noise_rad, reach_m, arena);
-  const Vec2 right = escape_goal(p, away_rad - 0.5 * kPi + noise_rad, reach_m, arena);
-  return norm_sq(right - p) > norm_sq(left - p) ? right : left;
-}
-
-}  // namespace
 
 void EnergyAwareAgent::detect_deadlock(const AgentView& view, Command& command) {
   const ScenarioDef& def = view.scenario.def();

@@ -4,6 +4,7 @@ list(APPEND ENDURE_SOURCES
   policy/energy_auction.cpp
   policy/energy_connectivity.cpp
   policy/energy_deadlock.cpp
+  policy/deadlock_rules.cpp
   policy/energy_recharge.cpp
   policy/energy_planning.cpp
   policy/greedy_baseline.cpp
