@@ -7,6 +7,7 @@ list(APPEND ENDURE_SOURCES
   policy/deadlock_rules.cpp
   policy/energy_recharge.cpp
   policy/energy_planning.cpp
+  policy/energy_planning_nearest.cpp
   policy/greedy_baseline.cpp
   policy/registry.cpp
   policy/agent.cpp
