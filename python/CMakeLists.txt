@@ -6,6 +6,7 @@ pybind11_add_module(endure_python MODULE NO_EXTRAS
   bindings.cpp
   bind_recording.cpp
   bind_rps.cpp
+  bind_rps_barrier.cpp
   bind_scenario.cpp
   bind_simulation.cpp
   bind_sweep.cpp

@@ -53,5 +53,7 @@ void bind_sweep(py::module_& m);
 void bind_env(py::module_& m);
 void bind_policy(py::module_& m);
 void bind_rps(py::module_& m);
+/// The barrier kernels of the rps submodule `m` (bind_rps_barrier.cpp).
+void bind_rps_barrier(py::module_& m);
 
 }  // namespace endure::python
