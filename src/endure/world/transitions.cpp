@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "endure/core/assert.hpp"
+#include "endure/core/geometry.hpp"
 #include "endure/scenario/scenario.hpp"
 
 namespace endure {
@@ -69,29 +70,12 @@ Vec2 arc_candidate(const Scenario& scenario, StationId s, std::size_t k, double 
           std::clamp(p.y, a.y_min_m + kWallMarginM, a.y_max_m - kWallMarginM)};
 }
 
-// Distance (m) from p to the segment [a, b].
-double segment_distance_m(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = b - a;
-  const double len_sq = norm_sq(ab);
-  const double t = len_sq > 0.0 ? std::clamp(dot(p - a, ab) / len_sq, 0.0, 1.0) : 0.0;
-  return distance(p, a + t * ab);
-}
-
 // True if a robot at p keeps `clearance_m` from every obstacle (outside each polygon too).
 bool clear_of_obstacles(const ObstaclesDef& obstacles, Vec2 p, double clearance_m) {
   for (const DiscObstacleDef& d : obstacles.discs)
     if (distance(p, d.center_m) < d.radius_m + clearance_m) return false;
-  for (const PolygonObstacleDef& poly : obstacles.polygons) {
-    const std::vector<Vec2>& v = poly.vertices_m;
-    bool inside = false;
-    for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
-      if (segment_distance_m(p, v[j], v[i]) < clearance_m) return false;
-      if ((v[i].y > p.y) != (v[j].y > p.y) &&
-          p.x < v[j].x + (p.y - v[j].y) * (v[i].x - v[j].x) / (v[i].y - v[j].y))
-        inside = !inside;
-    }
-    if (inside) return false;
-  }
+  for (const PolygonObstacleDef& poly : obstacles.polygons)
+    if (distance_to_polygon(p, poly.vertices_m) < clearance_m) return false;
   return true;
 }
 
