@@ -8,6 +8,7 @@ vectorised results equal it to the last bit.
 import numpy as np
 
 from endure._endure import rps as _kernels
+from endure._rps_common import wrap_angle
 
 
 def _positive_number(value, name):
@@ -58,14 +59,11 @@ def create_si_to_uni_dynamics_with_backwards_motion(linear_velocity_gain=1,
     gain = linear_velocity_gain
     limit = angular_velocity_limit
 
-    def wrap(a):
-        return np.arctan2(np.sin(a), np.cos(a))
-
     def si_to_uni(dxi, states):
         _check_columns(dxi, 2, states, 3, "dxi", "states")
-        error = wrap(np.arctan2(dxi[1, :], dxi[0, :]) - states[2, :])
+        error = wrap_angle(np.arctan2(dxi[1, :], dxi[0, :]) - states[2, :])
         forward = (error > -np.pi / 2) & (error < np.pi / 2)
-        heading = np.where(forward, states[2, :], wrap(states[2, :] + np.pi))
+        heading = np.where(forward, states[2, :], wrap_angle(states[2, :] + np.pi))
         c = np.cos(heading)
         s = np.sin(heading)
         v = gain * (c * dxi[0, :] + s * dxi[1, :])
