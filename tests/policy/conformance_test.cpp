@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <map>
 #include <string>
+#include <tuple>
 
 #include "endure/io/scenario_toml.hpp"
 #include "endure/metrics/run.hpp"
@@ -25,7 +26,9 @@ bool is_distributed(const std::string& policy) {
   return false;
 }
 
-// Iterations two claimants must share a component before their conflict counts as a violation.
+// Iterations two claimants must share a component before their conflict counts as a violation;
+// with lost or delayed messages, also the iterations a conflict may last before it is heard of
+// (an outbid robot hears the winner's bid an iteration or more later).
 constexpr std::int64_t kConsensusGraceIterations = 5;
 
 // Checks every invariant of one run after each step and reports the first failures.
@@ -106,6 +109,9 @@ class InvariantChecker {
         if (g.same_component(a, b) && w.robots.alive[a] && w.robots.alive[b])
           together[{a, b}] = together_[{a, b}] + 1;
     together_ = std::move(together);
+    const bool lossy = sim.scenario().def().comms.drop_probability > 0.0 ||
+                       sim.scenario().def().comms.delay_rounds > 0;
+    std::map<std::tuple<std::size_t, std::size_t, std::size_t>, std::int64_t> conflicts;
     for (std::size_t j = 0; j < w.treasures.size(); ++j) {
       const std::vector<RobotId> c = claimants_of(w, TreasureId{j});
       for (std::size_t x = 0; x < c.size(); ++x)
@@ -114,16 +120,22 @@ class InvariantChecker {
           const std::pair<std::size_t, std::size_t> key = std::minmax(c[x].index(), c[y].index());
           const auto it = together_.find(key);
           if (it == together_.end()) continue;
-          if (!distributed_ || it->second >= kConsensusGraceIterations)
+          const std::int64_t lasted = conflicts[{key.first, key.second, j}] =
+              conflicts_[{key.first, key.second, j}] + 1;
+          if (!distributed_ || (it->second >= kConsensusGraceIterations &&
+                                (!lossy || lasted >= kConsensusGraceIterations)))
             ADD_FAILURE() << "robots " << key.first << " and " << key.second
                           << " both claim treasure " << j << " at " << w.iteration << " after "
                           << it->second << " iterations together";
         }
     }
+    conflicts_ = std::move(conflicts);
   }
 
   bool distributed_;
   std::map<std::pair<std::size_t, std::size_t>, std::int64_t> together_;
+  /// Consecutive iterations each (robot, robot, treasure) conflict has lasted.
+  std::map<std::tuple<std::size_t, std::size_t, std::size_t>, std::int64_t> conflicts_;
   std::int64_t delivered_ = 0;
   double delivered_value_ = 0.0;
 };

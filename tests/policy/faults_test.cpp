@@ -7,6 +7,7 @@
 #include <set>
 #include <string>
 
+#include "endure/io/scenario_toml.hpp"
 #include "endure/scenario/scenario_def.hpp"
 #include "endure/sim/simulation.hpp"
 #include "endure/world/invariants.hpp"
@@ -76,6 +77,24 @@ TEST(EnergyAwareUnderFaults, NobodyKeepsLookingForAFailedRobot) {
   for (std::size_t i = 0; i < 5; ++i)
     EXPECT_LT(static_cast<double>(longest[i]) * def.dt_s, 30.0) << "robot " << i;
   EXPECT_GT(sim.world().treasure_value_delivered, 150.0);
+}
+
+TEST(EnergyAwareUnderFaults, ASurvivorWorksOnAloneRatherThanSearchingForTheDead) {
+  // On the per-iteration reading the team dies around one survivor, which kept driving back
+  // to its dead teammates between charges: each charge cut the search short and the next one
+  // started afresh, blocked by the bodies near the station (207 of 330 s reconnecting, 2
+  // treasures). A search now resumes with the time it has left and ends when it stalls.
+  const Scenario scenario = make_scenario(
+      load_scenario_file(std::string(ENDURE_SOURCE_DIR) + "/scenarios/paper-literal.toml"));
+  Simulation sim(scenario, "energy-aware", scenario.def().seed);
+  std::vector<std::int64_t> reconnecting(5, 0);
+  run_checked(sim, 10000, [&](const Simulation& s) {
+    for (std::size_t i = 0; i < 5; ++i)
+      reconnecting[i] += s.world().robots.state[i] == RobotState::kReconnecting;
+  });
+  for (std::size_t i = 0; i < 5; ++i)
+    EXPECT_LT(static_cast<double>(reconnecting[i]) * scenario.def().dt_s, 60.0) << "robot " << i;
+  EXPECT_GE(sim.world().treasures_delivered, 8);
 }
 
 // Robots dead at the end of a paper run, and charges started at each station.

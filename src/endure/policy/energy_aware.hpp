@@ -159,9 +159,14 @@ class EnergyAwareAgent {
   std::vector<CloseSince> close_since_;  ///< robots too close at its last check
   std::int32_t deadlock_with_ = -1;
   std::int32_t reconnect_target_ = -1;
-  std::int64_t reconnect_deadline_ = 0;  ///< gives up reconnecting at this iteration
-  bool planned_charge_ = false;          ///< its charge task is a planned one (not forced)
-  std::vector<std::int32_t> lost_;       ///< robots given up on after a failed reconnection, sorted
+  /// Iterations it may search for reconnect_target_, and those it has spent, summed over
+  /// attempts: a search a charge interrupts resumes with what is left, not afresh.
+  std::int64_t reconnect_budget_iterations_ = 0;
+  std::int64_t reconnect_spent_iterations_ = 0;
+  Vec2 reconnect_anchor_m_;  ///< where the search last made headway (moved deadlock_distance_m)
+  std::int64_t reconnect_anchor_spent_ = 0;  ///< reconnect_spent_iterations_ then
+  bool planned_charge_ = false;              ///< its charge task is a planned one (not forced)
+  std::vector<std::int32_t> lost_;  ///< robots given up on after a failed reconnection, sorted
   Rng noise_;
   std::int64_t claim_changes_ = 0;
   std::int64_t self_assignments_ = 0;

@@ -56,6 +56,8 @@ void EnergyAwareAgent::maintain_connectivity(const AgentView& view, Command& com
   std::erase_if(lost_, [&](std::int32_t k) {  // heard again: no longer lost
     return fresh(static_cast<std::size_t>(k), now);
   });
+  if (reconnect_target_ >= 0 && fresh(static_cast<std::size_t>(reconnect_target_), now))
+    reconnect_target_ = -1;  // heard again: a later search for it starts afresh
   if (view.own.detour == Detour::kReconnect) {
     const bool target_heard =
         reconnect_target_ < 0 || fresh(static_cast<std::size_t>(reconnect_target_), now);
@@ -65,10 +67,17 @@ void EnergyAwareAgent::maintain_connectivity(const AgentView& view, Command& com
       return;
     }
     // Reached the last known position and still unheard: give up on that robot. Also when
-    // the drive takes twice as long as it should: a robot that failed there still occupies
-    // the spot, and the barrier keeps the searcher a safety radius away from it for good.
-    if (distance(p, view.own.detour_goal_m) > def.sites.arrival_radius_m &&
-        now < reconnect_deadline_)
+    // the search has taken twice as long as the drive should, or has not moved
+    // deadlock_distance_m in deadlock_time_s: a robot that failed there still occupies the
+    // spot, and failed robots on the way block it for good.
+    ++reconnect_spent_iterations_;
+    if (distance(p, reconnect_anchor_m_) >= def.policy.deadlock_distance_m)
+      reconnect_anchor_m_ = p, reconnect_anchor_spent_ = reconnect_spent_iterations_;
+    const bool stalled =
+        static_cast<double>(reconnect_spent_iterations_ - reconnect_anchor_spent_) * def.dt_s >=
+        def.policy.deadlock_time_s;
+    if (distance(p, view.own.detour_goal_m) > def.sites.arrival_radius_m && !stalled &&
+        reconnect_spent_iterations_ < reconnect_budget_iterations_)
       return;
     lost_.insert(std::upper_bound(lost_.begin(), lost_.end(), reconnect_target_),
                  reconnect_target_);
@@ -77,12 +86,16 @@ void EnergyAwareAgent::maintain_connectivity(const AgentView& view, Command& com
     return;
   }
   if (closest < 0) return;
-  reconnect_target_ = closest;
   const Vec2 goal = book_.known(static_cast<std::size_t>(closest)).position_m;
-  const double drive_iterations = travel_iterations(
-      view.planner.path_length_m(p, goal), cruise_speed_mps(view.scenario, self_), def.dt_s);
-  reconnect_deadline_ = now + static_cast<std::int64_t>(std::ceil(
-                                  2.0 * drive_iterations + def.policy.deadlock_time_s / def.dt_s));
+  if (closest != reconnect_target_) {  // a new search; a resumed one keeps what is left
+    reconnect_target_ = closest;
+    const double drive_iterations = travel_iterations(
+        view.planner.path_length_m(p, goal), cruise_speed_mps(view.scenario, self_), def.dt_s);
+    reconnect_budget_iterations_ = static_cast<std::int64_t>(
+        std::ceil(2.0 * drive_iterations + def.policy.deadlock_time_s / def.dt_s));
+    reconnect_spent_iterations_ = 0;
+  }
+  reconnect_anchor_m_ = p, reconnect_anchor_spent_ = reconnect_spent_iterations_;
   command = Command::reconnect(goal);
   ++reconnections_started_;
 }
