@@ -70,6 +70,29 @@ void QpSolver::size_for(int n, int m) {
     active_.resize(n);
   }
   if (is_active_.size() < static_cast<size_t>(m)) is_active_.resize(m);
+  if (row_start_.size() < static_cast<size_t>(m) + 1) row_start_.resize(static_cast<size_t>(m) + 1);
+  if (row_cols_.size() < static_cast<size_t>(m) * static_cast<size_t>(n))
+    row_cols_.resize(static_cast<size_t>(m) * static_cast<size_t>(n));
+}
+
+void QpSolver::index_rows(const DenseQp& qp) {
+  int nnz = 0;
+  for (int j = 0; j < qp.m; ++j) {
+    row_start_[j] = nnz;
+    const double* a = &qp.a[j * qp.n];
+    for (int i = 0; i < qp.n; ++i)
+      if (a[i] != 0.0) row_cols_[nnz++] = i;
+  }
+  row_start_[qp.m] = nnz;
+}
+
+// a_j'x over row j's nonzeros, in column order: the same sum as the dense dot (which adds
+// only exact zeros besides, and x is finite).
+double QpSolver::row_dot(const DenseQp& qp, int j, const double* x) const {
+  const double* a = &qp.a[j * qp.n];
+  double s = 0.0;
+  for (int k = row_start_[j]; k < row_start_[j + 1]; ++k) s += a[row_cols_[k]] * x[row_cols_[k]];
+  return s;
 }
 
 QpResult QpSolver::solve(const DenseQp& qp, std::span<double> x) {
@@ -145,11 +168,10 @@ int QpSolver::most_violated(const DenseQp& qp, std::span<const double> x) const 
   int best = -1;
   double worst = 0.0;
   for (int j = 0; j < qp.m; ++j) {
-    const double* a = &qp.a[j * n];
-    const double s = qp.b[j] - dot(a, x.data(), n);
+    const double s = qp.b[j] - row_dot(qp, j, x.data());
     // Most rows are slack: the row norm is only needed for the few that are not.
     if (s >= 0.0 || is_active_[j]) continue;
-    const double row_norm = std::sqrt(dot(a, a, n));
+    const double row_norm = std::sqrt(row_dot(qp, j, &qp.a[j * n]));
     // Tolerance scaled like the rounding error of b_j - a_j'x.
     const double tol = settings_.feasibility_tol * (std::abs(qp.b[j]) + row_norm * x_norm);
     if (!(s < -tol)) continue;
@@ -167,6 +189,7 @@ QpResult QpSolver::iterate(const DenseQp& qp, std::span<double> x) {
   const int n = qp.n;
   const int m = qp.m;
   std::fill(is_active_.begin(), is_active_.begin() + m, 0);
+  index_rows(qp);
   const int max_iterations =
       settings_.max_iterations > 0 ? settings_.max_iterations : 3 * (n + m) + 20;
   QpResult res;
@@ -180,7 +203,9 @@ QpResult QpSolver::iterate(const DenseQp& qp, std::span<double> x) {
     }
     const double* ap = &qp.a[p * n];
     for (int i = 0; i < n; ++i) np_[i] = -ap[i];
-    double slack = qp.b[p] - dot(ap, x.data(), n);
+    double slack = qp.b[p] - row_dot(qp, p, x.data());
+    const int* p_cols = &row_cols_[row_start_[p]];
+    const int p_nnz = row_start_[p + 1] - row_start_[p];
     double u_p = 0.0;
     for (;;) {
       if (res.iterations >= max_iterations) {
@@ -192,7 +217,12 @@ QpResult QpSolver::iterate(const DenseQp& qp, std::span<double> x) {
       // d = J' n_p, split at q into d1 (active part) and d2.
       double d1_sq = 0.0;
       double d2_sq = 0.0;
-      for (int i = 0; i < n; ++i) d_[i] = dot(&j_[i * n], np_.data(), n);
+      for (int i = 0; i < n; ++i) {  // over n_p's nonzeros, as row_dot
+        const double* col = &j_[i * n];
+        double s = 0.0;
+        for (int k = 0; k < p_nnz; ++k) s += col[p_cols[k]] * np_[p_cols[k]];
+        d_[i] = s;
+      }
       for (int i = 0; i < q_; ++i) d1_sq += d_[i] * d_[i];
       std::fill(z_.begin(), z_.begin() + n, 0.0);
       for (int i = q_; i < n; ++i) {

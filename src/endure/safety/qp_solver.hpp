@@ -68,6 +68,8 @@ class QpSolver {
   bool factor_hessian(const DenseQp& qp);
   void init_scaled_identity(int n, double c);
   QpResult iterate(const DenseQp& qp, std::span<double> x);
+  void index_rows(const DenseQp& qp);
+  double row_dot(const DenseQp& qp, int j, const double* x) const;
   int most_violated(const DenseQp& qp, std::span<const double> x) const;
   void add_constraint(int p, double u_p);
   void drop_constraint(int k);
@@ -88,6 +90,10 @@ class QpSolver {
   std::vector<double> u_;      // multipliers of the active rows
   std::vector<int> active_;    // active row indices
   std::vector<unsigned char> is_active_;  // 1 for rows in the active set
+  // A's nonzero columns, row by row (row j: row_cols_[row_start_[j] .. row_start_[j + 1])):
+  // a barrier row touches 2 or 4 of the 2 N variables, so products with rows skip the zeros.
+  std::vector<int> row_start_;
+  std::vector<int> row_cols_;
 };
 
 }  // namespace endure
