@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <functional>
+#include <utility>
+#include <vector>
 
 #include "endure/core/rng.hpp"
 
@@ -73,6 +75,101 @@ TEST(Hungarian, LeavesARowUnassignedRatherThanUseAForbiddenPairOrANegativeWeight
 TEST(Hungarian, MoreRowsThanColumnsGivesEachColumnToItsBestRow) {
   const std::vector<double> w{1.0, 2.0, 5.0};  // 3 rows, 1 column
   EXPECT_EQ(max_weight_assignment(3, 1, w), (std::vector<std::int64_t>{-1, -1, 0}));
+}
+
+// The listed (finite) pairs of a dense matrix, row by row, in a shuffled column order.
+SparseCandidates sparse_of(std::size_t rows, std::size_t cols, const std::vector<double>& w,
+                           Rng& rng) {
+  SparseCandidates pairs;
+  pairs.cols = cols;
+  std::vector<std::size_t> order(cols);
+  for (std::size_t r = 0; r < rows; ++r) {
+    for (std::size_t c = 0; c < cols; ++c) order[c] = c;
+    for (std::size_t c = cols; c > 1; --c) std::swap(order[c - 1], order[rng() % c]);
+    for (std::size_t c : order)
+      if (std::isfinite(w[r * cols + c])) pairs.add(c, w[r * cols + c]);
+    pairs.end_row();
+  }
+  return pairs;
+}
+
+TEST(HungarianSparse, MatchesBruteForceAndTheDenseSolverOnSmallRandomMatrices) {
+  Rng rng(11, RngPurpose::kPolicy);
+  for (int trial = 0; trial < 600; ++trial) {
+    const auto rows = static_cast<std::size_t>(1 + rng() % 5);
+    const auto cols = static_cast<std::size_t>(1 + rng() % 5);
+    std::vector<double> w(rows * cols);
+    for (double& x : w) x = rng.bernoulli(0.4) ? kForbiddenPair : rng.uniform(-20.0, 60.0);
+    const auto sparse = max_weight_assignment_sparse(sparse_of(rows, cols, w, rng));
+    ASSERT_TRUE(is_valid(cols, w, sparse)) << "trial " << trial;
+    EXPECT_NEAR(assignment_weight(cols, w, sparse), brute_force_best(rows, cols, w), 1e-9)
+        << "trial " << trial;
+    EXPECT_EQ(sparse, max_weight_assignment(rows, cols, w)) << "trial " << trial;
+  }
+}
+
+TEST(HungarianSparse, GivesTheDenseAssignmentWhereManyOptimaTie) {
+  // Small integer weights: many optimal assignments of equal total; the two solvers must pick
+  // the same one (the dense solver's tie rule), not merely one of the same total.
+  Rng rng(12, RngPurpose::kPolicy);
+  int ties_seen = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const auto rows = static_cast<std::size_t>(1 + rng() % 8);
+    const auto cols = static_cast<std::size_t>(1 + rng() % 8);
+    std::vector<double> w(rows * cols);
+    for (double& x : w)
+      x = rng.bernoulli(0.3) ? kForbiddenPair : static_cast<double>(rng() % 3) - 1.0;
+    const auto dense = max_weight_assignment(rows, cols, w);
+    const auto sparse = max_weight_assignment_sparse(sparse_of(rows, cols, w, rng));
+    EXPECT_EQ(sparse, dense) << "trial " << trial << " (" << rows << "x" << cols << ")";
+    if (rows <= 5 && cols <= 5) {
+      // A tie: some other valid assignment reaches the same total (swap two rows' columns).
+      for (std::size_t a = 0; a < rows && ties_seen < 1000; ++a)
+        for (std::size_t b = a + 1; b < rows; ++b) {
+          auto other = dense;
+          std::swap(other[a], other[b]);
+          if (other != dense && is_valid(cols, w, other) &&
+              assignment_weight(cols, w, other) == assignment_weight(cols, w, dense))
+            ++ties_seen;
+        }
+    }
+  }
+  EXPECT_GT(ties_seen, 20) << "the instances must contain ties for this test to mean anything";
+}
+
+TEST(HungarianSparse, GivesTheDenseAssignmentOnLargeSparseInstances) {
+  // Robots and sites on a line, each robot allowed the sites within a few places of it, as the
+  // energy reach allows in the centralized policy; weights shifted as the policy shifts them.
+  Rng rng(13, RngPurpose::kPolicy);
+  for (int trial = 0; trial < 20; ++trial) {
+    const auto rows = static_cast<std::size_t>(50 + rng() % 150);
+    const auto cols = static_cast<std::size_t>(50 + rng() % 150);
+    std::vector<double> w(rows * cols, kForbiddenPair);
+    for (std::size_t r = 0; r < rows; ++r) {
+      const double at =
+          static_cast<double>(r) * static_cast<double>(cols) / static_cast<double>(rows);
+      for (std::size_t c = 0; c < cols; ++c)
+        if (std::abs(static_cast<double>(c) - at) < 4.0 && !rng.bernoulli(0.2))
+          w[r * cols + c] = 1000.0 + rng.uniform(-5.0, 5.0);
+    }
+    const auto dense = max_weight_assignment(rows, cols, w);
+    const auto sparse = max_weight_assignment_sparse(sparse_of(rows, cols, w, rng));
+    EXPECT_EQ(sparse, dense) << "trial " << trial;
+    EXPECT_EQ(assignment_weight(cols, w, sparse), assignment_weight(cols, w, dense));
+  }
+}
+
+TEST(HungarianSparse, EmptyProblemsAndRowsWithoutPairs) {
+  SparseCandidates none;
+  EXPECT_TRUE(max_weight_assignment_sparse(none).empty());
+  SparseCandidates lonely;
+  lonely.cols = 2;
+  lonely.end_row();  // row 0: no pair
+  lonely.add(1, 3.0);
+  lonely.end_row();
+  lonely.add(1, -1.0);  // negative: better left unassigned
+  lonely.end_row();
+  EXPECT_EQ(max_weight_assignment_sparse(lonely), (std::vector<std::int64_t>{-1, 1, -1}));
 }
 
 TEST(Hungarian, EmptyMatrices) {

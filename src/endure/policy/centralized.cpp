@@ -5,8 +5,9 @@
 //       service, free stations, its rank by energy, and the charging still owed at each station;
 //   (2) the idle robots without a charge order (and robots whose treasure became unaffordable)
 //       get an optimal assignment to the free treasures on U_ij over feasible pairs. Weights are
-//       U_ij plus a shift larger than any spread of totals, so the Hungarian method first keeps
-//       the most robots busy (as energy-aware does: any feasible task beats idling, even one of
+//       U_ij plus a shift larger than any spread of totals, so the assignment (the Hungarian
+//       method's, solved on the feasible pairs only: max_weight_assignment_sparse) first keeps the
+//       most robots busy (as energy-aware does: any feasible task beats idling, even one of
 //       negative utility) and then maximises total utility;
 //   (3) deadlocks (paper Sec. 2.3) by energy-aware's rule on the true poses: two moving robots
 //       closer than deadlock_distance_m for deadlock_time_s, neither of which moved
@@ -275,24 +276,27 @@ void CentralizedPolicy::assign_treasures(const PolicyView& view,
     column[j] = static_cast<std::int64_t>(free.size());
     free.push_back(j);
   }
-  std::vector<double> weights(pool.size() * free.size(), kForbiddenPair);
+  // The feasible pairs only (each robot's options are the sites within its energy reach): the
+  // sparse solver gives the dense Hungarian method's assignment on them.
+  SparseCandidates pairs;
+  pairs.cols = free.size();
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t a = 0; a < pool.size(); ++a) {
     for (const TreasureOption& o : options_[pool[a]]) {
       const std::int64_t b = column[o.treasure.index()];
       if (!o.feasible || b < 0) continue;
-      weights[a * free.size() + static_cast<std::size_t>(b)] = o.utility;
+      pairs.add(static_cast<std::size_t>(b), o.utility);
       lo = std::min(lo, o.utility);
       hi = std::max(hi, o.utility);
     }
+    pairs.end_row();
   }
   if (lo <= hi) {
     // One more busy robot must outweigh any gain in utility among the others.
     const double shift = (hi - lo) * static_cast<double>(pool.size()) + 1.0 - lo;
-    for (double& w : weights)
-      if (std::isfinite(w)) w += shift;
+    for (double& w : pairs.weights) w += shift;
   }
-  const std::vector<std::int64_t> match = max_weight_assignment(pool.size(), free.size(), weights);
+  const std::vector<std::int64_t> match = max_weight_assignment_sparse(pairs);
   ++assignments_solved_;
   for (std::size_t a = 0; a < pool.size(); ++a) {
     const std::size_t i = pool[a];
