@@ -35,12 +35,22 @@ void RecordBook::publish(const RobotRecord& record) {
   mine.record = record;
   mine.record.version = version;
   mine.record.hops = 0;
-  mine.fresh = true;
+  mark_fresh(mine);
 }
 
 void RecordBook::forget_before(std::int64_t stamp) {
-  std::erase_if(held_,
-                [&](const HeardRecord& e) { return e.about != self_ && e.record.stamp < stamp; });
+  if (oldest_stamp_bound_ >= stamp) return;  // nothing it holds is that old
+  std::int64_t oldest = std::numeric_limits<std::int64_t>::max();
+  std::erase_if(held_, [&](const HeardRecord& e) {
+    if (e.about == self_) return false;
+    if (e.record.stamp < stamp) {
+      fresh_count_ -= e.fresh ? 1 : 0;
+      return true;
+    }
+    oldest = std::min(oldest, e.record.stamp);
+    return false;
+  });
+  oldest_stamp_bound_ = oldest;
 }
 
 void RecordBook::watch_claims(std::int64_t fresh_from_stamp) {
@@ -61,10 +71,14 @@ void RecordBook::take(HeardRecord& mine, const RobotRecord& record) {
       (old.stamp < fresh_from_stamp_ && record.stamp >= fresh_from_stamp_))
     claim_news_ = true;
   mine.record = record;
-  mine.fresh = true;
+  mark_fresh(mine);
+  // A robot's later versions never carry an earlier stamp, so only a new entry lowers the least.
+  oldest_stamp_bound_ = std::min(oldest_stamp_bound_, record.stamp);
 }
 
 void RecordBook::collect_fresh(std::vector<SentRecord>& out) {
+  if (fresh_count_ == 0) return;  // most books in a late round: nothing new to forward
+  fresh_count_ = 0;
   for (HeardRecord& e : held_) {
     if (!e.fresh) continue;
     e.fresh = false;

@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -90,9 +91,17 @@ class RecordBook {
   HeardRecord& entry(std::size_t about);
   /// The entry takes `record` (fresher than the held one), noting claim news.
   void take(HeardRecord& mine, const RobotRecord& record);
+  /// The entry must be forwarded.
+  void mark_fresh(HeardRecord& mine) {
+    fresh_count_ += mine.fresh ? 0 : 1;
+    mine.fresh = true;
+  }
 
   std::int32_t self_;
   std::vector<HeardRecord> held_;  ///< by robot id
+  std::size_t fresh_count_ = 0;    ///< entries it must still forward
+  /// At most the least stamp of the others' records held, so forget_before() can skip its scan.
+  std::int64_t oldest_stamp_bound_ = std::numeric_limits<std::int64_t>::max();
   bool claim_news_ = true;
   std::int64_t fresh_from_stamp_ = 0;
 };
