@@ -108,6 +108,7 @@ void EnergyAwareAgent::start_iteration(const AgentView& view) {
   fallback_station_ = static_cast<std::int32_t>(view.scenario.nearest_station(p).index());
   station_fallback_ = !plan_all_stations_ &&
                       !plans_with(view, StationId{static_cast<std::size_t>(fallback_station_)});
+  station_ = best_station(view);
   recharge_ = recharge_inputs(view);
   wait_pct_ = recharge_.wait_pct;
   // A loaded robot and one with a charge task neither bid nor plan a charge from the options:

@@ -102,7 +102,7 @@ class EnergyAwareAgent {
   StationId home_station(const AgentView& view) const;
   /// Where it parks beside station s: off the way of the robots bound for it.
   Vec2 park_spot(const AgentView& view, StationId s) const;
-  /// Algorithm 1's inputs from what it knows (any_feasible_task left true).
+  /// Algorithm 1's inputs from what it knows (any_feasible_task left true), with station_ set.
   RechargeInputs recharge_inputs(const AgentView& view) const;
   /// Expected wait at each station it plans with that some record is bound for, by its records
   /// (the others: none); valid until the next call on this thread.
@@ -147,7 +147,10 @@ class EnergyAwareAgent {
   double claim_utility_ = 0.0;
   double wait_pct_ = 0.0;    ///< energy the shortest expected station wait would cost
   RechargeInputs recharge_;  ///< this iteration's planner inputs (any_feasible_task unset)
-  bool bidding_ = false;     ///< takes part in this iteration's auction
+  /// best_station() of this iteration's start: its inputs (records, reach, stations' status)
+  /// do not change until the exchange rounds, so begin() asks once.
+  StationChoice station_;
+  bool bidding_ = false;  ///< takes part in this iteration's auction
   /// Scratch of auction_step: the fresh claims of others it heard, by site, best bid first.
   struct HeardClaim {
     std::int32_t site;

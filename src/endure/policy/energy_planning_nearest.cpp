@@ -234,7 +234,9 @@ StationChoice cheapest_station_nearest_first(
   double best_cost = std::numeric_limits<double>::infinity();
   double inner_m = -1.0;  // every station within it is visited (-1: none yet)
   std::size_t seen = 0;
-  const double first_m = 2.0 * std::sqrt((def.arena.x_max_m - def.arena.x_min_m) *
+  // The first ring holds about two stations on average: the nearest one is usually the
+  // cheapest, and a ring much wider than it costs a station_cost() per station inside.
+  const double first_m = 0.8 * std::sqrt((def.arena.x_max_m - def.arena.x_min_m) *
                                          (def.arena.y_max_m - def.arena.y_min_m) /
                                          static_cast<double>(std::max<std::size_t>(1, count)));
   while (seen < count && inner_m < within_m) {

@@ -195,7 +195,7 @@ RechargeInputs EnergyAwareAgent::recharge_inputs(const AgentView& view) const {
   in.free_stations = in.stations;
   for (const std::int32_t s : station_busy)
     if (view.stations_in_service[static_cast<std::size_t>(s)]) --in.free_stations;
-  const StationChoice station = best_station(view);
+  const StationChoice station = station_;  // best_station(view), asked at the start
   in.to_station_pct = station.travel_pct;
   const double queue_wait = station.wait_iterations;
   in.estimates = tracker_.estimates;
@@ -244,7 +244,7 @@ void EnergyAwareAgent::maybe_recharge(const AgentView& view, Command& command) {
 
   // The station that costs least to reach and wait at. A planned (not forced) charge only
   // goes where nobody else is bound: that free station is why its turn came; else it parks.
-  const StationChoice station = best_station(view);
+  const StationChoice station = station_;       // best_station(view), asked at the start
   if (!station.station.valid()) return park();  // every station out of service
   if (!d.forced && station.wait_iterations > 0.0) return park();
   const StationId best = station.station;
@@ -297,8 +297,8 @@ void EnergyAwareAgent::abandon_if_stranded(const AgentView& view, Command& comma
           params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
           speed, def.dt_s, false) +
       def.policy.arrival_reserve_pct;
-  const StationChoice station = best_station(view);
-  if (!station.station.valid()) return;  // every station out of service: keep the load
+  const StationChoice station = station_;  // best_station(view), asked at the start
+  if (!station.station.valid()) return;    // every station out of service: keep the load
   const double must_leave_pct = station.travel_pct + def.policy.arrival_reserve_pct +
                                 station.wait_iterations * params.static_drain_pct + kParkMarginPct;
   if (view.own.energy_pct >= finish_pct || view.own.energy_pct > must_leave_pct) return;
