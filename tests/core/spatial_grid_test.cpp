@@ -174,3 +174,33 @@ TEST(SpatialGridNearest, EqualsTheLinearScanIncludingTiesAndFarQueries) {
 
 }  // namespace
 }  // namespace endure
+
+namespace endure {
+namespace {
+
+// for_each_neighbor() gives the points within the radius, each once, for few points (tested
+// one by one) and many (the cell walk) alike, and visits them in the grid's cell order.
+TEST(SpatialGridNeighbors, AreThePointsWithinTheRadiusForFewAndManyPoints) {
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> coord(-4.0, 4.0);
+  for (std::size_t n = 1; n <= 2 * SpatialGrid::kScanAllPoints + 3; ++n) {
+    std::vector<Vec2> points;
+    for (std::size_t i = 0; i < n; ++i) points.push_back({coord(rng), coord(rng)});
+    SpatialGrid grid(1.0);
+    grid.build(points);
+    for (int q = 0; q < 100; ++q) {
+      const Vec2 p{coord(rng) * 1.5, coord(rng) * 1.5};
+      const double radius_m = q % 10 == 0 ? points[0].x - p.x : 0.5 + 0.05 * q;
+      std::vector<std::size_t> seen, expected;
+      grid.for_each_neighbor(p, radius_m, [&](std::size_t i) { seen.push_back(i); });
+      for (std::size_t i = 0; i < n; ++i)
+        if (radius_m >= 0.0 && norm_sq(points[i] - p) <= radius_m * radius_m) expected.push_back(i);
+      std::vector<std::size_t> sorted = seen;
+      std::sort(sorted.begin(), sorted.end());
+      EXPECT_EQ(sorted, expected) << n << " points, query " << q;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace endure

@@ -138,6 +138,13 @@ std::size_t SpatialGrid::nearest(Vec2 p) const {
       best_sq = d_sq;
     }
   };
+  if (size() <= kScanAllPoints) {
+    for (std::size_t k = 0; k < size(); ++k) {
+      const Vec2 d = cell_points_[k] - p;
+      consider(static_cast<std::size_t>(sorted_[k]), d.x * d.x + d.y * d.y);
+    }
+    return best;
+  }
   // Every point within the radius is visited, so once one is found the nearest of them is the
   // nearest of all. The radius doubles from one cell; at the distance to the grid's farthest
   // corner it covers every point.

@@ -57,6 +57,9 @@ class SpatialGrid {
   /// size() must be > 0.
   std::size_t nearest(Vec2 p) const;
 
+  /// Up to this many points, queries test every point instead of walking cells.
+  static constexpr std::size_t kScanAllPoints = 8;
+
  private:
   template <class PointAt>
   void fill_cells(std::size_t n, PointAt point_at);
@@ -140,6 +143,23 @@ template <class F>
 void SpatialGrid::for_each_neighbor(Vec2 p, double radius_m, F&& f) const {
   if (size() == 0 || !(radius_m >= 0.0)) return;
   const double r2 = radius_m * radius_m;
+  const auto visit = [&](std::int32_t k) {
+    const std::size_t i = static_cast<std::size_t>(sorted_[k]);
+    const Vec2 d = cell_points_[k] - p;
+    const double d2 = d.x * d.x + d.y * d.y;
+    if (d2 > r2) return;
+    if constexpr (std::is_invocable_v<F&, std::size_t, double>) {
+      f(i, d2);
+    } else {
+      f(i);
+    }
+  };
+  // A few points: every one is tested, in cell order, which calls f as the cell walk below
+  // does (a point outside the walk's box is farther than radius_m), for less than the walk.
+  if (size() <= kScanAllPoints) {
+    for (std::int32_t k = 0; k < static_cast<std::int32_t>(size()); ++k) visit(k);
+    return;
+  }
   // The box is a hair wider than the radius so rounding cannot drop a point exactly radius_m
   // away; it is clamped to the grid because no point lies outside it.
   const double box_m = radius_m * (1.0 + 1e-9) + 1e-12;
@@ -150,17 +170,7 @@ void SpatialGrid::for_each_neighbor(Vec2 p, double radius_m, F&& f) const {
   for (std::int64_t cy = y_lo; cy <= y_hi; ++cy) {
     for (std::int64_t cx = x_lo; cx <= x_hi; ++cx) {
       const std::int64_t c = cy * nx_ + cx;
-      for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-        const std::size_t i = static_cast<std::size_t>(sorted_[k]);
-        const Vec2 d = cell_points_[k] - p;
-        const double d2 = d.x * d.x + d.y * d.y;
-        if (d2 > r2) continue;
-        if constexpr (std::is_invocable_v<F&, std::size_t, double>) {
-          f(i, d2);
-        } else {
-          f(i);
-        }
-      }
+      for (std::int32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) visit(k);
     }
   }
 }
