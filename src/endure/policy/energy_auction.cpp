@@ -41,7 +41,8 @@ bool EnergyAwareAgent::is_bidding(const AgentView& view) const {
   if (view.own.task.kind == Task::Kind::kTreasure) return true;
   if (view.own.task.kind != Task::Kind::kNone || view.own.detour == Detour::kReconnect)
     return false;
-  return !view.scenario.def().policy.connectivity_maintenance || closest_unheard(view) < 0;
+  return !view.scenario.def().policy.connectivity_maintenance ||
+         reconnector_.closest_unheard(view, book_, self_) < 0;
 }
 
 bool EnergyAwareAgent::auction_step(const AgentView& view) {

@@ -29,7 +29,7 @@ EnergyAwareAgent::EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed
       book_(self),
       bound_(bound),
       station_counter_(std::move(station_counter)),
-      noise_(noise) {
+      deadlocks_(noise) {
   tracker_.estimates = seed_estimates;
 }
 
@@ -156,15 +156,15 @@ Command EnergyAwareAgent::finish(const AgentView& view, Command begun) {
     command = Command::fetch(claim_);
   else if (!claim_.valid() && holds_world_claim)
     command = Command::release();
-  detect_deadlock(view, command);
-  maintain_connectivity(view, command);
+  deadlock_with_ = deadlocks_.check(view, book_, self_, command);
+  reconnector_.maintain(view, book_, self_, claim_.valid(), command);
   return command;
 }
 
 void EnergyAwareAgent::add_counters(PolicyCounters& total) const {
   total["claim_changes"] += static_cast<double>(claim_changes_);
   total["self_assignments"] += static_cast<double>(self_assignments_);
-  total["reconnections"] += static_cast<double>(reconnections_started_);
+  total["reconnections"] += static_cast<double>(reconnector_.reconnections_started());
   total["planned_recharges"] += static_cast<double>(planned_recharges_);
   total["forced_recharges"] += static_cast<double>(forced_recharges_);
   total["station_yields"] += static_cast<double>(yields_);

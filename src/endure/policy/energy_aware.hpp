@@ -6,8 +6,8 @@
 //
 // The agent's parts, one file each: energy_aware.cpp (an iteration's phases and bookkeeping),
 // energy_recharge.cpp (the recharge advisor: stations, queues, parking, Algorithm 1's inputs),
-// energy_auction.cpp (scoring and bidding), energy_deadlock.cpp (detection, escape, and the
-// world's count of deadlocks resolved), energy_connectivity.cpp (reconnecting).
+// energy_auction.cpp (scoring and bidding), energy_deadlock.cpp (the world's count of deadlocks
+// resolved); detection, escape and reconnecting are agent_rules.cpp's, shared with other agents.
 #pragma once
 
 #include <cstdint>
@@ -18,34 +18,17 @@
 #include "endure/core/rng.hpp"
 #include "endure/policy/agent.hpp"
 #include "endure/policy/agent_host.hpp"
+#include "endure/policy/agent_rules.hpp"
 #include "endure/policy/energy_planning.hpp"
 #include "endure/policy/robot_records.hpp"
 
 namespace endure {
-
-/// Records older than this many iterations are not trusted for claims or station plans: the
-/// robot that wrote them may have moved on, died or been cut off.
-inline constexpr std::int64_t kStaleRecordIterations = 30;
-/// With a record horizon (comms.record_horizon_hops > 0), records older than this are forgotten,
-/// so an agent holds what it heard in the last 10 s near it, not everyone it ever met. Longer
-/// than kStaleRecordIterations: connectivity maintenance drives back to robots no longer heard.
-inline constexpr std::int64_t kForgetIterations = 10 * kStaleRecordIterations;
 
 /// Iterations a robot leaving the pad takes to clear it for the next one (about 0.15 m at
 /// cruise); the next robot's drive from its slot is counted on top.
 inline constexpr double kPadClearIterations = 30.0;
 /// Robots within this distance (m) of a station count as living off it.
 inline constexpr double kResidentRadiusM = 0.8;
-
-/// A record recent enough to trust.
-inline bool is_fresh(const RobotRecord& rec, std::int64_t now) {
-  return rec.stamp >= 0 && now - rec.stamp <= kStaleRecordIterations;
-}
-
-/// A record whose writer was alive and had energy when it wrote it.
-inline bool is_believed_alive(const RobotRecord& rec) {
-  return rec.stamp >= 0 && rec.state != RobotState::kDead && rec.energy_pct > 0.0;
-}
 
 /// A station some record is bound for, and the wait (iterations) its robots add up to there.
 struct StationWait {
@@ -82,12 +65,6 @@ class EnergyAwareAgent {
   std::int32_t deadlock_with() const { return deadlock_with_; }
 
  private:
-  /// A robot too close to this one, and the iteration it came too close.
-  struct CloseSince {
-    std::int32_t robot;
-    std::int64_t since;
-  };
-
   RobotRecord own_record(const AgentView& view) const;
   void start_iteration(const AgentView& view);
   bool fresh(std::size_t k, std::int64_t now) const { return is_fresh(book_.known(k), now); }
@@ -123,12 +100,6 @@ class EnergyAwareAgent {
   /// Whether treasure j is within reach and feasible.
   bool feasible(TreasureId j) { return sites_.option(j) != nullptr; }
 
-  // Deadlocks (energy_deadlock.cpp) and connectivity (energy_connectivity.cpp).
-  void detect_deadlock(const AgentView& view, Command& command);
-  /// The closest robot it believes alive but has not heard from lately, or -1.
-  std::int32_t closest_unheard(const AgentView& view) const;
-  void maintain_connectivity(const AgentView& view, Command& command);
-
   std::size_t self_;
   RecordBook book_;
   EstimateTracker tracker_;
@@ -158,22 +129,12 @@ class EnergyAwareAgent {
     double bid_utility;
   };
   std::vector<HeardClaim> claims_;
-  std::vector<CloseSince> near_;         ///< scratch: robots too close this iteration
-  std::vector<CloseSince> close_since_;  ///< robots too close at its last check
+  DeadlockWatch deadlocks_;  ///< deadlock detection and escape (agent_rules.hpp)
+  Reconnector reconnector_;  ///< connectivity maintenance (agent_rules.hpp)
   std::int32_t deadlock_with_ = -1;
-  std::int32_t reconnect_target_ = -1;
-  /// Iterations it may search for reconnect_target_, and those it has spent, summed over
-  /// attempts: a search a charge interrupts resumes with what is left, not afresh.
-  std::int64_t reconnect_budget_iterations_ = 0;
-  std::int64_t reconnect_spent_iterations_ = 0;
-  Vec2 reconnect_anchor_m_;  ///< where the search last made headway (moved deadlock_distance_m)
-  std::int64_t reconnect_anchor_spent_ = 0;  ///< reconnect_spent_iterations_ then
-  bool planned_charge_ = false;              ///< its charge task is a planned one (not forced)
-  std::vector<std::int32_t> lost_;  ///< robots given up on after a failed reconnection, sorted
-  Rng noise_;
+  bool planned_charge_ = false;  ///< its charge task is a planned one (not forced)
   std::int64_t claim_changes_ = 0;
   std::int64_t self_assignments_ = 0;
-  std::int64_t reconnections_started_ = 0;
   std::int64_t planned_recharges_ = 0;
   std::int64_t forced_recharges_ = 0;
   std::int64_t yields_ = 0;

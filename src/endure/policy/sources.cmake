@@ -2,7 +2,7 @@
 list(APPEND ENDURE_SOURCES
   policy/energy_aware.cpp
   policy/energy_auction.cpp
-  policy/energy_connectivity.cpp
+  policy/agent_rules.cpp
   policy/energy_deadlock.cpp
   policy/deadlock_rules.cpp
   policy/energy_recharge.cpp
