@@ -6,6 +6,7 @@
 #include <string>
 
 #include "endure/motion/model.hpp"
+#include "endure/policy/booking.hpp"
 #include "endure/policy/cbaa.hpp"
 #include "endure/policy/centralized.hpp"
 #include "endure/policy/energy_aware.hpp"
@@ -53,6 +54,14 @@ std::vector<PolicyEntry> built_in_policies() {
         {"policy.value_weight", "policy.min_energy_pct", "policy.arrival_reserve_pct",
          "policy.recharge_planner", "policy.greedy_low_battery_pct"}},
        [](const PolicySetup& s) { return std::make_unique<CentralizedPolicy>(s.model, s.seed); }},
+      {{"booking",
+        "beyond the paper: each task planned with the charge after it, stations booked as a "
+        "shared schedule over gossip, value per unit of time and energy",
+        k,
+        {"policy.min_energy_pct", "policy.arrival_reserve_pct", "policy.deadlock_avoidance",
+         "policy.deadlock_distance_m", "policy.deadlock_time_s", "policy.deadlock_noise_rad",
+         "policy.escape_time_s", "policy.connectivity_maintenance"}},
+       [](const PolicySetup& s) { return std::make_unique<BookingPolicy>(s.model, s.seed); }},
   };
 }
 

@@ -7,7 +7,7 @@ namespace endure {
 
 namespace {
 
-static_assert(sizeof(RobotRecord) == 72, "RobotRecord: fields ordered by size, no holes");
+static_assert(sizeof(RobotRecord) == 88, "RobotRecord: fields ordered by size, no holes");
 
 // What known() answers for a robot never heard of: stamp -1.
 const RobotRecord kNeverHeard{};

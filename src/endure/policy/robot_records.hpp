@@ -22,11 +22,15 @@
 namespace endure {
 
 /// What a robot broadcasts about itself; relayed unchanged by others. Fields are ordered by
-/// size, so a record takes 72 bytes with no padding between them (agents stream their held
+/// size, so a record takes 88 bytes with no padding between them (agents stream their held
 /// records several times per iteration; at 10000 robots those lists no longer fit the caches).
 struct RobotRecord {
   std::int64_t stamp = -1;   ///< iteration the robot wrote it; -1: never heard of
   std::int64_t version = 0;  ///< publications by its robot so far: orders records of one stamp
+  /// A booked charge at `station` (the booking policy): iterations [booked_start, booked_end);
+  /// booked_start -1: none.
+  std::int64_t booked_start = -1;
+  std::int64_t booked_end = -1;
   Vec2 position_m;
   double energy_pct = 0.0;
   double bid_utility = 0.0;  ///< its utility for `claim` (paper eq. 2), for conflict resolution

@@ -14,5 +14,7 @@ list(APPEND ENDURE_SOURCES
   policy/robot_records.cpp
   policy/hungarian.cpp
   policy/cbaa.cpp
+  policy/booking.cpp
+  policy/booking_schedule.cpp
   policy/centralized.cpp
 )

@@ -1,0 +1,398 @@
+// The booking agent's iteration: (1) begin: it merges the bookings it holds into the station
+// timeline, plans its task options with the charge after each, charges if none is feasible,
+// and broadcasts its record with its booking; (2) between exchange rounds it re-bids on the
+// claims it heard (highest rate per site wins, ties: the lower id); (3) finish: its claim
+// becomes a command, then deadlock escape and connectivity (agent_rules.hpp).
+#include "endure/policy/booking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "endure/energy/energy.hpp"
+#include "endure/motion/model.hpp"
+#include "endure/motion/path_planner.hpp"
+#include "endure/scenario/scenario.hpp"
+#include "endure/world/transitions.hpp"
+#include "endure/world/world_state.hpp"
+
+namespace endure {
+
+namespace {
+
+// Squared distance, as Scenario::treasures_within() measures it.
+double dist_sq(Vec2 a, Vec2 b) {
+  const Vec2 d = a - b;
+  return d.x * d.x + d.y * d.y;
+}
+
+// The first ring's radius: about two site spacings at the scenario's site density.
+double first_ring_m(const ScenarioDef& def) {
+  const double area_m2 =
+      (def.arena.x_max_m - def.arena.x_min_m) * (def.arena.y_max_m - def.arena.y_min_m);
+  const auto sites = static_cast<double>(std::max<std::size_t>(1, def.sites.treasures.size()));
+  return 2.0 * std::sqrt(area_m2 / sites);
+}
+
+// (rate, lower id) order of bids: true if bid a beats bid b.
+bool beats(double rate_a, std::size_t id_a, double rate_b, std::size_t id_b) {
+  return rate_a > rate_b || (rate_a == rate_b && id_a < id_b);
+}
+
+}  // namespace
+
+StationBooking booking_of(const Scenario& scenario, std::size_t robot, const RobotRecord& rec,
+                          std::int64_t now) {
+  StationBooking b;
+  if (rec.booked_start < 0 || !rec.station.valid() || rec.stamp < 0 ||
+      rec.state == RobotState::kDead || now - rec.stamp > kBookingExpiryIterations)
+    return b;
+  const ScenarioDef& def = scenario.def();
+  const Vec2 pad = def.sites.stations[rec.station.index()].position_m;
+  b.robot = static_cast<std::int32_t>(robot);
+  b.station = static_cast<std::int32_t>(rec.station.index());
+  b.start = rec.booked_start;
+  b.end = rec.booked_end;
+  b.on_pad = rec.state == RobotState::kCharging;
+  b.slack_pct =
+      rec.energy_pct - travel_energy_pct(scenario.robot(robot), distance(rec.position_m, pad),
+                                         cruise_speed_mps(scenario, robot), def.dt_s, false);
+  return b;
+}
+
+void BookingOptions::start(const AgentView& view, const StationTimeline& timeline) {
+  view_ = &view;
+  timeline_ = &timeline;
+  reach_m_ = energy_reach_m(view.scenario, view.self, view.own.energy_pct);
+  radius_m_ = -1.0;
+  scored_.clear();
+}
+
+TaskChargePlan BookingOptions::score(std::size_t j) const {
+  const AgentView& v = *view_;
+  thread_local std::vector<TreasureOption> option;
+  const auto site = static_cast<std::int32_t>(j);
+  evaluate_treasure_list(v.scenario, v.planner, v.self, v.own.pose.position(), v.own.energy_pct,
+                         0.0, std::span<const std::int32_t>(&site, 1), option);
+  return plan_task_then_charge(v.scenario, v.planner, v.self, option.front(), v.own.energy_pct,
+                               v.iteration, *timeline_, kBookingMarginPct);
+}
+
+double BookingOptions::bound() const {
+  if (radius_m_ < 0.0 || view_->planner.has_obstacles())
+    return std::numeric_limits<double>::infinity();
+  const double speed = cruise_speed_mps(view_->scenario, view_->self);
+  const double trip =
+      std::max(1.0, travel_iterations(radius_m_ + min_carry_m_, speed, view_->scenario.def().dt_s));
+  const double rate = max_value_ / trip;
+  return rate + 1e-9 * (1.0 + std::abs(rate));
+}
+
+bool BookingOptions::extend() {
+  const ScenarioDef& def = view_->scenario.def();
+  if (radius_m_ >= reach_m_) return false;
+  double next_m = radius_m_ < 0.0 ? first_ring_m(def) : 2.0 * radius_m_;
+  if (view_->planner.has_obstacles() || !(next_m < reach_m_)) next_m = reach_m_;
+  const Vec2 p = view_->own.pose.position();
+  view_->scenario.treasures_within(p, next_m, ring_);
+  const double inner_sq = radius_m_ * radius_m_;
+  std::sort(ring_.begin(), ring_.end());
+  for (const std::int32_t j : ring_) {
+    if (radius_m_ >= 0.0 &&
+        dist_sq(def.sites.treasures[static_cast<std::size_t>(j)].position_m, p) <= inner_sq)
+      continue;
+    const TaskChargePlan plan = score(static_cast<std::size_t>(j));
+    if (plan.feasible) scored_.push_back(plan);
+  }
+  radius_m_ = next_m;
+  return true;
+}
+
+const TaskChargePlan* BookingOptions::plan(TreasureId j) {
+  const Vec2 site = view_->scenario.def().sites.treasures[j.index()].position_m;
+  const double d_sq = dist_sq(site, view_->own.pose.position());
+  if (d_sq > reach_m_ * reach_m_) return nullptr;
+  if (radius_m_ >= 0.0 && d_sq <= radius_m_ * radius_m_) {
+    for (const TaskChargePlan& p : scored_)
+      if (p.treasure == j) return &p;
+    return nullptr;
+  }
+  single_ = score(j.index());
+  return single_.feasible ? &single_ : nullptr;
+}
+
+BookingAgent::BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
+                           double avg_task_pct)
+    : self_(self),
+      avg_task_pct_(avg_task_pct),
+      book_(self),
+      deadlocks_(noise),
+      options_(max_value, min_carry_m) {}
+
+RobotRecord BookingAgent::own_record(const AgentView& view) const {
+  RobotRecord rec;
+  rec.stamp = view.iteration;
+  rec.position_m = view.own.pose.position();
+  rec.energy_pct = view.own.energy_pct;
+  rec.state = view.own.state;
+  rec.claim = claim_;
+  rec.bid_utility = claim_rate_;
+  if (view.own.task.kind == Task::Kind::kCharge) rec.charge_to_pct = view.own.task.charge_to_pct;
+  rec.station = booked_station_;
+  rec.booked_start = booked_start_;
+  rec.booked_end = booked_end_;
+  return rec;
+}
+
+void BookingAgent::merge_bookings(const AgentView& view) {
+  heard_.clear();
+  for (const HeardRecord& e : book_.records()) {
+    const StationBooking b =
+        booking_of(view.scenario, static_cast<std::size_t>(e.about), e.record, view.iteration);
+    if (b.station >= 0) heard_.push_back(b);
+  }
+  timeline_.rebuild(heard_, view.scenario.def().sites.stations.size(), view.iteration);
+}
+
+void BookingAgent::update_booking(const AgentView& view) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotParamsDef& params = view.scenario.robot(self_);
+  const double speed = cruise_speed_mps(view.scenario, self_);
+  const Vec2 p = view.own.pose.position();
+  const std::int64_t now = view.iteration;
+  const auto self = static_cast<std::int32_t>(self_);
+  booked_station_ = StationId{};
+  booked_start_ = booked_end_ = -1;
+  // A charge task: its slot from its arrival (now, on the pad).
+  const auto book_slot = [&](StationId s, std::int64_t arrival, double arrival_pct) {
+    const std::int64_t duration = charge_iterations(view.scenario, self_, arrival_pct);
+    booked_station_ = s;
+    booked_start_ =
+        view.own.holds_pad ? now : timeline_.earliest_start(s.index(), arrival, duration, self);
+    booked_end_ = booked_start_ + duration;
+  };
+  // A robot books the charge after its delivery when it will then hold too little for another
+  // average task above E_min.
+  const double book_below_pct = def.policy.min_energy_pct + avg_task_pct_;
+  if (begun_charge_ || view.own.task.kind == Task::Kind::kCharge) {
+    const StationId s = begun_charge_ ? pending_station_ : view.own.task.station;
+    if (!s.valid()) return;
+    const double drive_m = view.planner.path_length_m(p, def.sites.stations[s.index()].position_m);
+    const auto arrival =
+        now + static_cast<std::int64_t>(std::ceil(travel_iterations(drive_m, speed, def.dt_s)));
+    book_slot(s, arrival,
+              view.own.energy_pct - travel_energy_pct(params, drive_m, speed, def.dt_s, false));
+    return;
+  }
+  if (view.own.carrying.valid()) {
+    const Vec2 bin = def.sites.bins[view.own.bin.index()].position_m;
+    const StationId s = nearest_station(view.scenario, bin);
+    const double carry_m = view.planner.path_length_m(p, bin);
+    const double drive_m =
+        view.planner.path_length_m(bin, def.sites.stations[s.index()].position_m);
+    const double arrival_pct = view.own.energy_pct -
+                               travel_energy_pct(params, carry_m, speed, def.dt_s, true) -
+                               travel_energy_pct(params, drive_m, speed, def.dt_s, false);
+    if (arrival_pct >= book_below_pct) return;
+    book_slot(s,
+              now + static_cast<std::int64_t>(
+                        std::ceil(travel_iterations(carry_m + drive_m, speed, def.dt_s))),
+              arrival_pct);
+    return;
+  }
+  if (!claim_.valid()) return;
+  const TaskChargePlan* plan = options_.plan(claim_);
+  if (plan == nullptr) return;
+  const double arrival_pct =
+      plan->start_pct +
+      static_cast<double>(plan->charge_start - plan->arrival) * params.static_drain_pct;
+  if (arrival_pct >= book_below_pct) return;
+  booked_station_ = plan->station;
+  booked_start_ = plan->charge_start;
+  booked_end_ = plan->charge_end;
+}
+
+bool BookingAgent::is_bidding(const AgentView& view) const {
+  if (view.own.carrying.valid()) return false;
+  if (view.own.task.kind == Task::Kind::kTreasure) return true;
+  if (view.own.task.kind != Task::Kind::kNone || view.own.detour == Detour::kReconnect)
+    return false;
+  return !view.scenario.def().policy.connectivity_maintenance ||
+         reconnector_.closest_unheard(view, book_, self_) < 0;
+}
+
+void BookingAgent::charge_now(const AgentView& view, Command& command, bool forced) {
+  const TaskChargePlan plan =
+      plan_charge_now(view.scenario, view.planner, self_, view.own.pose.position(),
+                      view.own.energy_pct, view.iteration, timeline_, view.stations_in_service);
+  if (!plan.station.valid()) return;  // every station out of service
+  command = Command::charge(plan.station, view.scenario.robot(self_).battery_capacity_pct);
+  pending_station_ = plan.station;
+  claim_ = TreasureId{};
+  claim_rate_ = 0.0;
+  (forced ? forced_charges_ : charges_booked_) += 1;
+}
+
+Command BookingAgent::begin(const AgentView& view) {
+  const ScenarioDef& def = view.scenario.def();
+  if (def.comms.record_horizon_hops > 0) book_.forget_before(view.iteration - kForgetIterations);
+  deadlock_with_ = -1;
+  begun_charge_ = false;
+  merge_bookings(view);
+  Command command;
+  bidding_ = is_bidding(view);
+  if (!bidding_) {
+    claim_ = TreasureId{};
+    claim_rate_ = 0.0;
+  }
+  const RobotParamsDef& params = view.scenario.robot(self_);
+  const Task& task = view.own.task;
+  if (view.own.state == RobotState::kEscapingDeadlock || task.kind == Task::Kind::kCharge) {
+    // carries on
+  } else if (view.own.carrying.valid()) {
+    // A loaded robot slowed down may no longer afford the rest of its trip and a charge after:
+    // at the last moment it can still reach a station, it drops the load.
+    const double speed = cruise_speed_mps(view.scenario, self_);
+    const Vec2 p = view.own.pose.position();
+    const Vec2 bin = def.sites.bins[view.own.bin.index()].position_m;
+    const StationId after = nearest_station(view.scenario, bin);
+    const double finish_pct =
+        travel_energy_pct(params, view.planner.path_length_m(p, bin), speed, def.dt_s, true) +
+        travel_energy_pct(
+            params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
+            speed, def.dt_s, false) +
+        def.policy.arrival_reserve_pct;
+    if (view.own.energy_pct < finish_pct) {
+      charge_now(view, command, true);
+      if (command.kind == Command::Kind::kCharge) ++dropped_loads_;
+    }
+  } else {
+    options_.start(view, timeline_);
+    const bool any = options_.best([](const TaskChargePlan&) { return true; }) != nullptr;
+    // No task it could do and still charge after: it charges now (unless nearly full).
+    if (!any && view.own.energy_pct < params.battery_capacity_pct - kParkMarginPct)
+      charge_now(view, command, view.own.energy_pct <= def.policy.min_energy_pct);
+  }
+  begun_charge_ = command.kind == Command::Kind::kCharge;
+  update_booking(view);
+  RobotRecord rec = own_record(view);
+  if (begun_charge_) rec.state = RobotState::kGoToCharger;
+  book_.publish(rec);
+  book_.watch_claims(std::max<std::int64_t>(0, view.iteration - kStaleRecordIterations));
+  return command;
+}
+
+bool BookingAgent::auction_step(const AgentView& view) {
+  const std::int64_t now = view.iteration;
+  if (!bidding_) return false;
+  claims_.clear();
+  bool heard_anyone = false;
+  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
+    if (!is_fresh(rec, now)) return;
+    heard_anyone = true;
+    if (!rec.claim.valid() || rec.state == RobotState::kDead) return;
+    claims_.push_back({static_cast<std::int32_t>(rec.claim.index()), static_cast<std::int32_t>(k),
+                       rec.bid_utility});
+  });
+  std::sort(claims_.begin(), claims_.end(),
+            [](const HeardClaim& a, const HeardClaim& b) { return a.site < b.site; });
+  const auto allowed = [&](const TaskChargePlan& plan) {
+    const auto site = static_cast<std::int32_t>(plan.treasure.index());
+    auto it = std::lower_bound(claims_.begin(), claims_.end(), site,
+                               [](const HeardClaim& c, std::int32_t j) { return c.site < j; });
+    for (; it != claims_.end() && it->site == site; ++it)
+      if (beats(it->bid, static_cast<std::size_t>(it->robot), plan.rate, self_)) return false;
+    return true;
+  };
+  const TreasureId before = claim_;
+  claim_rate_ = 0.0;
+  if (claim_.valid()) {
+    const TaskChargePlan* held = options_.plan(claim_);
+    if (held == nullptr || !allowed(*held))
+      claim_ = TreasureId{};
+    else
+      claim_rate_ = held->rate;
+  }
+  if (!claim_.valid()) {
+    const TaskChargePlan* best = options_.best(allowed);
+    if (best != nullptr) {
+      claim_ = best->treasure;
+      claim_rate_ = best->rate;
+      if (!heard_anyone) ++self_assignments_;
+    }
+  }
+  if (claim_ != before) ++claim_changes_;
+  return claim_ != before;
+}
+
+bool BookingAgent::rebid(const AgentView& view) {
+  if (begun_charge_ || !book_.take_claim_news() || !auction_step(view)) return false;
+  update_booking(view);
+  book_.publish(own_record(view));
+  return true;
+}
+
+Command BookingAgent::finish(const AgentView& view, Command begun) {
+  Command command = begun;
+  if (command.kind != Command::Kind::kKeep) return command;
+  const Task& task = view.own.task;
+  const bool holds_world_claim = task.kind == Task::Kind::kTreasure && !view.own.carrying.valid();
+  if (claim_.valid() && !(holds_world_claim && task.treasure == claim_))
+    command = Command::fetch(claim_);
+  else if (!claim_.valid() && holds_world_claim)
+    command = Command::release();
+  deadlock_with_ = deadlocks_.check(view, book_, self_, command);
+  reconnector_.maintain(view, book_, self_, claim_.valid(), command);
+  return command;
+}
+
+void BookingAgent::add_counters(PolicyCounters& total) const {
+  total["claim_changes"] += static_cast<double>(claim_changes_);
+  total["self_assignments"] += static_cast<double>(self_assignments_);
+  total["reconnections"] += static_cast<double>(reconnector_.reconnections_started());
+  total["booked_charges"] += static_cast<double>(charges_booked_);
+  total["forced_recharges"] += static_cast<double>(forced_charges_);
+  total["dropped_loads"] += static_cast<double>(dropped_loads_);
+}
+
+namespace {
+
+// The highest site value and the shortest straight carry leg of `scenario`.
+std::pair<double, double> site_bounds(const Scenario& scenario) {
+  const ScenarioDef& def = scenario.def();
+  double max_value = 0.0;
+  double min_carry_m = def.sites.treasures.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
+    max_value = std::max(max_value, def.sites.treasures[j].value);
+    min_carry_m = std::min(min_carry_m, scenario.treasure_carry_m(j));
+  }
+  return {max_value, min_carry_m};
+}
+
+}  // namespace
+
+BookingPolicy::BookingPolicy(const Model& model, std::uint64_t seed)
+    : AgentHost("booking", model, seed,
+                [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
+                 bounds = site_bounds(model.scenario()), seed](std::size_t i) {
+                  return BookingAgent(i, Rng(seed, RngPurpose::kDeadlockNoise, i), bounds.first,
+                                      bounds.second, seeds[i].avg_task_energy_pct);
+                }) {}
+
+void BookingPolicy::observe(const PolicyView& view, const std::vector<Command>&) {
+  detections_.clear();
+  for (std::size_t i = 0; i < view.world.robots.size(); ++i) {
+    const std::int32_t k = agent(i).deadlock_with();
+    if (!view.world.robots.alive[i] || k < 0) continue;
+    const auto me = static_cast<std::int32_t>(i);
+    detections_.emplace_back(std::min(me, k), std::max(me, k));
+  }
+  deadlocks_.observe(view, detections_);
+}
+
+void BookingPolicy::add_world_counters(PolicyCounters& total) const {
+  total["deadlocks_detected"] = static_cast<double>(deadlocks_.detected());
+  total["deadlocks_resolved"] = static_cast<double>(deadlocks_.resolved());
+}
+
+}  // namespace endure

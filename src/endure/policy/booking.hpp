@@ -1,0 +1,169 @@
+// The booking policy: a distributed policy beyond the paper. Each robot plans its next task
+// together with the charge it will need after it, and the stations are booked as a shared
+// schedule agreed over the same message network (docs/booking.md).
+//   - Every record carries its robot's booking (station, [start, end) in iterations). Each
+//     agent merges the bookings it holds into a per-station timeline (StationTimeline,
+//     booking_schedule.hpp): the robot on the pad first, then less slack first, then the lower
+//     id; bookings of robots silent for kBookingExpiryIterations expire.
+//   - A task is feasible only if the robot can fetch and deliver it, reach the station nearest
+//     the bin and start a charge there, in the first slot the timeline leaves free, with the
+//     arrival reserve. Its utility is value per iteration of what it costs: the trip's time, its
+//     energy as charging time at the station's net rate, and its share of the station drive and
+//     wait (plan_task_then_charge). No weight to tune: value and time are the scenario's own.
+//   - Tasks are allocated by the paper's auction rule (highest bid wins a site, ties: lower
+//     id) on those rates; with no feasible task a robot charges at the station whose free slot
+//     it reaches first (plan_charge_now).
+//   - Deadlock escape and connectivity maintenance are energy-aware's (agent_rules.hpp).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "endure/core/rng.hpp"
+#include "endure/policy/agent.hpp"
+#include "endure/policy/agent_host.hpp"
+#include "endure/policy/agent_rules.hpp"
+#include "endure/policy/booking_schedule.hpp"
+#include "endure/policy/energy_aware.hpp"
+#include "endure/policy/energy_planning.hpp"
+#include "endure/policy/robot_records.hpp"
+
+namespace endure {
+
+/// A booking whose record is older than this many iterations has expired: its robot has been
+/// silent for 4 s (cut off, failed or dead), and the slot is free again.
+inline constexpr std::int64_t kBookingExpiryIterations = 4 * kStaleRecordIterations;
+
+/// Energy (pct) a task plan keeps on top of the arrival reserve when its charge starts: what
+/// the barrier's detours and a deadlock escape or two may cost on the way.
+inline constexpr double kBookingMarginPct = 2.0;
+
+/// The booking of `rec` (about robot `robot`) as the timeline takes it: slack is its energy
+/// less the straight drive to the booked station; none (station -1) if it books nothing, is dead
+/// or has been silent for kBookingExpiryIterations.
+StationBooking booking_of(const Scenario& scenario, std::size_t robot, const RobotRecord& rec,
+                          std::int64_t now);
+
+/// The treasure sites one booking agent scores, nearest first: ring by ring (radius doubling)
+/// up to its energy reach, until no site beyond the rings could beat the best plan found (its
+/// rate is at most the highest value over the trip time of the ring radius plus the shortest
+/// carry). With obstacles every site within reach is scored at once.
+class BookingOptions {
+ public:
+  /// The scenario's bound: its highest site value and shortest straight carry leg.
+  BookingOptions(double max_value, double min_carry_m)
+      : max_value_(max_value), min_carry_m_(min_carry_m) {}
+  void start(const AgentView& view, const StationTimeline& timeline);
+  /// The feasible plan of the highest rate (ties: lower site) that `allowed(plan)` accepts.
+  template <class Allowed>
+  const TaskChargePlan* best(Allowed&& allowed);
+  /// The feasible plan of site j, or null (scores it if it lies beyond the rings scored).
+  const TaskChargePlan* plan(TreasureId j);
+
+ private:
+  bool extend();
+  double bound() const;
+  TaskChargePlan score(std::size_t j) const;
+
+  const AgentView* view_ = nullptr;
+  const StationTimeline* timeline_ = nullptr;
+  double reach_m_ = 0.0;
+  double radius_m_ = -1.0;
+  double max_value_ = 0.0;
+  double min_carry_m_ = 0.0;
+  std::vector<TaskChargePlan> scored_;   ///< feasible plans of the sites within radius_m_
+  std::vector<std::int32_t> ring_;       ///< scratch
+  std::vector<TreasureOption> options_;  ///< scratch
+  TaskChargePlan single_;
+};
+
+template <class Allowed>
+const TaskChargePlan* BookingOptions::best(Allowed&& allowed) {
+  for (;;) {
+    const TaskChargePlan* found = nullptr;
+    for (const TaskChargePlan& p : scored_)
+      if ((found == nullptr || p.rate > found->rate ||
+           (p.rate == found->rate && p.treasure < found->treasure)) &&
+          allowed(p))
+        found = &p;
+    if (found != nullptr && found->rate > bound()) return found;
+    if (!extend()) return found;
+  }
+}
+
+/// One robot's mind under the booking policy.
+class BookingAgent {
+ public:
+  using Item = SentRecord;
+
+  /// `max_value` and `min_carry_m`: the scenario's highest site value and shortest straight
+  /// carry leg (BookingOptions); `avg_task_pct` the robot's seed_estimates() task energy.
+  BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
+               double avg_task_pct);
+
+  Command begin(const AgentView& view);
+  void collect(std::vector<SentRecord>& out) { book_.collect_fresh(out); }
+  void receive(std::span<const SentRecord> message) { book_.learn(message); }
+  bool rebid(const AgentView& view);
+  Command finish(const AgentView& view, Command begun);
+  void add_counters(PolicyCounters& total) const;
+
+  const RecordBook& book() const { return book_; }
+  std::int32_t deadlock_with() const { return deadlock_with_; }
+  const StationTimeline& timeline() const { return timeline_; }
+
+ private:
+  RobotRecord own_record(const AgentView& view) const;
+  void merge_bookings(const AgentView& view);
+  /// Its own booking this iteration from its task (none if it needs no charge soon).
+  void update_booking(const AgentView& view);
+  bool is_bidding(const AgentView& view) const;
+  bool auction_step(const AgentView& view);
+  void charge_now(const AgentView& view, Command& command, bool forced);
+
+  std::size_t self_;
+  double avg_task_pct_;
+  RecordBook book_;
+  DeadlockWatch deadlocks_;
+  Reconnector reconnector_;
+  StationTimeline timeline_;
+  BookingOptions options_;
+  std::vector<StationBooking> heard_;  ///< scratch: the bookings it holds
+  TreasureId claim_;
+  double claim_rate_ = 0.0;
+  bool bidding_ = false;
+  bool begun_charge_ = false;
+  StationId pending_station_;  ///< the station of the charge it set out on this iteration
+  StationId booked_station_;
+  std::int64_t booked_start_ = -1;
+  std::int64_t booked_end_ = -1;
+  std::int32_t deadlock_with_ = -1;
+  struct HeardClaim {
+    std::int32_t site;
+    std::int32_t robot;
+    double bid;
+  };
+  std::vector<HeardClaim> claims_;
+  std::int64_t claim_changes_ = 0;
+  std::int64_t self_assignments_ = 0;
+  std::int64_t charges_booked_ = 0;
+  std::int64_t forced_charges_ = 0;
+  std::int64_t dropped_loads_ = 0;
+};
+
+/// The booking policy: one BookingAgent per robot, and the world's deadlock count.
+class BookingPolicy final : public AgentHost<BookingAgent> {
+ public:
+  BookingPolicy(const Model& model, std::uint64_t seed);
+
+ private:
+  void observe(const PolicyView& view, const std::vector<Command>& commands) override;
+  void add_world_counters(PolicyCounters& total) const override;
+
+  DeadlockMonitor deadlocks_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> detections_;
+};
+
+}  // namespace endure
