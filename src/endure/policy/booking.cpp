@@ -174,8 +174,10 @@ void BookingAgent::update_booking(const AgentView& view) {
   // A robot books the charge after its delivery when it will then hold too little for another
   // average task above E_min.
   const double book_below_pct = def.policy.min_energy_pct + avg_task_pct_;
-  if (begun_charge_ || view.own.task.kind == Task::Kind::kCharge) {
-    const StationId s = begun_charge_ ? pending_station_ : view.own.task.station;
+  if (begun_charge_ || view.own.task.kind == Task::Kind::kCharge || waiting_for_.valid()) {
+    const StationId s = begun_charge_                               ? pending_station_
+                        : view.own.task.kind == Task::Kind::kCharge ? view.own.task.station
+                                                                    : waiting_for_;
     if (!s.valid()) return;
     const double drive_m = view.planner.path_length_m(p, def.sites.stations[s.index()].position_m);
     const auto arrival =
@@ -226,11 +228,112 @@ void BookingAgent::charge_now(const AgentView& view, Command& command, bool forc
       plan_charge_now(view.scenario, view.planner, self_, view.own.pose.position(),
                       view.own.energy_pct, view.iteration, timeline_, view.stations_in_service);
   if (!plan.station.valid()) return;  // every station out of service
-  command = Command::charge(plan.station, view.scenario.robot(self_).battery_capacity_pct);
-  pending_station_ = plan.station;
   claim_ = TreasureId{};
   claim_rate_ = 0.0;
+  // Its slot comes later: it parks beside the station rather than queue at it (a queue's
+  // robots shuffle and escape one another), unless it cannot afford to wait for the slot.
+  if (plan.feasible && plan.charge_start > plan.arrival + kSlotLeadIterations) {
+    waiting_for_ = plan.station;
+    command =
+        Command::park(park_position(view.scenario, plan.station, self_ % kParkSpotsPerStation));
+    ++slot_waits_;
+    return;
+  }
+  command = Command::charge(plan.station, view.scenario.robot(self_).battery_capacity_pct);
+  pending_station_ = plan.station;
   (forced ? forced_charges_ : charges_booked_) += 1;
+}
+
+void BookingAgent::wait_for_slot(const AgentView& view, Command& command) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotParamsDef& params = view.scenario.robot(self_);
+  const double speed = cruise_speed_mps(view.scenario, self_);
+  const StationId s = waiting_for_;
+  const double drive_m = view.planner.path_length_m(view.own.pose.position(),
+                                                    def.sites.stations[s.index()].position_m);
+  const std::int64_t arrival =
+      view.iteration +
+      static_cast<std::int64_t>(std::ceil(travel_iterations(drive_m, speed, def.dt_s)));
+  const double arrival_pct =
+      view.own.energy_pct - travel_energy_pct(params, drive_m, speed, def.dt_s, false);
+  const std::int64_t duration = charge_iterations(view.scenario, self_, arrival_pct);
+  const std::int64_t start =
+      timeline_.earliest_start(s.index(), arrival, duration, static_cast<std::int32_t>(self_));
+  const double start_pct =
+      arrival_pct - static_cast<double>(start - arrival) * params.static_drain_pct;
+  // Its slot has come, it was moved out of service, or it can no longer afford to wait.
+  if (start <= arrival + kSlotLeadIterations || !view.stations_in_service[s.index()] ||
+      start_pct < def.policy.arrival_reserve_pct) {
+    waiting_for_ = StationId{};
+    if (!view.stations_in_service[s.index()]) return charge_now(view, command, true);
+    command = Command::charge(s, params.battery_capacity_pct);
+    pending_station_ = s;
+    ++charges_booked_;
+  }
+}
+
+double BookingAgent::top_up_level(const AgentView& view) const {
+  const ScenarioDef& def = view.scenario.def();
+  const std::int64_t now = view.iteration;
+  double robots = 1.0;
+  for_each_other(book_, self_, [&](std::size_t, const RobotRecord& rec) {
+    if (is_fresh(rec, now) && is_believed_alive(rec)) robots += 1.0;
+  });
+  double stations = 0.0;
+  for (const std::uint8_t up : view.stations_in_service) stations += up ? 1.0 : 0.0;
+  const double per_station = stations > 0.0 ? robots / stations : 0.0;
+  if (per_station <= 1.0) return def.policy.min_energy_pct;
+  const double capacity = view.scenario.robot(self_).battery_capacity_pct;
+  return capacity - (capacity - def.policy.min_energy_pct) / per_station;
+}
+
+bool BookingAgent::should_top_up(const AgentView& view) const {
+  if (view.own.task.kind != Task::Kind::kNone || view.own.energy_pct >= top_up_level(view))
+    return false;
+  const std::int64_t now = view.iteration;
+  std::int64_t free_stations = 0;
+  for (std::size_t s = 0; s < view.stations_in_service.size(); ++s) {
+    if (!view.stations_in_service[s]) continue;
+    const std::span<const StationBooking> here = timeline_.at(s);
+    if (here.empty() || here.front().start >= now + kTopUpHorizonIterations) ++free_stations;
+  }
+  std::int64_t rank = 0;  // robots it hears with less energy that book nothing
+  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
+    if (!is_fresh(rec, now) || !is_believed_alive(rec) || rec.booked_start >= 0) return;
+    if (rec.energy_pct < view.own.energy_pct ||
+        (rec.energy_pct == view.own.energy_pct && k < self_))
+      ++rank;
+  });
+  return rank < free_stations;
+}
+
+void BookingAgent::yield_pad(const AgentView& view, Command& command) {
+  const ScenarioDef& def = view.scenario.def();
+  const StationId s = view.own.task.station;
+  if (!view.own.holds_pad || view.own.state != RobotState::kCharging || !s.valid()) return;
+  const std::int64_t now = view.iteration;
+  const std::int64_t my_end = now + charge_iterations(view.scenario, self_, view.own.energy_pct);
+  const Vec2 pad = def.sites.stations[s.index()].position_m;
+  for (const StationBooking& b : timeline_.at(s.index())) {
+    if (b.robot == static_cast<std::int32_t>(self_)) continue;
+    const auto k = static_cast<std::size_t>(b.robot);
+    const RobotRecord& rec = book_.known(k);
+    if (!is_fresh(rec, now)) continue;
+    const RobotParamsDef& theirs = view.scenario.robot(k);
+    const double drive_pct = travel_energy_pct(theirs, distance(rec.position_m, pad),
+                                               cruise_speed_mps(view.scenario, k), def.dt_s, false);
+    const double at_my_end =
+        rec.energy_pct - drive_pct -
+        static_cast<double>(my_end - now + static_cast<std::int64_t>(kPadClearIterations)) *
+            theirs.static_drain_pct;
+    if (at_my_end < def.policy.arrival_reserve_pct + kBookingMarginPct &&
+        view.own.energy_pct > rec.energy_pct + 10.0) {
+      command = Command::charge(s, view.own.energy_pct);
+      pending_station_ = s;
+      ++yields_;
+    }
+    return;  // only the next booking matters
+  }
 }
 
 Command BookingAgent::begin(const AgentView& view) {
@@ -247,7 +350,16 @@ Command BookingAgent::begin(const AgentView& view) {
   }
   const RobotParamsDef& params = view.scenario.robot(self_);
   const Task& task = view.own.task;
-  if (view.own.state == RobotState::kEscapingDeadlock || task.kind == Task::Kind::kCharge) {
+  if (task.kind != Task::Kind::kNone || view.own.detour != Detour::kPark)
+    waiting_for_ = StationId{};
+  if (waiting_for_.valid()) {
+    bidding_ = false;
+    claim_ = TreasureId{};
+    claim_rate_ = 0.0;
+    wait_for_slot(view, command);
+  } else if (task.kind == Task::Kind::kCharge) {
+    yield_pad(view, command);
+  } else if (view.own.state == RobotState::kEscapingDeadlock) {
     // carries on
   } else if (view.own.carrying.valid()) {
     // A loaded robot slowed down may no longer afford the rest of its trip and a charge after:
@@ -272,6 +384,10 @@ Command BookingAgent::begin(const AgentView& view) {
     // No task it could do and still charge after: it charges now (unless nearly full).
     if (!any && view.own.energy_pct < params.battery_capacity_pct - kParkMarginPct)
       charge_now(view, command, view.own.energy_pct <= def.policy.min_energy_pct);
+    else if (any && should_top_up(view)) {
+      charge_now(view, command, false);
+      ++top_ups_;
+    }
   }
   begun_charge_ = command.kind == Command::Kind::kCharge;
   update_booking(view);
@@ -353,6 +469,9 @@ void BookingAgent::add_counters(PolicyCounters& total) const {
   total["booked_charges"] += static_cast<double>(charges_booked_);
   total["forced_recharges"] += static_cast<double>(forced_charges_);
   total["dropped_loads"] += static_cast<double>(dropped_loads_);
+  total["top_ups"] += static_cast<double>(top_ups_);
+  total["slot_waits"] += static_cast<double>(slot_waits_);
+  total["station_yields"] += static_cast<double>(yields_);
 }
 
 namespace {

@@ -40,6 +40,13 @@ inline constexpr std::int64_t kBookingExpiryIterations = 4 * kStaleRecordIterati
 /// the barrier's detours and a deadlock escape or two may cost on the way.
 inline constexpr double kBookingMarginPct = 2.0;
 
+/// A robot whose slot starts more than this many iterations after it could reach the station
+/// parks beside it (off the pads and queues) and sets out when its slot comes.
+inline constexpr std::int64_t kSlotLeadIterations = 30;
+
+/// A robot tops up early only at a station no booking claims within this many iterations.
+inline constexpr std::int64_t kTopUpHorizonIterations = 300;
+
 /// The booking of `rec` (about robot `robot`) as the timeline takes it: slack is its energy
 /// less the straight drive to the booked station; none (station -1) if it books nothing, is dead
 /// or has been silent for kBookingExpiryIterations.
@@ -122,6 +129,16 @@ class BookingAgent {
   bool is_bidding(const AgentView& view) const;
   bool auction_step(const AgentView& view);
   void charge_now(const AgentView& view, Command& command, bool forced);
+  /// Parked for its slot at waiting_for_: sets out when the slot comes.
+  void wait_for_slot(const AgentView& view, Command& command);
+  /// Whether it should top up now, at a station free for a while: below top_up_level() and
+  /// the lowest in energy of the robots it hears that book nothing, as many as stations free.
+  bool should_top_up(const AgentView& view) const;
+  /// The energy below which it tops up early: stations shared by n robots keep them spread
+  /// over the battery, E_max - (E_max - E_min) / n (E_min, never early, when n <= 1).
+  double top_up_level(const AgentView& view) const;
+  /// While on the pad: stops charging when the next booking's robot would run short waiting.
+  void yield_pad(const AgentView& view, Command& command);
 
   std::size_t self_;
   double avg_task_pct_;
@@ -136,6 +153,7 @@ class BookingAgent {
   bool bidding_ = false;
   bool begun_charge_ = false;
   StationId pending_station_;  ///< the station of the charge it set out on this iteration
+  StationId waiting_for_;      ///< parked for its slot at this station
   StationId booked_station_;
   std::int64_t booked_start_ = -1;
   std::int64_t booked_end_ = -1;
@@ -151,6 +169,9 @@ class BookingAgent {
   std::int64_t charges_booked_ = 0;
   std::int64_t forced_charges_ = 0;
   std::int64_t dropped_loads_ = 0;
+  std::int64_t top_ups_ = 0;
+  std::int64_t slot_waits_ = 0;
+  std::int64_t yields_ = 0;
 };
 
 /// The booking policy: one BookingAgent per robot, and the world's deadlock count.
