@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 
+#include "endure/energy/budget.hpp"
 #include "endure/energy/energy.hpp"
 #include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
@@ -122,9 +123,10 @@ const TaskChargePlan* BookingOptions::plan(TreasureId j) {
 }
 
 BookingAgent::BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
-                           double avg_task_pct)
+                           double avg_task_pct, std::int64_t work_robots)
     : self_(self),
       avg_task_pct_(avg_task_pct),
+      work_robots_(work_robots),
       book_(self),
       deadlocks_(noise),
       options_(max_value, min_carry_m) {}
@@ -287,9 +289,24 @@ double BookingAgent::top_up_level(const AgentView& view) const {
   return capacity - (capacity - def.policy.min_energy_pct) / per_station;
 }
 
-bool BookingAgent::should_top_up(const AgentView& view) const {
-  if (view.own.task.kind != Task::Kind::kNone || view.own.energy_pct >= top_up_level(view))
-    return false;
+bool BookingAgent::on_duty(const AgentView& view) const {
+  const std::int64_t now = view.iteration;
+  std::int64_t fuller = 0, heard = 1;
+  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
+    if (!is_fresh(rec, now) || !is_believed_alive(rec)) return;
+    ++heard;
+    if (rec.energy_pct > view.own.energy_pct ||
+        (rec.energy_pct == view.own.energy_pct && k < self_))
+      ++fuller;
+  });
+  return heard <= work_robots_ || fuller < work_robots_;
+}
+
+bool BookingAgent::should_top_up(const AgentView& view, bool resting) const {
+  if (view.own.task.kind != Task::Kind::kNone) return false;
+  const double level = resting ? view.scenario.robot(self_).battery_capacity_pct - kParkMarginPct
+                               : top_up_level(view);
+  if (view.own.energy_pct >= level) return false;
   const std::int64_t now = view.iteration;
   std::int64_t free_stations = 0;
   for (std::size_t s = 0; s < view.stations_in_service.size(); ++s) {
@@ -378,13 +395,27 @@ Command BookingAgent::begin(const AgentView& view) {
       charge_now(view, command, true);
       if (command.kind == Command::Kind::kCharge) ++dropped_loads_;
     }
+  } else if (task.kind == Task::Kind::kNone && !on_duty(view)) {
+    // Off duty: the stations cannot keep more robots working; it rests beside its station,
+    // tops up when that is free, and charges when it must.
+    bidding_ = false;
+    claim_ = TreasureId{};
+    claim_rate_ = 0.0;
+    if (view.own.energy_pct <= def.policy.min_energy_pct || should_top_up(view, true)) {
+      charge_now(view, command, view.own.energy_pct <= def.policy.min_energy_pct);
+      if (command.kind == Command::Kind::kCharge && view.own.energy_pct > def.policy.min_energy_pct)
+        ++top_ups_;
+    } else if (view.own.detour != Detour::kPark) {
+      const StationId home = nearest_station(view.scenario, view.own.pose.position());
+      command = Command::park(park_position(view.scenario, home, self_ % kParkSpotsPerStation));
+    }
   } else {
     options_.start(view, timeline_);
     const bool any = options_.best([](const TaskChargePlan&) { return true; }) != nullptr;
     // No task it could do and still charge after: it charges now (unless nearly full).
     if (!any && view.own.energy_pct < params.battery_capacity_pct - kParkMarginPct)
       charge_now(view, command, view.own.energy_pct <= def.policy.min_energy_pct);
-    else if (any && should_top_up(view)) {
+    else if (any && should_top_up(view, false)) {
       charge_now(view, command, false);
       ++top_ups_;
     }
@@ -493,9 +524,11 @@ std::pair<double, double> site_bounds(const Scenario& scenario) {
 BookingPolicy::BookingPolicy(const Model& model, std::uint64_t seed)
     : AgentHost("booking", model, seed,
                 [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
-                 bounds = site_bounds(model.scenario()), seed](std::size_t i) {
+                 bounds = site_bounds(model.scenario()),
+                 work = duty_robots(analyze_energy_budget(model.scenario(), model.planner())),
+                 seed](std::size_t i) {
                   return BookingAgent(i, Rng(seed, RngPurpose::kDeadlockNoise, i), bounds.first,
-                                      bounds.second, seeds[i].avg_task_energy_pct);
+                                      bounds.second, seeds[i].avg_task_energy_pct, work);
                 }) {}
 
 void BookingPolicy::observe(const PolicyView& view, const std::vector<Command>&) {

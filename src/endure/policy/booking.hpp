@@ -107,8 +107,10 @@ class BookingAgent {
 
   /// `max_value` and `min_carry_m`: the scenario's highest site value and shortest straight
   /// carry leg (BookingOptions); `avg_task_pct` the robot's seed_estimates() task energy.
+  /// `work_robots`: how many robots the stations let work without pause (EnergyBudget::
+  /// full_work_robots); when it hears more, only that many (the fullest) take new tasks.
   BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
-               double avg_task_pct);
+               double avg_task_pct, std::int64_t work_robots);
 
   Command begin(const AgentView& view);
   void collect(std::vector<SentRecord>& out) { book_.collect_fresh(out); }
@@ -133,15 +135,20 @@ class BookingAgent {
   void wait_for_slot(const AgentView& view, Command& command);
   /// Whether it should top up now, at a station free for a while: below top_up_level() and
   /// the lowest in energy of the robots it hears that book nothing, as many as stations free.
-  bool should_top_up(const AgentView& view) const;
+  /// A resting robot (off duty) tops up below E_max less kParkMarginPct.
+  bool should_top_up(const AgentView& view, bool resting) const;
   /// The energy below which it tops up early: stations shared by n robots keep them spread
   /// over the battery, E_max - (E_max - E_min) / n (E_min, never early, when n <= 1).
   double top_up_level(const AgentView& view) const;
+  /// Whether it is among the work_robots_ fullest robots it hears (ties: lower id), or hears
+  /// no more robots than that.
+  bool on_duty(const AgentView& view) const;
   /// While on the pad: stops charging when the next booking's robot would run short waiting.
   void yield_pad(const AgentView& view, Command& command);
 
   std::size_t self_;
   double avg_task_pct_;
+  std::int64_t work_robots_;
   RecordBook book_;
   DeadlockWatch deadlocks_;
   Reconnector reconnector_;
