@@ -62,7 +62,12 @@ StationBooking booking_of(const Scenario& scenario, std::size_t robot, const Rob
 }
 
 void BookingOptions::start(const AgentView& view, const StationTimeline& timeline) {
-  view_ = &view;
+  scenario_ = &view.scenario;
+  planner_ = &view.planner;
+  robot_ = view.self;
+  position_ = view.own.pose.position();
+  energy_pct_ = view.own.energy_pct;
+  now_ = view.iteration;
   timeline_ = &timeline;
   reach_m_ = energy_reach_m(view.scenario, view.self, view.own.energy_pct);
   radius_m_ = -1.0;
@@ -70,32 +75,30 @@ void BookingOptions::start(const AgentView& view, const StationTimeline& timelin
 }
 
 TaskChargePlan BookingOptions::score(std::size_t j) const {
-  const AgentView& v = *view_;
   thread_local std::vector<TreasureOption> option;
   const auto site = static_cast<std::int32_t>(j);
-  evaluate_treasure_list(v.scenario, v.planner, v.self, v.own.pose.position(), v.own.energy_pct,
-                         0.0, std::span<const std::int32_t>(&site, 1), option);
-  return plan_task_then_charge(v.scenario, v.planner, v.self, option.front(), v.own.energy_pct,
-                               v.iteration, *timeline_, kBookingMarginPct);
+  evaluate_treasure_list(*scenario_, *planner_, robot_, position_, energy_pct_, 0.0,
+                         std::span<const std::int32_t>(&site, 1), option);
+  return plan_task_then_charge(*scenario_, *planner_, robot_, option.front(), energy_pct_, now_,
+                               *timeline_, kBookingMarginPct);
 }
 
 double BookingOptions::bound() const {
-  if (radius_m_ < 0.0 || view_->planner.has_obstacles())
-    return std::numeric_limits<double>::infinity();
-  const double speed = cruise_speed_mps(view_->scenario, view_->self);
+  if (radius_m_ < 0.0 || planner_->has_obstacles()) return std::numeric_limits<double>::infinity();
+  const double speed = cruise_speed_mps(*scenario_, robot_);
   const double trip =
-      std::max(1.0, travel_iterations(radius_m_ + min_carry_m_, speed, view_->scenario.def().dt_s));
+      std::max(1.0, travel_iterations(radius_m_ + min_carry_m_, speed, scenario_->def().dt_s));
   const double rate = max_value_ / trip;
   return rate + 1e-9 * (1.0 + std::abs(rate));
 }
 
 bool BookingOptions::extend() {
-  const ScenarioDef& def = view_->scenario.def();
+  const ScenarioDef& def = scenario_->def();
   if (radius_m_ >= reach_m_) return false;
   double next_m = radius_m_ < 0.0 ? first_ring_m(def) : 2.0 * radius_m_;
-  if (view_->planner.has_obstacles() || !(next_m < reach_m_)) next_m = reach_m_;
-  const Vec2 p = view_->own.pose.position();
-  view_->scenario.treasures_within(p, next_m, ring_);
+  if (planner_->has_obstacles() || !(next_m < reach_m_)) next_m = reach_m_;
+  const Vec2 p = position_;
+  scenario_->treasures_within(p, next_m, ring_);
   const double inner_sq = radius_m_ * radius_m_;
   std::sort(ring_.begin(), ring_.end());
   for (const std::int32_t j : ring_) {
@@ -110,8 +113,8 @@ bool BookingOptions::extend() {
 }
 
 const TaskChargePlan* BookingOptions::plan(TreasureId j) {
-  const Vec2 site = view_->scenario.def().sites.treasures[j.index()].position_m;
-  const double d_sq = dist_sq(site, view_->own.pose.position());
+  const Vec2 site = scenario_->def().sites.treasures[j.index()].position_m;
+  const double d_sq = dist_sq(site, position_);
   if (d_sq > reach_m_ * reach_m_) return nullptr;
   if (radius_m_ >= 0.0 && d_sq <= radius_m_ * radius_m_) {
     for (const TaskChargePlan& p : scored_)
@@ -367,6 +370,11 @@ Command BookingAgent::begin(const AgentView& view) {
   }
   const RobotParamsDef& params = view.scenario.robot(self_);
   const Task& task = view.own.task;
+  options_.start(view, timeline_);  // the options its auction and booking read this iteration
+  // Its bid is its claim's rate this iteration (the rate grows as it closes in): every bidder
+  // publishes this iteration's, so an auction round compares bids of one moment.
+  if (claim_.valid())
+    if (const TaskChargePlan* held = options_.plan(claim_)) claim_rate_ = held->rate;
   if (task.kind != Task::Kind::kNone || view.own.detour != Detour::kPark)
     waiting_for_ = StationId{};
   if (waiting_for_.valid()) {
@@ -410,7 +418,6 @@ Command BookingAgent::begin(const AgentView& view) {
       command = Command::park(park_position(view.scenario, home, self_ % kParkSpotsPerStation));
     }
   } else {
-    options_.start(view, timeline_);
     const bool any = options_.best([](const TaskChargePlan&) { return true; }) != nullptr;
     // No task it could do and still charge after: it charges now (unless nearly full).
     if (!any && view.own.energy_pct < params.battery_capacity_pct - kParkMarginPct)
@@ -452,14 +459,16 @@ bool BookingAgent::auction_step(const AgentView& view) {
     return true;
   };
   const TreasureId before = claim_;
-  claim_rate_ = 0.0;
   if (claim_.valid()) {
+    // A held claim is defended with its rate this iteration, the bid begin() published, so
+    // rivals that heard this iteration's records judge the same pair of bids.
     const TaskChargePlan* held = options_.plan(claim_);
     if (held == nullptr || !allowed(*held))
       claim_ = TreasureId{};
     else
       claim_rate_ = held->rate;
   }
+  if (!claim_.valid()) claim_rate_ = 0.0;
   if (!claim_.valid()) {
     const TaskChargePlan* best = options_.best(allowed);
     if (best != nullptr) {
@@ -468,7 +477,7 @@ bool BookingAgent::auction_step(const AgentView& view) {
       if (!heard_anyone) ++self_assignments_;
     }
   }
-  if (claim_ != before) ++claim_changes_;
+  if (claim_ != before) ++claim_changes_, claim_since_ = now;
   return claim_ != before;
 }
 
@@ -484,9 +493,13 @@ Command BookingAgent::finish(const AgentView& view, Command begun) {
   if (command.kind != Command::Kind::kKeep) return command;
   const Task& task = view.own.task;
   const bool holds_world_claim = task.kind == Task::Kind::kTreasure && !view.own.carrying.valid();
-  if (claim_.valid() && !(holds_world_claim && task.treasure == claim_))
+  // A claim won this iteration is fetched from the next one on, once its record has travelled
+  // a whole iteration's rounds: a claim made in the last round would otherwise reach rivals a
+  // few hops away only after they had fetched the site too.
+  const bool claim_announced = claim_.valid() && claim_since_ < view.iteration;
+  if (claim_announced && !(holds_world_claim && task.treasure == claim_))
     command = Command::fetch(claim_);
-  else if (!claim_.valid() && holds_world_claim)
+  else if (holds_world_claim && task.treasure != claim_)
     command = Command::release();
   deadlock_with_ = deadlocks_.check(view, book_, self_, command);
   reconnector_.maintain(view, book_, self_, claim_.valid(), command);

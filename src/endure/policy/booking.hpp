@@ -62,6 +62,7 @@ class BookingOptions {
   /// The scenario's bound: its highest site value and shortest straight carry leg.
   BookingOptions(double max_value, double min_carry_m)
       : max_value_(max_value), min_carry_m_(min_carry_m) {}
+  /// Starts an iteration's scoring for the robot `view` shows; `timeline` must outlive it.
   void start(const AgentView& view, const StationTimeline& timeline);
   /// The feasible plan of the highest rate (ties: lower site) that `allowed(plan)` accepts.
   template <class Allowed>
@@ -74,7 +75,13 @@ class BookingOptions {
   double bound() const;
   TaskChargePlan score(std::size_t j) const;
 
-  const AgentView* view_ = nullptr;
+  // What start() was given (an AgentView lives one call only; these last the iteration).
+  const Scenario* scenario_ = nullptr;
+  const PathPlanner* planner_ = nullptr;
+  std::size_t robot_ = 0;
+  Vec2 position_;
+  double energy_pct_ = 0.0;
+  std::int64_t now_ = 0;
   const StationTimeline* timeline_ = nullptr;
   double reach_m_ = 0.0;
   double radius_m_ = -1.0;
@@ -157,6 +164,7 @@ class BookingAgent {
   std::vector<StationBooking> heard_;  ///< scratch: the bookings it holds
   TreasureId claim_;
   double claim_rate_ = 0.0;
+  std::int64_t claim_since_ = 0;  ///< iteration it won claim_
   bool bidding_ = false;
   bool begun_charge_ = false;
   StationId pending_station_;  ///< the station of the charge it set out on this iteration
