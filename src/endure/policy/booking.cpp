@@ -35,9 +35,16 @@ double first_ring_m(const ScenarioDef& def) {
   return 2.0 * std::sqrt(area_m2 / sites);
 }
 
-// (rate, lower id) order of bids: true if bid a beats bid b.
+// Bids within this relative margin of each other tie.
+constexpr double kBidTieMargin = 0.05;
+
+// True if bid a beats bid b: a rate more than kBidTieMargin higher, or one within the margin of
+// the other and the lower id. For any two bids exactly one beats the other, and rates that
+// drift a little as robots move and the timeline changes do not swap the winner every round.
 bool beats(double rate_a, std::size_t id_a, double rate_b, std::size_t id_b) {
-  return rate_a > rate_b || (rate_a == rate_b && id_a < id_b);
+  const double margin = kBidTieMargin * std::max(std::abs(rate_a), std::abs(rate_b));
+  if (std::abs(rate_a - rate_b) > margin) return rate_a > rate_b;
+  return id_a < id_b;
 }
 
 }  // namespace
@@ -361,6 +368,7 @@ Command BookingAgent::begin(const AgentView& view) {
   if (def.comms.record_horizon_hops > 0) book_.forget_before(view.iteration - kForgetIterations);
   deadlock_with_ = -1;
   begun_charge_ = false;
+  round_ = 0;
   merge_bookings(view);
   Command command;
   bidding_ = is_bidding(view);
@@ -477,11 +485,12 @@ bool BookingAgent::auction_step(const AgentView& view) {
       if (!heard_anyone) ++self_assignments_;
     }
   }
-  if (claim_ != before) ++claim_changes_, claim_since_ = now;
+  if (claim_ != before) ++claim_changes_, claim_since_ = now, claim_round_ = round_;
   return claim_ != before;
 }
 
 bool BookingAgent::rebid(const AgentView& view) {
+  ++round_;
   if (begun_charge_ || !book_.take_claim_news() || !auction_step(view)) return false;
   update_booking(view);
   book_.publish(own_record(view));
@@ -494,8 +503,8 @@ Command BookingAgent::finish(const AgentView& view, Command begun) {
   const Task& task = view.own.task;
   const bool holds_world_claim = task.kind == Task::Kind::kTreasure && !view.own.carrying.valid();
   // A claim won this iteration is fetched from the next one on, once its record has travelled
-  // a whole iteration's rounds: a claim made in the last round would otherwise reach rivals a
-  // few hops away only after they had fetched the site too.
+  // a whole iteration's rounds: rivals a few hops away would otherwise fetch the site too
+  // before hearing of it.
   const bool claim_announced = claim_.valid() && claim_since_ < view.iteration;
   if (claim_announced && !(holds_world_claim && task.treasure == claim_))
     command = Command::fetch(claim_);

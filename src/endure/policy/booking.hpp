@@ -164,7 +164,9 @@ class BookingAgent {
   std::vector<StationBooking> heard_;  ///< scratch: the bookings it holds
   TreasureId claim_;
   double claim_rate_ = 0.0;
-  std::int64_t claim_since_ = 0;  ///< iteration it won claim_
+  std::int64_t claim_since_ = 0;  ///< iteration it won claim_ ...
+  std::int64_t claim_round_ = 0;  ///< ... and after which exchange round (1-based)
+  std::int64_t round_ = 0;        ///< exchange rounds so far this iteration
   bool bidding_ = false;
   bool begun_charge_ = false;
   StationId pending_station_;  ///< the station of the charge it set out on this iteration
