@@ -12,4 +12,5 @@ endure_add_test(policy
   registry_test.cpp
   robot_records_test.cpp
   agent_view_test.cpp
+  booking_test.cpp
 )
