@@ -21,7 +21,7 @@ from .plot import _write_atomically
 CONFIDENCE = 0.95
 COLUMNS = ["iterations", "seed", "policy", "robots", "sustainable_robots", "deaths",
            "alive_robots_end", "treasure_value_delivered", "value_fraction_of_bound"]
-POLICY_ORDER = ["greedy", "energy-aware", "cbaa", "centralized"]
+POLICY_ORDER = ["greedy", "energy-aware", "cbaa", "centralized", "booking"]
 
 
 def read_runs(folder):

@@ -86,8 +86,9 @@ TaskChargePlan BookingOptions::score(std::size_t j) const {
   const auto site = static_cast<std::int32_t>(j);
   evaluate_treasure_list(*scenario_, *planner_, robot_, position_, energy_pct_, 0.0,
                          std::span<const std::int32_t>(&site, 1), option);
+  const std::size_t bin = scenario_->treasure_bin(j).index();
   return plan_task_then_charge(*scenario_, *planner_, robot_, option.front(), energy_pct_, now_,
-                               *timeline_, kBookingMarginPct);
+                               *timeline_, kBookingMarginPct, (*bin_station_)[bin]);
 }
 
 double BookingOptions::bound() const {
@@ -133,13 +134,14 @@ const TaskChargePlan* BookingOptions::plan(TreasureId j) {
 }
 
 BookingAgent::BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
-                           double avg_task_pct, std::int64_t work_robots)
+                           double avg_task_pct, std::int64_t work_robots,
+                           std::shared_ptr<const std::vector<StationId>> bin_station)
     : self_(self),
       avg_task_pct_(avg_task_pct),
       work_robots_(work_robots),
       book_(self),
       deadlocks_(noise),
-      options_(max_value, min_carry_m) {}
+      options_(max_value, min_carry_m, std::move(bin_station)) {}
 
 RobotRecord BookingAgent::own_record(const AgentView& view) const {
   RobotRecord rec;
@@ -300,6 +302,8 @@ double BookingAgent::top_up_level(const AgentView& view) const {
 }
 
 bool BookingAgent::on_duty(const AgentView& view) const {
+  // The whole team may work: nothing to count.
+  if (work_robots_ >= static_cast<std::int64_t>(view.scenario.robot_count())) return true;
   const std::int64_t now = view.iteration;
   std::int64_t fuller = 0, heard = 1;
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
@@ -314,9 +318,6 @@ bool BookingAgent::on_duty(const AgentView& view) const {
 
 bool BookingAgent::should_top_up(const AgentView& view, bool resting) const {
   if (view.own.task.kind != Task::Kind::kNone) return false;
-  const double level = resting ? view.scenario.robot(self_).battery_capacity_pct - kParkMarginPct
-                               : top_up_level(view);
-  if (view.own.energy_pct >= level) return false;
   const std::int64_t now = view.iteration;
   std::int64_t free_stations = 0;
   for (std::size_t s = 0; s < view.stations_in_service.size(); ++s) {
@@ -324,6 +325,10 @@ bool BookingAgent::should_top_up(const AgentView& view, bool resting) const {
     const std::span<const StationBooking> here = timeline_.at(s);
     if (here.empty() || here.front().start >= now + kTopUpHorizonIterations) ++free_stations;
   }
+  if (free_stations == 0) return false;
+  const double level = resting ? view.scenario.robot(self_).battery_capacity_pct - kParkMarginPct
+                               : top_up_level(view);
+  if (view.own.energy_pct >= level) return false;
   std::int64_t rank = 0;  // robots it hears with less energy that book nothing
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
     if (!is_fresh(rec, now) || !is_believed_alive(rec) || rec.booked_start >= 0) return;
@@ -426,7 +431,10 @@ Command BookingAgent::begin(const AgentView& view) {
       command = Command::park(park_position(view.scenario, home, self_ % kParkSpotsPerStation));
     }
   } else {
-    const bool any = options_.best([](const TaskChargePlan&) { return true; }) != nullptr;
+    // (Its held claim's plan answers for a robot on its way: the same as a search, cheaper.)
+    const bool any = (task.kind == Task::Kind::kTreasure && claim_.valid() &&
+                      options_.plan(claim_) != nullptr) ||
+                     options_.best([](const TaskChargePlan&) { return true; }) != nullptr;
     // No task it could do and still charge after: it charges now (unless nearly full).
     if (!any && view.own.energy_pct < params.battery_capacity_pct - kParkMarginPct)
       charge_now(view, command, view.own.energy_pct <= def.policy.min_energy_pct);
@@ -544,14 +552,16 @@ std::pair<double, double> site_bounds(const Scenario& scenario) {
 }  // namespace
 
 BookingPolicy::BookingPolicy(const Model& model, std::uint64_t seed)
-    : AgentHost("booking", model, seed,
-                [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
-                 bounds = site_bounds(model.scenario()),
-                 work = duty_robots(analyze_energy_budget(model.scenario(), model.planner())),
-                 seed](std::size_t i) {
-                  return BookingAgent(i, Rng(seed, RngPurpose::kDeadlockNoise, i), bounds.first,
-                                      bounds.second, seeds[i].avg_task_energy_pct, work);
-                }) {}
+    : AgentHost(
+          "booking", model, seed,
+          [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
+           bounds = site_bounds(model.scenario()),
+           work = duty_robots(analyze_energy_budget(model.scenario(), model.planner())),
+           bins = std::make_shared<const std::vector<StationId>>(bin_stations(model.scenario())),
+           seed](std::size_t i) {
+            return BookingAgent(i, Rng(seed, RngPurpose::kDeadlockNoise, i), bounds.first,
+                                bounds.second, seeds[i].avg_task_energy_pct, work, bins);
+          }) {}
 
 void BookingPolicy::observe(const PolicyView& view, const std::vector<Command>&) {
   detections_.clear();

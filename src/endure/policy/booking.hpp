@@ -60,8 +60,10 @@ StationBooking booking_of(const Scenario& scenario, std::size_t robot, const Rob
 class BookingOptions {
  public:
   /// The scenario's bound: its highest site value and shortest straight carry leg.
-  BookingOptions(double max_value, double min_carry_m)
-      : max_value_(max_value), min_carry_m_(min_carry_m) {}
+  /// `bin_station`: bin_stations() of the scenario.
+  BookingOptions(double max_value, double min_carry_m,
+                 std::shared_ptr<const std::vector<StationId>> bin_station)
+      : max_value_(max_value), min_carry_m_(min_carry_m), bin_station_(std::move(bin_station)) {}
   /// Starts an iteration's scoring for the robot `view` shows; `timeline` must outlive it.
   void start(const AgentView& view, const StationTimeline& timeline);
   /// The feasible plan of the highest rate (ties: lower site) that `allowed(plan)` accepts.
@@ -87,6 +89,7 @@ class BookingOptions {
   double radius_m_ = -1.0;
   double max_value_ = 0.0;
   double min_carry_m_ = 0.0;
+  std::shared_ptr<const std::vector<StationId>> bin_station_;
   std::vector<TaskChargePlan> scored_;   ///< feasible plans of the sites within radius_m_
   std::vector<std::int32_t> ring_;       ///< scratch
   std::vector<TreasureOption> options_;  ///< scratch
@@ -117,7 +120,8 @@ class BookingAgent {
   /// `work_robots`: how many robots the stations let work without pause (EnergyBudget::
   /// full_work_robots); when it hears more, only that many (the fullest) take new tasks.
   BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
-               double avg_task_pct, std::int64_t work_robots);
+               double avg_task_pct, std::int64_t work_robots,
+               std::shared_ptr<const std::vector<StationId>> bin_station);
 
   Command begin(const AgentView& view);
   void collect(std::vector<SentRecord>& out) { book_.collect_fresh(out); }

@@ -118,6 +118,24 @@ TaskChargePlan plan_task_then_charge(const Scenario& scenario, const PathPlanner
                                      std::size_t robot, const TreasureOption& option,
                                      double energy_pct, std::int64_t now,
                                      const StationTimeline& timeline, double margin_pct) {
+  const Vec2 bin_m =
+      scenario.def().sites.bins[scenario.treasure_bin(option.treasure.index()).index()].position_m;
+  return plan_task_then_charge(scenario, planner, robot, option, energy_pct, now, timeline,
+                               margin_pct, nearest_station(scenario, bin_m));
+}
+
+std::vector<StationId> bin_stations(const Scenario& scenario) {
+  std::vector<StationId> out;
+  for (const BinDef& bin : scenario.def().sites.bins)
+    out.push_back(nearest_station(scenario, bin.position_m));
+  return out;
+}
+
+TaskChargePlan plan_task_then_charge(const Scenario& scenario, const PathPlanner& planner,
+                                     std::size_t robot, const TreasureOption& option,
+                                     double energy_pct, std::int64_t now,
+                                     const StationTimeline& timeline, double margin_pct,
+                                     StationId after) {
   const ScenarioDef& def = scenario.def();
   const RobotParamsDef& params = scenario.robot(robot);
   const std::size_t j = option.treasure.index();
@@ -125,7 +143,7 @@ TaskChargePlan plan_task_then_charge(const Scenario& scenario, const PathPlanner
   const Vec2 bin_m = def.sites.bins[bin].position_m;
   TaskChargePlan plan;
   plan.treasure = option.treasure;
-  plan.station = nearest_station(scenario, bin_m);
+  plan.station = after;
   const Vec2 pad = def.sites.stations[plan.station.index()].position_m;
   const double speed = cruise_speed_mps(scenario, robot);
   const double drive_m =

@@ -77,6 +77,16 @@ TaskChargePlan plan_task_then_charge(const Scenario& scenario, const PathPlanner
                                      std::size_t robot, const TreasureOption& option,
                                      double energy_pct, std::int64_t now,
                                      const StationTimeline& timeline, double margin_pct);
+/// The same with the station after the delivery given: `after` is the station nearest the
+/// option's bin (nearest_station() of it; callers may keep it per bin).
+TaskChargePlan plan_task_then_charge(const Scenario& scenario, const PathPlanner& planner,
+                                     std::size_t robot, const TreasureOption& option,
+                                     double energy_pct, std::int64_t now,
+                                     const StationTimeline& timeline, double margin_pct,
+                                     StationId after);
+
+/// Per bin, its nearest station (nearest_station() of each bin).
+std::vector<StationId> bin_stations(const Scenario& scenario);
 
 /// A charge now: the station and slot robot `robot` at `position` with `energy_pct` reaches
 /// first (its slot's start, ties: the lower station), among the stations in service
