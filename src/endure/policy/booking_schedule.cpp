@@ -51,25 +51,24 @@ void StationTimeline::rebuild(std::span<const StationBooking> bookings, std::siz
     if (a.station != b.station) return a.station < b.station;
     return books_first(a, b);
   });
+  // Station by station (order_ holds them in runs), each run placed in books_first order.
   placed_.clear();
-  station_start_.assign(stations + 1, 0);
-  std::size_t first = 0;
-  for (std::size_t s = 0; s < stations; ++s) {
-    station_start_[s] = placed_.size();
-    while (first < order_.size() && static_cast<std::size_t>(order_[first].station) == s) {
-      StationBooking b = order_[first++];
-      const std::span<const StationBooking> here(placed_.data() + station_start_[s],
-                                                 placed_.size() - station_start_[s]);
+  for (std::size_t first = 0; first < order_.size();) {
+    const std::int32_t s = order_[first].station;
+    const auto begin = static_cast<std::ptrdiff_t>(placed_.size());
+    for (; first < order_.size() && order_[first].station == s; ++first) {
+      StationBooking b = order_[first];
+      const std::span<const StationBooking> here(placed_.data() + begin,
+                                                 placed_.size() - static_cast<std::size_t>(begin));
       const std::int64_t duration = b.end - b.start;
       b.start = first_gap(here, b.start, duration, b.robot);
       b.end = b.start + duration;
       const auto at = std::upper_bound(
-          placed_.begin() + static_cast<std::ptrdiff_t>(station_start_[s]), placed_.end(), b,
+          placed_.begin() + begin, placed_.end(), b,
           [](const StationBooking& x, const StationBooking& y) { return x.start < y.start; });
       placed_.insert(at, b);
     }
   }
-  station_start_[stations] = placed_.size();
 }
 
 const StationBooking* StationTimeline::resolved(std::int32_t robot) const {
@@ -79,9 +78,13 @@ const StationBooking* StationTimeline::resolved(std::int32_t robot) const {
 }
 
 std::span<const StationBooking> StationTimeline::at(std::size_t station) const {
-  if (station + 1 >= station_start_.size()) return {};
-  return {placed_.data() + station_start_[station],
-          station_start_[station + 1] - station_start_[station]};
+  const auto s = static_cast<std::int32_t>(station);
+  const auto first =
+      std::lower_bound(placed_.begin(), placed_.end(), s,
+                       [](const StationBooking& b, std::int32_t x) { return b.station < x; });
+  auto last = first;
+  while (last != placed_.end() && last->station == s) ++last;
+  return {placed_.data() + (first - placed_.begin()), static_cast<std::size_t>(last - first)};
 }
 
 std::int64_t StationTimeline::earliest_start(std::size_t station, std::int64_t from,

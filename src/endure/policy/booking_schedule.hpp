@@ -49,9 +49,8 @@ class StationTimeline {
   std::span<const StationBooking> at(std::size_t station) const;
 
  private:
-  std::vector<StationBooking> placed_;      ///< by station, then start
-  std::vector<std::size_t> station_start_;  ///< station s: placed_[start[s], start[s + 1])
-  std::vector<StationBooking> order_;       ///< scratch: bookings in books_first order
+  std::vector<StationBooking> placed_;  ///< by station, then start (booked stations only)
+  std::vector<StationBooking> order_;   ///< scratch: bookings in books_first order
 };
 
 /// One task and the charge after it, as robot `robot` plans them.
