@@ -13,6 +13,7 @@
 #include "endure/energy/energy.hpp"
 #include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
+#include "endure/policy/energy_planning_internal.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
 #include "endure/world/world_state.hpp"
@@ -25,14 +26,6 @@ namespace {
 double dist_sq(Vec2 a, Vec2 b) {
   const Vec2 d = a - b;
   return d.x * d.x + d.y * d.y;
-}
-
-// The first ring's radius: about two site spacings at the scenario's site density.
-double first_ring_m(const ScenarioDef& def) {
-  const double area_m2 =
-      (def.arena.x_max_m - def.arena.x_min_m) * (def.arena.y_max_m - def.arena.y_min_m);
-  const auto sites = static_cast<double>(std::max<std::size_t>(1, def.sites.treasures.size()));
-  return 2.0 * std::sqrt(area_m2 / sites);
 }
 
 // Bids within this relative margin of each other tie.
@@ -103,7 +96,7 @@ double BookingOptions::bound() const {
 bool BookingOptions::extend() {
   const ScenarioDef& def = scenario_->def();
   if (radius_m_ >= reach_m_) return false;
-  double next_m = radius_m_ < 0.0 ? first_ring_m(def) : 2.0 * radius_m_;
+  double next_m = radius_m_ < 0.0 ? energy_planning_detail::first_ring_m(def) : 2.0 * radius_m_;
   if (planner_->has_obstacles() || !(next_m < reach_m_)) next_m = reach_m_;
   const Vec2 p = position_;
   scenario_->treasures_within(p, next_m, ring_);
@@ -564,19 +557,11 @@ BookingPolicy::BookingPolicy(const Model& model, std::uint64_t seed)
           }) {}
 
 void BookingPolicy::observe(const PolicyView& view, const std::vector<Command>&) {
-  detections_.clear();
-  for (std::size_t i = 0; i < view.world.robots.size(); ++i) {
-    const std::int32_t k = agent(i).deadlock_with();
-    if (!view.world.robots.alive[i] || k < 0) continue;
-    const auto me = static_cast<std::int32_t>(i);
-    detections_.emplace_back(std::min(me, k), std::max(me, k));
-  }
-  deadlocks_.observe(view, detections_);
+  deadlocks_.observe_agents(view, [&](std::size_t i) { return agent(i).deadlock_with(); });
 }
 
 void BookingPolicy::add_world_counters(PolicyCounters& total) const {
-  total["deadlocks_detected"] = static_cast<double>(deadlocks_.detected());
-  total["deadlocks_resolved"] = static_cast<double>(deadlocks_.resolved());
+  deadlocks_.add_counters(total);
 }
 
 }  // namespace endure

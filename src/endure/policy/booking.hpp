@@ -205,7 +205,6 @@ class BookingPolicy final : public AgentHost<BookingAgent> {
   void add_world_counters(PolicyCounters& total) const override;
 
   DeadlockMonitor deadlocks_;
-  std::vector<std::pair<std::int32_t, std::int32_t>> detections_;
 };
 
 }  // namespace endure

@@ -182,19 +182,11 @@ EnergyAwarePolicy::EnergyAwarePolicy(const Model& model, std::uint64_t seed)
                 }) {}
 
 void EnergyAwarePolicy::observe(const PolicyView& view, const std::vector<Command>&) {
-  detections_.clear();
-  for (std::size_t i = 0; i < view.world.robots.size(); ++i) {
-    const std::int32_t k = agent(i).deadlock_with();
-    if (!view.world.robots.alive[i] || k < 0) continue;
-    const auto me = static_cast<std::int32_t>(i);
-    detections_.emplace_back(std::min(me, k), std::max(me, k));
-  }
-  deadlocks_.observe(view, detections_);
+  deadlocks_.observe_agents(view, [&](std::size_t i) { return agent(i).deadlock_with(); });
 }
 
 void EnergyAwarePolicy::add_world_counters(PolicyCounters& total) const {
-  total["deadlocks_detected"] = static_cast<double>(deadlocks_.detected());
-  total["deadlocks_resolved"] = static_cast<double>(deadlocks_.resolved());
+  deadlocks_.add_counters(total);
 }
 
 }  // namespace endure

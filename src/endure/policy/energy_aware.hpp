@@ -10,6 +10,7 @@
 // resolved); detection, escape and reconnecting are agent_rules.cpp's, shared with other agents.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -149,6 +150,12 @@ class DeadlockMonitor {
   /// Takes this iteration's detections (pairs, any order, duplicates allowed) and checks the
   /// pending ones on the true world.
   void observe(const PolicyView& view, std::vector<std::pair<std::int32_t, std::int32_t>>& pairs);
+  /// observe() of the pairs agents found this iteration: `deadlock_with(i)` is the robot alive
+  /// agent i found itself deadlocked with, or -1.
+  template <class DeadlockWith>
+  void observe_agents(const PolicyView& view, DeadlockWith&& deadlock_with);
+  /// Adds deadlocks_detected and deadlocks_resolved to `total`.
+  void add_counters(PolicyCounters& total) const;
   std::int64_t detected() const { return detected_; }
   std::int64_t resolved() const { return resolved_; }
 
@@ -158,9 +165,22 @@ class DeadlockMonitor {
     std::int64_t check_from, check_until;
   };
   std::vector<Pending> pending_;
+  std::vector<std::pair<std::int32_t, std::int32_t>> pairs_;  ///< scratch of observe_agents()
   std::int64_t detected_ = 0;
   std::int64_t resolved_ = 0;
 };
+
+template <class DeadlockWith>
+void DeadlockMonitor::observe_agents(const PolicyView& view, DeadlockWith&& deadlock_with) {
+  pairs_.clear();
+  for (std::size_t i = 0; i < view.world.robots.size(); ++i) {
+    const std::int32_t k = deadlock_with(i);
+    if (!view.world.robots.alive[i] || k < 0) continue;
+    const auto me = static_cast<std::int32_t>(i);
+    pairs_.emplace_back(std::min(me, k), std::max(me, k));
+  }
+  observe(view, pairs_);
+}
 
 /// The energy-aware policy: one EnergyAwareAgent per robot, and the world's deadlock count.
 class EnergyAwarePolicy final : public AgentHost<EnergyAwareAgent> {
@@ -175,7 +195,6 @@ class EnergyAwarePolicy final : public AgentHost<EnergyAwareAgent> {
   void add_world_counters(PolicyCounters& total) const override;
 
   DeadlockMonitor deadlocks_;
-  std::vector<std::pair<std::int32_t, std::int32_t>> detections_;  ///< scratch of observe()
 };
 
 }  // namespace endure

@@ -45,4 +45,9 @@ void DeadlockMonitor::observe(const PolicyView& view,
   });
 }
 
+void DeadlockMonitor::add_counters(PolicyCounters& total) const {
+  total["deadlocks_detected"] = static_cast<double>(detected_);
+  total["deadlocks_resolved"] = static_cast<double>(resolved_);
+}
+
 }  // namespace endure

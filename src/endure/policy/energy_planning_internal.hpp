@@ -8,6 +8,7 @@
 
 #include "endure/core/vec2.hpp"
 #include "endure/policy/energy_planning.hpp"
+#include "endure/scenario/scenario_def.hpp"
 
 namespace endure::energy_planning_detail {
 
@@ -22,5 +23,9 @@ std::pair<StationChoice, double> station_cost(
     const Scenario& scenario, const PathPlanner& planner, const RobotParamsDef& params,
     double speed, Vec2 position, StationId id,
     const std::function<double(StationId)>& wait_iterations);
+
+/// The first ring of a nearest-first site search: about two site spacings at the scenario's
+/// site density.
+double first_ring_m(const ScenarioDef& def);
 
 }  // namespace endure::energy_planning_detail

@@ -16,6 +16,7 @@
 namespace endure {
 
 using energy_planning_detail::evaluate_treasure;
+using energy_planning_detail::first_ring_m;
 using energy_planning_detail::station_cost;
 
 namespace {
@@ -26,15 +27,14 @@ double grid_dist_sq(Vec2 q, Vec2 p) {
   return d.x * d.x + d.y * d.y;
 }
 
-// The first ring's radius: about two site spacings at the scenario's site density.
-double first_ring_m(const ScenarioDef& def) {
+}  // namespace
+
+double energy_planning_detail::first_ring_m(const ScenarioDef& def) {
   const double area_m2 =
       (def.arena.x_max_m - def.arena.x_min_m) * (def.arena.y_max_m - def.arena.y_min_m);
   const auto sites = static_cast<double>(std::max<std::size_t>(1, def.sites.treasures.size()));
   return 2.0 * std::sqrt(area_m2 / sites);
 }
-
-}  // namespace
 
 void NearestSites::start(const Scenario& scenario, const PathPlanner& planner, std::size_t robot,
                          Vec2 position, double energy_pct, double extra_reserve_pct,
