@@ -120,7 +120,8 @@ TEST(BenchCli, AllPoliciesSideBySideWithTheirRatiosToGreedy) {
   const auto list = nlohmann::json::parse(r.out);
   std::vector<std::string> policies;
   for (const auto& row : list) policies.push_back(row["policy"]);
-  EXPECT_EQ(policies, (std::vector<std::string>{"greedy", "energy-aware", "cbaa", "centralized"}));
+  EXPECT_EQ(policies,
+            (std::vector<std::string>{"greedy", "energy-aware", "cbaa", "centralized", "booking"}));
   const Cli table = run_cli("bench --policy greedy,cbaa --robots 5 --seconds 0 --repeat 2");
   ASSERT_EQ(table.exit_code, 0) << table.err;
   EXPECT_NE(table.out.find("ratio to greedy"), std::string::npos) << table.out;

@@ -190,7 +190,7 @@ TEST(BookingPolicy, KeepsTheOneStationTeamAliveAndBooksItsCharges) {
   for (int t = 0; t < 8000; ++t) sim.step();
   for (std::size_t i = 0; i < 4; ++i) EXPECT_TRUE(sim.world().robots.alive[i]) << "robot " << i;
   const PolicyCounters counters = sim.policy().counters();
-  EXPECT_GT(counters.at("booked_charges") + counters.at("top_ups"), 0.0);
+  EXPECT_GT(counters.at("planned_recharges"), 0.0);
 }
 
 }  // namespace

@@ -243,7 +243,6 @@ void BookingAgent::charge_now(const AgentView& view, Command& command, bool forc
     waiting_for_ = plan.station;
     command =
         Command::park(park_position(view.scenario, plan.station, self_ % kParkSpotsPerStation));
-    ++slot_waits_;
     return;
   }
   command = Command::charge(plan.station, view.scenario.robot(self_).battery_capacity_pct);
@@ -405,21 +404,16 @@ Command BookingAgent::begin(const AgentView& view) {
             params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
             speed, def.dt_s, false) +
         def.policy.arrival_reserve_pct;
-    if (view.own.energy_pct < finish_pct) {
-      charge_now(view, command, true);
-      if (command.kind == Command::Kind::kCharge) ++dropped_loads_;
-    }
+    if (view.own.energy_pct < finish_pct) charge_now(view, command, true);
   } else if (task.kind == Task::Kind::kNone && !on_duty(view)) {
     // Off duty: the stations cannot keep more robots working; it rests beside its station,
     // tops up when that is free, and charges when it must.
     bidding_ = false;
     claim_ = TreasureId{};
     claim_rate_ = 0.0;
-    if (view.own.energy_pct <= def.policy.min_energy_pct || should_top_up(view, true)) {
+    if (view.own.energy_pct <= def.policy.min_energy_pct || should_top_up(view, true))
       charge_now(view, command, view.own.energy_pct <= def.policy.min_energy_pct);
-      if (command.kind == Command::Kind::kCharge && view.own.energy_pct > def.policy.min_energy_pct)
-        ++top_ups_;
-    } else if (view.own.detour != Detour::kPark) {
+    else if (view.own.detour != Detour::kPark) {
       const StationId home = nearest_station(view.scenario, view.own.pose.position());
       command = Command::park(park_position(view.scenario, home, self_ % kParkSpotsPerStation));
     }
@@ -431,10 +425,8 @@ Command BookingAgent::begin(const AgentView& view) {
     // No task it could do and still charge after: it charges now (unless nearly full).
     if (!any && view.own.energy_pct < params.battery_capacity_pct - kParkMarginPct)
       charge_now(view, command, view.own.energy_pct <= def.policy.min_energy_pct);
-    else if (any && should_top_up(view, false)) {
+    else if (any && should_top_up(view, false))
       charge_now(view, command, false);
-      ++top_ups_;
-    }
   }
   begun_charge_ = command.kind == Command::Kind::kCharge;
   update_booking(view);
@@ -517,14 +509,13 @@ Command BookingAgent::finish(const AgentView& view, Command begun) {
 }
 
 void BookingAgent::add_counters(PolicyCounters& total) const {
+  // In the run summary's counter keys (metrics/run_metrics.cpp): booked charges and early
+  // top-ups are its planned recharges.
   total["claim_changes"] += static_cast<double>(claim_changes_);
   total["self_assignments"] += static_cast<double>(self_assignments_);
   total["reconnections"] += static_cast<double>(reconnector_.reconnections_started());
-  total["booked_charges"] += static_cast<double>(charges_booked_);
+  total["planned_recharges"] += static_cast<double>(charges_booked_);
   total["forced_recharges"] += static_cast<double>(forced_charges_);
-  total["dropped_loads"] += static_cast<double>(dropped_loads_);
-  total["top_ups"] += static_cast<double>(top_ups_);
-  total["slot_waits"] += static_cast<double>(slot_waits_);
   total["station_yields"] += static_cast<double>(yields_);
 }
 

@@ -189,9 +189,6 @@ class BookingAgent {
   std::int64_t self_assignments_ = 0;
   std::int64_t charges_booked_ = 0;
   std::int64_t forced_charges_ = 0;
-  std::int64_t dropped_loads_ = 0;
-  std::int64_t top_ups_ = 0;
-  std::int64_t slot_waits_ = 0;
   std::int64_t yields_ = 0;
 };
 
