@@ -154,12 +154,14 @@ TEST(EvaluateTreasures, UtilityIsValueWeightTimesValueMinusReachAndCarryEnergy) 
   EXPECT_NEAR(options[0].tau_pct, tau, 1e-9);
   EXPECT_NEAR(options[0].carry_pct, carry, 1e-9);
   EXPECT_NEAR(options[0].reserve_pct, reserve, 1e-9);
-  EXPECT_NEAR(options[0].utility, 10.0 * 5.0 - (tau + carry), 1e-9);
+  const double w = scenario.value_weight_pct(0);  // energy-% per value unit
+  EXPECT_GT(w, 0.0);
+  EXPECT_NEAR(options[0].utility, w * 5.0 - (tau + carry), 1e-9);
   EXPECT_TRUE(options[0].feasible);  // 100 >= 11.1 + 36.5 + 37.7 + 5
   // Treasure 1 at (0, 0.8), value 7, nearest bin (-0.5, -0.7): worth more but farther to carry.
   const double tau1 = 0.3 * k.empty_pct_per_m();
   const double carry1 = std::sqrt(0.5 * 0.5 + 1.5 * 1.5) * k.loaded_pct_per_m();
-  EXPECT_NEAR(options[1].utility, 70.0 - (tau1 + carry1), 1e-9);
+  EXPECT_NEAR(options[1].utility, w * 7.0 - (tau1 + carry1), 1e-9);
   EXPECT_FALSE(options[1].feasible);  // the carry alone costs 67%
 }
 
@@ -292,9 +294,9 @@ TEST(NearestSites, AnswersAsScoringEverySiteWithinReachAtTheLiteralRatesWithTied
 TEST(NearestSites, AnswersAsScoringEverySiteWithinReachWhenValueOutweighsDistance) {
   // Sites on a 1 m grid, each with its bin 0.3 m east (every carry the same, so the bound is
   // tight) and a station within 3 m, values 1-9 worth about a metre of driving each: a valuable
-  // site rings farther out often beats a near one.
+  // site rings farther out often beats a near one (weight 2.7: about 2 % per value unit).
   ScenarioDef def = paper_scenario_def();
-  def.policy.value_weight = 2.0;
+  def.policy.value_weight = 2.7;
   def.arena = {0.0, 16.0, 0.0, 16.0};
   def.sites.treasures.clear();
   def.sites.bins.clear();

@@ -65,7 +65,7 @@ TEST(EnergyAwareUnderFaults, NobodyKeepsLookingForAFailedRobot) {
   // and 67 value units instead of 199 on this run).
   ScenarioDef def = paper_scenario_def();
   def.faults.robot_failures = {{2, 30.0}};
-  def.policy.value_weight = 10.0;  // the value bound below was measured with this weight
+  def.policy.value_weight = 6.0;  // about 10 % per value unit: the bound below was measured so
   Simulation sim(make_scenario(def), "energy-aware", 1);
   std::vector<std::int64_t> run(5, 0), longest(5, 0);
   run_checked(sim, 10000, [&](const Simulation& s) {

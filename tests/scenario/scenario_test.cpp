@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -51,12 +52,58 @@ TEST(ScenarioHash, IsStableAcrossRunsAndBuilds) {
   // A literal: if this changes, every stored result's scenario identity changes with it. Update
   // it only on purpose (a new field, or a changed paper default), and say so in the commit.
   const Scenario s = make_scenario(paper_scenario_def());
-  EXPECT_EQ(s.hash_hex(), "49fc790ae6be7008");
+  EXPECT_EQ(s.hash_hex(), "da2dc14a40e3efad");
   EXPECT_EQ(s.hash_hex().size(), 16u);
 }
 
 TEST(ScenarioHash, EqualDefsHashEqual) {
   EXPECT_EQ(make_scenario(testing::rich_def()).hash(), make_scenario(testing::rich_def()).hash());
+}
+
+// One station, two sites: site 0 (value 2) is 1 m from the station and 1 m from its bin, which is
+// sqrt(2) m from the station; site 1 (value 6) is farther on every leg.
+ScenarioDef two_site_scene() {
+  ScenarioDef def = paper_scenario_def();
+  def.sites.stations = {{{0.0, -0.5}}};
+  def.sites.treasures = {{{1.0, -0.5}, 2.0}, {{-1.2, -0.5}, 6.0}};
+  def.sites.bins = {{{1.0, 0.5}}, {{-1.0, 0.5}}};
+  return def;
+}
+
+TEST(ValueWeight, IsTheKeyTimesTheCheapestCycleOverTheMeanValue) {
+  const ScenarioDef def = two_site_scene();
+  const Scenario s = make_scenario(def);
+  // Paper rates at the v1 profile's 0.15 m/s: alpha / (v dt) + beta per metre driving empty,
+  // plus gamma / (v dt) per metre carrying.
+  const double per_iteration_m = 0.15 * def.dt_s;
+  const double empty_pct_per_m = 0.01 / per_iteration_m + 0.2;
+  const double carry_pct_per_m = 0.02 / per_iteration_m + 0.2;
+  const double cycle_pct = empty_pct_per_m * (1.0 + std::sqrt(2.0)) + carry_pct_per_m * 1.0;
+  EXPECT_NEAR(s.value_weight_pct(0), def.policy.value_weight * cycle_pct / 4.0, 1e-12);
+  EXPECT_DOUBLE_EQ(def.policy.value_weight, 0.12);
+}
+
+TEST(ValueWeight, KeepsUtilitiesInProportionWhenEnergyOrValueScalesChange) {
+  ScenarioDef def = two_site_scene();
+  const double base = make_scenario(def).value_weight_pct(0);
+  ScenarioDef values = def;  // ten times the value: a tenth of the weight per value unit
+  for (TreasureDef& t : values.sites.treasures) t.value *= 10.0;
+  EXPECT_NEAR(make_scenario(values).value_weight_pct(0), base / 10.0, 1e-12);
+  ScenarioDef energy = def;  // ten times every drain: ten times the weight
+  energy.robots.params.static_drain_pct *= 10.0;
+  energy.robots.params.move_drain_pct_per_m *= 10.0;
+  energy.robots.params.carry_drain_pct *= 10.0;
+  EXPECT_NEAR(make_scenario(energy).value_weight_pct(0), base * 10.0, 1e-12);
+}
+
+TEST(ValueWeight, IsPerRobotOnAHeterogeneousTeam) {
+  ScenarioDef def = two_site_scene();
+  RobotOverrideDef o = testing::override_for(1);
+  o.move_drain_pct_per_m = 0.4;  // twice beta: its cycle costs more, so value weighs more
+  def.robots.overrides = {o};
+  const Scenario s = make_scenario(def);
+  EXPECT_GT(s.value_weight_pct(1), s.value_weight_pct(0));
+  EXPECT_DOUBLE_EQ(s.value_weight_pct(2), s.value_weight_pct(0));
 }
 
 TEST(ScenarioHash, ChangesWhenAnyFieldChanges) {

@@ -29,7 +29,6 @@ inline ScenarioDef with_literal_rates(ScenarioDef def) {
   def.robots.params.move_drain_pct_per_m = 2.0;
   def.robots.params.carry_drain_pct = 0.1;
   def.robots.params.charge_pct = 0.5;
-  def.policy.value_weight = 10.0;
   return def;
 }
 

@@ -59,7 +59,7 @@ TreasureOption evaluate_treasure(const Scenario& scenario, const PathPlanner& pl
   o.reserve_pct = straight ? travel_energy_pct(params, scenario.bin_to_station_m(bin_index), speed,
                                                def.dt_s, false)
                            : to_nearest_station_pct(scenario, planner, robot, bin, false);
-  o.utility = def.policy.value_weight * t.value - (o.tau_pct + o.carry_pct);
+  o.utility = scenario.value_weight_pct(robot) * t.value - (o.tau_pct + o.carry_pct);
   o.task_iterations = travel_iterations(reach_m + carry_m, speed, def.dt_s);
   // At or below E_min a robot takes no task (paper Sec. 3); above it, a task must leave the
   // way to a station, the arrival reserve and the expected wait there.
@@ -93,11 +93,10 @@ void evaluate_treasure_list(const Scenario& scenario, const PathPlanner& planner
 SiteUtilityBound site_utility_bound(const Scenario& scenario) {
   const ScenarioDef& def = scenario.def();
   SiteUtilityBound b;
-  b.max_value_utility = -std::numeric_limits<double>::infinity();
+  b.max_value = -std::numeric_limits<double>::infinity();
   b.min_carry_m = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
-    b.max_value_utility =
-        std::max(b.max_value_utility, def.policy.value_weight * def.sites.treasures[j].value);
+    b.max_value = std::max(b.max_value, def.sites.treasures[j].value);
     b.min_carry_m = std::min(b.min_carry_m, scenario.treasure_carry_m(j));
   }
   if (def.sites.treasures.empty()) b.min_carry_m = 0.0;

@@ -24,7 +24,7 @@ struct TreasureOption {
   double tau_pct = 0.0;          ///< tau_ij: energy to reach the treasure
   double carry_pct = 0.0;        ///< c_j: energy to carry it to the bin nearest the treasure
   double reserve_pct = 0.0;      ///< energy from that bin to its nearest station
-  double utility = 0.0;          ///< U_ij = value_weight * v_j - (tau_ij + c_j)
+  double utility = 0.0;          ///< U_ij = w_i v_j - (tau_ij + c_j), Scenario::value_weight_pct
   bool feasible = false;         ///< b_i >= tau_ij + c_j + reserve + E_min + extra_reserve
   double task_iterations = 0.0;  ///< predicted duration of the trip (iterations)
 };
@@ -47,20 +47,20 @@ void evaluate_treasure_list(const Scenario& scenario, const PathPlanner& planner
 /// shorter than the straight line). Infinite if driving costs nothing.
 double energy_reach_m(const Scenario& scenario, std::size_t robot, double energy_pct);
 
-/// What bounds any site's utility, from the scenario alone: U_ij <= max_value_utility -
-/// (tau(straight distance) + carry energy of min_carry_m).
+/// What bounds any site's utility, from the scenario alone: U_ij <= w_i max_value -
+/// (tau(straight distance) + carry energy of min_carry_m), w_i Scenario::value_weight_pct(i).
 struct SiteUtilityBound {
-  double max_value_utility = 0.0;  ///< the highest value_weight x v_j of any site
-  double min_carry_m = 0.0;        ///< the shortest straight carry leg of any site
+  double max_value = 0.0;    ///< the highest v_j of any site
+  double min_carry_m = 0.0;  ///< the shortest straight carry leg of any site
 };
-/// The bound of `scenario`'s sites (max_value_utility -inf without sites).
+/// The bound of `scenario`'s sites (max_value -inf without sites).
 SiteUtilityBound site_utility_bound(const Scenario& scenario);
 
 /// The treasure sites one robot scores in one iteration, nearest first and only as far as an
 /// answer needs: the fast variant of evaluate_treasure_list() over the sites within energy reach
 /// followed by best_option(). Sites are scored ring by ring (radius doubling, up to the energy
 /// reach) and kept if feasible; a search stops once no site beyond the rings scored could beat
-/// the best found: its utility is at most max value_weight x v_j - (tau(ring radius) + the
+/// the best found: its utility is at most w_i max v_j - (tau(ring radius) + the
 /// shortest carry's energy) (SiteUtilityBound; a planned path is never shorter than the straight
 /// line). With obstacles every site within reach is scored
 /// at the first search (no bound is assumed for planned paths). Same answers as the plain

@@ -54,6 +54,7 @@ void NearestSites::start(const Scenario& scenario, const PathPlanner& planner, s
 
 double NearestSites::bound() const {
   if (radius_m_ < 0.0) return std::numeric_limits<double>::infinity();
+  if (!std::isfinite(bound_.max_value)) return bound_.max_value;  // no sites
   const ScenarioDef& def = scenario_->def();
   const RobotParamsDef& params = scenario_->robot(robot_);
   // The straight line is a lower bound on the way only without obstacles, and energy grows
@@ -64,7 +65,7 @@ double NearestSites::bound() const {
   const double speed = cruise_speed_mps(*scenario_, robot_);
   const double tau_pct = travel_energy_pct(params, radius_m_, speed, def.dt_s, false);
   const double carry_pct = travel_energy_pct(params, bound_.min_carry_m, speed, def.dt_s, true);
-  const double u = bound_.max_value_utility - (tau_pct + carry_pct);
+  const double u = scenario_->value_weight_pct(robot_) * bound_.max_value - (tau_pct + carry_pct);
   // A hair above, so rounding in a site's own sums never lets it beat the bound.
   return u + 1e-9 * (1.0 + std::abs(u));
 }

@@ -5,13 +5,16 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "endure/motion/robotarium_profile.hpp"
 #include "endure/scenario/fields.hpp"
 #include "endure/scenario/scenario.hpp"
 
@@ -125,6 +128,40 @@ void sites_within(const SpatialGrid& grid, Vec2 p, double radius_m,
   std::sort(out.begin(), out.end());
 }
 
+// Energy (pct) of robots with `p` for the cheapest delivery cycle of `scenario`: from the
+// station nearest a site to it, to its bin, and on to the station nearest that bin, by straight
+// line at `cruise_mps`, as travel_energy_pct() (energy/energy.hpp) predicts each leg. 0 without
+// treasures (and never below 0, whatever the drains' signs).
+double cheapest_cycle_pct(const Scenario& scenario, const RobotParamsDef& p, double cruise_mps) {
+  const ScenarioDef& def = scenario.def();
+  const double m_per_iteration = cruise_mps * def.dt_s;
+  const double empty_pct_per_m = p.static_drain_pct / m_per_iteration + p.move_drain_pct_per_m;
+  const double carry_pct_per_m =
+      (p.static_drain_pct + p.carry_drain_pct) / m_per_iteration + p.move_drain_pct_per_m;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t j = 0; j < def.sites.treasures.size(); ++j) {
+    const Vec2 site = def.sites.treasures[j].position_m;
+    const Vec2 station = def.sites.stations[scenario.nearest_station(site).index()].position_m;
+    const double empty_m =
+        distance(station, site) + scenario.bin_to_station_m(scenario.treasure_bin(j).index());
+    best =
+        std::min(best, empty_pct_per_m * empty_m + carry_pct_per_m * scenario.treasure_carry_m(j));
+  }
+  return std::isfinite(best) ? std::max(0.0, best) : 0.0;
+}
+
+// Scenario::value_weight_pct() for robots with `p`.
+double value_weight_pct(const Scenario& scenario, const RobotParamsDef& p) {
+  const ScenarioDef& def = scenario.def();
+  double value_sum = 0.0;
+  for (const TreasureDef& t : def.sites.treasures) value_sum += t.value;
+  if (!(value_sum > 0.0)) return 0.0;
+  const double mean_value = value_sum / static_cast<double>(def.sites.treasures.size());
+  const double cruise_mps =
+      std::min(robotarium_profile(def.robotarium_profile).si_velocity_limit_mps, p.max_speed_mps);
+  return def.policy.value_weight * cheapest_cycle_pct(scenario, p, cruise_mps) / mean_value;
+}
+
 }  // namespace
 
 void Scenario::treasures_within(Vec2 p, double radius_m, std::vector<std::int32_t>& out) const {
@@ -181,6 +218,8 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   }
   scenario.hash_ = scenario_def_hash(def);
   scenario.def_ = std::move(def);
+  for (const RobotParamsDef& p : scenario.robot_params_)
+    scenario.value_weight_pct_.push_back(value_weight_pct(scenario, p));
   return scenario;
 }
 

@@ -31,6 +31,14 @@ class Scenario {
   double treasure_carry_m(std::size_t j) const { return treasure_carry_m_[j]; }
   /// Straight-line distance (m) from bin b to its nearest station.
   double bin_to_station_m(std::size_t b) const { return bin_to_station_m_[b]; }
+  /// Energy-% per value unit in robot i's treasure utility U_ij = w_i v_j - (tau_ij + c_j)
+  /// (paper eq. 2): policy.value_weight (dimensionless) times robot i's cheapest delivery cycle
+  /// (nearest station -> site -> its bin -> nearest station, straight lines at cruise speed)
+  /// over the mean treasure value, so that one weight means the same on every energy and value
+  /// scale. 0 without treasures or when their mean value is 0.
+  double value_weight_pct(std::size_t i) const {
+    return value_weight_pct_[value_weight_pct_.size() == 1 ? 0 : i];
+  }
   /// True if some treasure site has a respawn delay: only then can a site be unavailable, so
   /// without any the step need not check every site for its respawn.
   bool has_respawn_delays() const { return has_respawn_delays_; }
@@ -60,6 +68,7 @@ class Scenario {
   std::vector<BinId> treasure_bin_;
   std::vector<double> treasure_carry_m_;
   std::vector<double> bin_to_station_m_;
+  std::vector<double> value_weight_pct_;  ///< indexed as robot_params_
   bool has_respawn_delays_ = false;
   SpatialGrid bin_grid_{1.0};
   SpatialGrid station_grid_{1.0};

@@ -198,7 +198,9 @@ struct SafetyDef {
 /// Policy parameters. One table shared by all policies; each reads the keys it needs.
 struct PolicyDef {
   std::string name = "energy-aware";
-  double value_weight = 0.2;     ///< energy-% per value unit, multiplies v_j in U_ij (eq. 2)
+  /// Dimensionless weight of value in U_ij (eq. 2): a treasure of the mean value weighs this
+  /// share of the cheapest delivery cycle's energy (Scenario::value_weight_pct).
+  double value_weight = 0.12;
   double min_energy_pct = 20.0;  ///< E_min: at or below it a robot heads to a station
   /// Energy a task must leave on arrival at a station, on top of the expected wait there
   /// (docs/paper-map.md explains why this is not E_min).
