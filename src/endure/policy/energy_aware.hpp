@@ -28,8 +28,6 @@ namespace endure {
 /// Iterations a robot leaving the pad takes to clear it for the next one (about 0.15 m at
 /// cruise); the next robot's drive from its slot is counted on top.
 inline constexpr double kPadClearIterations = 30.0;
-/// Robots within this distance (m) of a station count as living off it.
-inline constexpr double kResidentRadiusM = 0.8;
 
 /// A station some record is bound for, and the wait (iterations) its robots add up to there.
 struct StationWait {

@@ -12,6 +12,7 @@
 #include "endure/energy/energy.hpp"
 #include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
+#include "endure/policy/station_rules.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
 #include "endure/world/world_state.hpp"
@@ -105,31 +106,23 @@ StationChoice EnergyAwareAgent::best_station(const AgentView& view) const {
 }
 
 StationId EnergyAwareAgent::home_station(const AgentView& view) const {
+  // Residents by its records: robots believed alive bound for the station or near its pad.
   const ScenarioDef& def = view.scenario.def();
-  const RobotParamsDef& params = view.scenario.robot(self_);
   const Vec2 p = view.own.pose.position();
-  const double speed = cruise_speed_mps(view.scenario, self_);
-  StationId best = nearest_station(view.scenario, p);
-  double best_score = std::numeric_limits<double>::infinity();
-  for (const std::int32_t k : planned_stations(view)) {
-    const auto s = static_cast<std::size_t>(k);
-    if (!view.stations_in_service[s]) continue;
+  const auto in_service = [&](std::size_t s) { return view.stations_in_service[s] != 0; };
+  const auto residents = [&](std::size_t s) {
     const Vec2 pad = def.sites.stations[s].position_m;
-    const double travel_pct =
-        travel_energy_pct(params, view.planner.path_length_m(p, pad), speed, def.dt_s, false);
-    if (travel_pct + def.policy.min_energy_pct > view.own.energy_pct) continue;
-    double residents = 0.0;
+    double n = 0.0;
     for_each_other(book_, self_, [&](std::size_t, const RobotRecord& rec) {
       if (is_believed_alive(rec) &&
           (rec.station == StationId{s} || distance(rec.position_m, pad) < kResidentRadiusM))
-        residents += 1.0;
+        n += 1.0;
     });
-    // A resident costs about one charge of waiting (20% of static drain at the paper's rates);
-    // travel is paid once.
-    const double score = residents * 20.0 + travel_pct;
-    if (score < best_score) best_score = score, best = StationId{s};
-  }
-  return best;
+    return n;
+  };
+  return endure::home_station(view.scenario, view.planner, self_, p, view.own.energy_pct,
+                              planned_stations(view), nearest_station(view.scenario, p), in_service,
+                              residents);
 }
 
 Vec2 EnergyAwareAgent::park_spot(const AgentView& view, StationId s) const {
@@ -269,8 +262,7 @@ void EnergyAwareAgent::give_way_en_route(const AgentView& view, Command& command
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
     lower_bound_there = lower_bound_there ||
                         (is_fresh(rec, now) && rec.station == s && rec.state != RobotState::kDead &&
-                         (rec.energy_pct < view.own.energy_pct ||
-                          (rec.energy_pct == view.own.energy_pct && k < self_)));
+                         gives_way_to(view.own.energy_pct, self_, rec.energy_pct, k));
   });
   if (!lower_bound_there) return;
   if (!options_scored_) score_options(view);

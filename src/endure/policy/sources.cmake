@@ -6,6 +6,7 @@ list(APPEND ENDURE_SOURCES
   policy/energy_deadlock.cpp
   policy/deadlock_rules.cpp
   policy/energy_recharge.cpp
+  policy/station_rules.cpp
   policy/energy_planning.cpp
   policy/energy_planning_nearest.cpp
   policy/greedy_baseline.cpp
