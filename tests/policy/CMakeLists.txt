@@ -11,6 +11,7 @@ endure_add_test(policy
   record_horizon_test.cpp
   registry_test.cpp
   robot_records_test.cpp
+  station_rules_test.cpp
   agent_view_test.cpp
   booking_test.cpp
 )

@@ -28,6 +28,7 @@
 #include "endure/motion/path_planner.hpp"
 #include "endure/policy/deadlock_rules.hpp"
 #include "endure/policy/hungarian.hpp"
+#include "endure/policy/station_rules.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
 
@@ -37,7 +38,8 @@ CentralizedPolicy::CentralizedPolicy(const Model& model, std::uint64_t seed)
     : tracks_(model.scenario().robot_count()),
       near_(model.scenario().robot_count()),
       options_(model.scenario().robot_count()),
-      close_since_(model.scenario().robot_count()) {
+      close_since_(model.scenario().robot_count()),
+      planned_charge_(model.scenario().robot_count(), 0) {
   const std::vector<EnergyEstimates> seeds =
       seed_estimates_for_team(model.scenario(), model.planner());
   for (std::size_t i = 0; i < tracks_.size(); ++i) tracks_[i].estimates = seeds[i];
@@ -149,6 +151,19 @@ void CentralizedPolicy::gather_team_state(const PolicyView& view) {
     t.owed_iterations[s] += owed;
   }
   std::sort(t.by_energy.begin(), t.by_energy.end());
+  // Residents of each station, as energy-aware's home station counts them from records.
+  t.residents.assign(view.world.stations.size(), 0.0);
+  for (std::size_t k = 0; k < r.size(); ++k) {
+    if (!r.alive[k]) continue;
+    view.scenario.stations_within(r.pose[k].position(), kResidentRadiusM, near_stations_);
+    for (const std::int32_t s : near_stations_)
+      if (resides_at(view, k, static_cast<std::size_t>(s)))
+        t.residents[static_cast<std::size_t>(s)] += 1.0;
+    const StationId bound = r.task[k].kind == Task::Kind::kCharge ? r.task[k].station : StationId{};
+    if (bound.valid() && std::find(near_stations_.begin(), near_stations_.end(), bound.value) ==
+                             near_stations_.end())
+      t.residents[bound.index()] += 1.0;
+  }
   t.stations = 0;
   t.free_stations = 0;
   const std::vector<std::uint8_t> free = free_stations(view.world);
@@ -157,6 +172,49 @@ void CentralizedPolicy::gather_team_state(const PolicyView& view) {
     ++t.stations;
     t.free_stations += free[s];
   }
+}
+
+bool CentralizedPolicy::resides_at(const PolicyView& view, std::size_t k, std::size_t s) const {
+  const RobotColumns& r = view.world.robots;
+  const Vec2 pad = view.scenario.def().sites.stations[s].position_m;
+  return (r.task[k].kind == Task::Kind::kCharge && r.task[k].station == StationId{s}) ||
+         distance(r.pose[k].position(), pad) < kResidentRadiusM;
+}
+
+StationId CentralizedPolicy::home_station(const PolicyView& view, std::size_t i) const {
+  // Only the stations within straight-line reach of its energy above E_min can qualify.
+  const RobotColumns& r = view.world.robots;
+  const Vec2 p = r.pose[i].position();
+  const double spare_pct = r.energy_pct[i] - view.scenario.def().policy.min_energy_pct;
+  view.scenario.stations_within(p, energy_reach_m(view.scenario, i, spare_pct), near_stations_);
+  const auto in_service = [&](std::size_t s) { return view.world.stations[s].in_service; };
+  const auto residents = [&](std::size_t s) {
+    return team_.residents[s] - (resides_at(view, i, s) ? 1.0 : 0.0);
+  };
+  return endure::home_station(view.scenario, view.planner, i, p, r.energy_pct[i], near_stations_,
+                              nearest_station(view.scenario, p), in_service, residents);
+}
+
+void CentralizedPolicy::give_way_en_route(const PolicyView& view, std::size_t i,
+                                          std::vector<Command>& commands) {
+  const RobotColumns& r = view.world.robots;
+  const StationId s = r.task[i].station;
+  if (!planned_charge_[i] || !view.scenario.def().policy.recharge_planner || !s.valid() ||
+      r.state[i] != RobotState::kGoToCharger ||
+      view.world.stations[s.index()].occupant == RobotId{i})
+    return;
+  const auto& bound = team_.bound[s.index()];
+  const bool lower_bound_there = std::any_of(bound.begin(), bound.end(), [&](const auto& b) {
+    return b.first != i && gives_way_to(r.energy_pct[i], i, r.energy_pct[b.first], b.first);
+  });
+  if (!lower_bound_there) return;
+  RechargeInputs in = recharge_inputs(view, i);
+  score_treasures(view, i, in);
+  in.any_feasible_task = best_option(options_[i]) >= 0;
+  if (plan_recharge(in).forced) return;
+  commands[i] = Command::release();  // parks from the next iteration
+  planned_charge_[i] = 0;
+  ++turned_back_;
 }
 
 double CentralizedPolicy::owed_wait(std::size_t i, StationId s) const {
@@ -240,11 +298,10 @@ void CentralizedPolicy::maybe_recharge(const PolicyView& view, std::size_t i,
         d.forced || (!heading_to_treasure && in.energy_pct < def.policy.greedy_low_battery_pct);
     d.charge_to_pct = view.scenario.robot(i).battery_capacity_pct;
   }
-  const Vec2 p = r.pose[i].position();
   const auto park = [&] {
     if (r.task[i].kind == Task::Kind::kNone && r.detour[i] != Detour::kPark)
-      commands[i] = Command::park(park_position(view.scenario, nearest_station(view.scenario, p),
-                                                i % kParkSpotsPerStation));
+      commands[i] = Command::park(
+          park_position(view.scenario, home_station(view, i), i % kParkSpotsPerStation));
   };
   if (d.park) return park();
   if (!d.charge_now) return;
@@ -253,6 +310,7 @@ void CentralizedPolicy::maybe_recharge(const PolicyView& view, std::size_t i,
   if (!station.station.valid()) return park();
   if (!d.forced && station.wait_iterations > 0.0) return park();
   commands[i] = Command::charge(station.station, std::max(d.charge_to_pct, in.energy_pct));
+  planned_charge_[i] = d.forced ? 0 : 1;
   (d.forced ? forced_recharges_ : planned_recharges_) += 1;
 }
 
@@ -345,6 +403,8 @@ void CentralizedPolicy::decide(const PolicyView& view, std::vector<Command>& com
     if (!r.alive[i]) continue;
     update_estimates(view, i);
     const Task& task = r.task[i];
+    if (task.kind != Task::Kind::kCharge) planned_charge_[i] = 0;
+    if (task.kind == Task::Kind::kCharge) give_way_en_route(view, i, commands);
     // A robot carrying, bound for a station or escaping neither takes a task nor plans a charge
     // (maybe_recharge() passes it by), so nothing is scored for it.
     if (r.carrying[i].valid() || task.kind == Task::Kind::kCharge ||
@@ -371,6 +431,7 @@ PolicyCounters CentralizedPolicy::counters() const {
   return {{"assignments_solved", static_cast<double>(assignments_solved_)},
           {"planned_recharges", static_cast<double>(planned_recharges_)},
           {"forced_recharges", static_cast<double>(forced_recharges_)},
+          {"turned_back", static_cast<double>(turned_back_)},
           {"deadlocks_detected", static_cast<double>(deadlocks_.detected())},
           {"deadlocks_resolved", static_cast<double>(deadlocks_.resolved())},
           {"station_yields", static_cast<double>(schedule_.stats().yields)},

@@ -47,6 +47,11 @@ class CentralizedPolicy final : public WholeWorldPolicy {
   void score_treasures(const PolicyView& view, std::size_t i, const RechargeInputs& in);
   /// Robot i's option on the treasure of its task only.
   void score_own_treasure(const PolicyView& view, std::size_t i, const RechargeInputs& in);
+  /// energy-aware's give-way rule on the true bookings: robot i, driving to a planned charge,
+  /// turns back to park when a robot with less energy is bound for the same station.
+  void give_way_en_route(const PolicyView& view, std::size_t i, std::vector<Command>& commands);
+  /// The station robot i parks beside: energy-aware's home station on the true residents.
+  StationId home_station(const PolicyView& view, std::size_t i) const;
   /// Deadlock escapes on the true poses and states (energy-aware's rule, whole-world).
   void part_deadlocks(const PolicyView& view, std::vector<Command>& commands);
 
@@ -61,6 +66,8 @@ class CentralizedPolicy final : public WholeWorldPolicy {
     /// owed; owed_iterations sums them in that order.
     std::vector<std::vector<std::pair<std::size_t, double>>> bound;
     std::vector<double> owed_iterations;
+    /// Per station, the alive robots bound to it or within kResidentRadiusM of its pad.
+    std::vector<double> residents;
   };
   void gather_team_state(const PolicyView& view);
   double owed_wait(std::size_t i, StationId s) const;
@@ -86,6 +93,11 @@ class CentralizedPolicy final : public WholeWorldPolicy {
   std::int64_t assignments_solved_ = 0;
   std::int64_t planned_recharges_ = 0;
   std::int64_t forced_recharges_ = 0;
+  std::int64_t turned_back_ = 0;
+  /// Per robot, 1 while its charge task is a planned (not forced) one of maybe_recharge().
+  std::vector<std::uint8_t> planned_charge_;
+  /// Per robot, 1 if it counts in team_.residents of station s: bound to s or near its pad.
+  bool resides_at(const PolicyView& view, std::size_t k, std::size_t s) const;
 };
 
 }  // namespace endure
