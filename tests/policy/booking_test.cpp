@@ -193,5 +193,21 @@ TEST(BookingPolicy, KeepsTheOneStationTeamAliveAndBooksItsCharges) {
   EXPECT_GT(counters.at("planned_recharges"), 0.0);
 }
 
+TEST(BookingPolicy, ARobotOnDutyKeepsTheSiteItWonUntilItFetchesIt) {
+  // Sixteen robots on the paper scenario, more than the two stations keep working: only the
+  // fullest few are on duty. The ranking moves as energies do; a robot that dropped the site
+  // it had won between winning and fetching it delivered about half as much (26 treasures
+  // over these two seeds against 43).
+  ScenarioDef def = paper_scenario_def();
+  def.robots.count = 16;
+  std::int64_t delivered = 0;
+  for (std::uint64_t seed : {1, 2}) {
+    Simulation sim(make_scenario(def), "booking", seed);
+    for (int t = 0; t < 3000; ++t) sim.step();
+    delivered += sim.world().treasures_delivered;
+  }
+  EXPECT_GE(delivered, 36);
+}
+
 }  // namespace
 }  // namespace endure

@@ -294,8 +294,11 @@ double BookingAgent::top_up_level(const AgentView& view) const {
 }
 
 bool BookingAgent::on_duty(const AgentView& view) const {
-  // The whole team may work: nothing to count.
-  if (work_robots_ >= static_cast<std::int64_t>(view.scenario.robot_count())) return true;
+  // The whole team may work: nothing to count. A robot that has won a site stays on duty until
+  // it has fetched it: the ranking below moves as energies do, and a claim dropped between
+  // winning and fetching delivers nothing.
+  if (work_robots_ >= static_cast<std::int64_t>(view.scenario.robot_count()) || claim_.valid())
+    return true;
   const std::int64_t now = view.iteration;
   std::int64_t fuller = 0, heard = 1;
   for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
