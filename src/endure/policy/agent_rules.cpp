@@ -14,6 +14,31 @@
 
 namespace endure {
 
+bool gather_claims(const RecordBook& book, std::size_t self, std::int64_t now,
+                   std::vector<HeardClaim>& out) {
+  out.clear();
+  bool heard_anyone = false;
+  for_each_other(book, self, [&](std::size_t k, const RobotRecord& rec) {
+    if (!is_fresh(rec, now)) return;
+    heard_anyone = true;
+    if (!rec.claim.valid() || rec.state == RobotState::kDead) return;
+    out.push_back({static_cast<std::int32_t>(rec.claim.index()), static_cast<std::int32_t>(k),
+                   rec.bid_utility});
+  });
+  std::sort(out.begin(), out.end(),
+            [](const HeardClaim& a, const HeardClaim& b) { return a.site < b.site; });
+  return heard_anyone;
+}
+
+std::span<const HeardClaim> claims_on(std::span<const HeardClaim> claims, std::int32_t site) {
+  const auto first =
+      std::lower_bound(claims.begin(), claims.end(), site,
+                       [](const HeardClaim& c, std::int32_t j) { return c.site < j; });
+  auto last = first;
+  while (last != claims.end() && last->site == site) ++last;
+  return {first, last};
+}
+
 std::int32_t DeadlockWatch::check(const AgentView& view, const RecordBook& book, std::size_t self,
                                   Command& command) {
   const ScenarioDef& def = view.scenario.def();

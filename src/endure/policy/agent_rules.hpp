@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "endure/core/rng.hpp"
@@ -29,6 +30,21 @@ inline bool is_fresh(const RobotRecord& rec, std::int64_t now) {
 inline bool is_believed_alive(const RobotRecord& rec) {
   return rec.stamp >= 0 && rec.state != RobotState::kDead && rec.energy_pct > 0.0;
 }
+
+/// A claim an agent heard: robot `robot` bids `bid` for treasure site `site`.
+struct HeardClaim {
+  std::int32_t site;
+  std::int32_t robot;
+  double bid;
+};
+
+/// The claims of others an agent trusts (fresh records of robots not dead) into `out`, sorted by
+/// site; returns whether it holds any fresh record of another robot at all.
+bool gather_claims(const RecordBook& book, std::size_t self, std::int64_t now,
+                   std::vector<HeardClaim>& out);
+
+/// The claims on `site` among `claims` (sorted by site).
+std::span<const HeardClaim> claims_on(std::span<const HeardClaim> claims, std::int32_t site);
 
 /// One agent's deadlock detection and escape (paper Sec. 2.3): a moving robot that stays within
 /// deadlock_distance_m of a moving neighbour for deadlock_time_s is deadlocked with it; the one

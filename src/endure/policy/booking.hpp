@@ -179,11 +179,6 @@ class BookingAgent {
   std::int64_t booked_start_ = -1;
   std::int64_t booked_end_ = -1;
   std::int32_t deadlock_with_ = -1;
-  struct HeardClaim {
-    std::int32_t site;
-    std::int32_t robot;
-    double bid;
-  };
   std::vector<HeardClaim> claims_;
   std::int64_t claim_changes_ = 0;
   std::int64_t self_assignments_ = 0;

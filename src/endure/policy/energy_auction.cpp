@@ -49,25 +49,11 @@ bool EnergyAwareAgent::auction_step(const AgentView& view) {
   const std::int64_t now = view.iteration;
   if (!bidding_) return false;
   // The claims of others it trusts (fresh, by robots not dead), by site.
-  claims_.clear();
-  bool heard_anyone = false;
-  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
-    if (!is_fresh(rec, now)) return;
-    heard_anyone = true;
-    if (!rec.claim.valid() || rec.state == RobotState::kDead) return;
-    claims_.push_back({static_cast<std::int32_t>(rec.claim.index()), static_cast<std::int32_t>(k),
-                       rec.bid_utility});
-  });
-  std::sort(claims_.begin(), claims_.end(),
-            [](const HeardClaim& a, const HeardClaim& b) { return a.site < b.site; });
+  const bool heard_anyone = gather_claims(book_, self_, now, claims_);
   // A site it may bid on: no claim it trusts beats its own bid there.
   const auto allowed = [&](const TreasureOption& o) {
-    const auto site = static_cast<std::int32_t>(o.treasure.index());
-    auto it = std::lower_bound(claims_.begin(), claims_.end(), site,
-                               [](const HeardClaim& c, std::int32_t j) { return c.site < j; });
-    for (; it != claims_.end() && it->site == site; ++it)
-      if (beats(it->bid_utility, static_cast<std::size_t>(it->robot), o.utility, self_))
-        return false;
+    for (const HeardClaim& c : claims_on(claims_, static_cast<std::int32_t>(o.treasure.index())))
+      if (beats(c.bid, static_cast<std::size_t>(c.robot), o.utility, self_)) return false;
     return true;
   };
   const TreasureId before = claim_;

@@ -121,12 +121,7 @@ class EnergyAwareAgent {
   /// do not change until the exchange rounds, so begin() asks once.
   StationChoice station_;
   bool bidding_ = false;  ///< takes part in this iteration's auction
-  /// Scratch of auction_step: the fresh claims of others it heard, by site, best bid first.
-  struct HeardClaim {
-    std::int32_t site;
-    std::int32_t robot;
-    double bid_utility;
-  };
+  /// Scratch of auction_step: the fresh claims of others it heard, by site.
   std::vector<HeardClaim> claims_;
   DeadlockWatch deadlocks_;  ///< deadlock detection and escape (agent_rules.hpp)
   Reconnector reconnector_;  ///< connectivity maintenance (agent_rules.hpp)
