@@ -30,6 +30,20 @@ bool gather_claims(const RecordBook& book, std::size_t self, std::int64_t now,
   return heard_anyone;
 }
 
+double finish_delivery_pct(const AgentView& view, std::size_t self) {
+  const ScenarioDef& def = view.scenario.def();
+  const RobotParamsDef& params = view.scenario.robot(self);
+  const Vec2 p = view.own.pose.position();
+  const Vec2 bin = def.sites.bins[view.own.bin.index()].position_m;
+  const double speed = cruise_speed_mps(view.scenario, self);
+  const StationId after = nearest_station(view.scenario, bin);
+  return travel_energy_pct(params, view.planner.path_length_m(p, bin), speed, def.dt_s, true) +
+         travel_energy_pct(
+             params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
+             speed, def.dt_s, false) +
+         def.policy.arrival_reserve_pct;
+}
+
 std::span<const HeardClaim> claims_on(std::span<const HeardClaim> claims, std::int32_t site) {
   const auto first =
       std::lower_bound(claims.begin(), claims.end(), site,

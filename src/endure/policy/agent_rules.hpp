@@ -46,6 +46,10 @@ bool gather_claims(const RecordBook& book, std::size_t self, std::int64_t now,
 /// The claims on `site` among `claims` (sorted by site).
 std::span<const HeardClaim> claims_on(std::span<const HeardClaim> claims, std::int32_t site);
 
+/// Energy (pct) robot `self`, loaded, needs to carry its load to its bin, then drive to the
+/// station nearest that bin and arrive with policy.arrival_reserve_pct.
+double finish_delivery_pct(const AgentView& view, std::size_t self);
+
 /// One agent's deadlock detection and escape (paper Sec. 2.3): a moving robot that stays within
 /// deadlock_distance_m of a moving neighbour for deadlock_time_s is deadlocked with it; the one
 /// without right of way (deadlock_rules.hpp) steps aside for escape_time_s.

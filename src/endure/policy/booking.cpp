@@ -397,17 +397,7 @@ Command BookingAgent::begin(const AgentView& view) {
   } else if (view.own.carrying.valid()) {
     // A loaded robot slowed down may no longer afford the rest of its trip and a charge after:
     // at the last moment it can still reach a station, it drops the load.
-    const double speed = cruise_speed_mps(view.scenario, self_);
-    const Vec2 p = view.own.pose.position();
-    const Vec2 bin = def.sites.bins[view.own.bin.index()].position_m;
-    const StationId after = nearest_station(view.scenario, bin);
-    const double finish_pct =
-        travel_energy_pct(params, view.planner.path_length_m(p, bin), speed, def.dt_s, true) +
-        travel_energy_pct(
-            params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
-            speed, def.dt_s, false) +
-        def.policy.arrival_reserve_pct;
-    if (view.own.energy_pct < finish_pct) charge_now(view, command, true);
+    if (view.own.energy_pct < finish_delivery_pct(view, self_)) charge_now(view, command, true);
   } else if (task.kind == Task::Kind::kNone && !on_duty(view)) {
     // Off duty: the stations cannot keep more robots working; it rests beside its station,
     // tops up when that is free, and charges when it must.

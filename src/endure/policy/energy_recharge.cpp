@@ -279,16 +279,7 @@ void EnergyAwareAgent::abandon_if_stranded(const AgentView& view, Command& comma
   // of its trip. At the last moment it can still reach a station, it drops the load.
   const ScenarioDef& def = view.scenario.def();
   const RobotParamsDef& params = view.scenario.robot(self_);
-  const Vec2 p = view.own.pose.position();
-  const Vec2 bin = def.sites.bins[view.own.bin.index()].position_m;
-  const double speed = cruise_speed_mps(view.scenario, self_);
-  const StationId after = nearest_station(view.scenario, bin);
-  const double finish_pct =
-      travel_energy_pct(params, view.planner.path_length_m(p, bin), speed, def.dt_s, true) +
-      travel_energy_pct(
-          params, view.planner.path_length_m(bin, def.sites.stations[after.index()].position_m),
-          speed, def.dt_s, false) +
-      def.policy.arrival_reserve_pct;
+  const double finish_pct = finish_delivery_pct(view, self_);
   const StationChoice station = station_;  // best_station(view), asked at the start
   if (!station.station.valid()) return;    // every station out of service: keep the load
   const double must_leave_pct = station.travel_pct + def.policy.arrival_reserve_pct +
