@@ -87,6 +87,27 @@ TEST(Centralized, ARobotAtTheMinimumChargesAtOnceAndTheOtherWorks) {
   EXPECT_EQ(policy.counters().at("forced_recharges"), 1.0);
 }
 
+TEST(Centralized, LongChargesBookedAheadLeaveTasksAffordable) {
+  // Two robots bound for each station, each owed a charge from 25 % to full (1875 iterations at
+  // the net rate). The schedule's yield rule caps what each holds the pad, so robot 0 at 50 %
+  // still has a task it can afford; counting the full charges would leave it none and send it
+  // to charge as well.
+  ScenarioDef def = paper_with_robots(
+      {{0.0, 0.3, 0.0}, {-1.0, 0.6, 0.0}, {-1.0, 0.4, 0.0}, {1.0, 0.6, 0.0}, {1.0, 0.4, 0.0}});
+  Situation s(def);
+  s.world.robots.energy_pct[0] = 50.0;
+  for (std::size_t k = 1; k < 5; ++k) {
+    const StationId station{std::size_t{k <= 2 ? 0u : 1u}};
+    s.world.robots.energy_pct[k] = 25.0;
+    s.world.robots.task[k] = Task{Task::Kind::kCharge, TreasureId{}, station, 100.0};
+    refresh_state(s.world, k);
+  }
+  CentralizedPolicy policy(s.model);
+  const auto commands = s.decide_and_apply(policy);
+  EXPECT_EQ(commands[0].kind, Command::Kind::kFetch);
+  EXPECT_EQ(policy.counters().at("forced_recharges"), 0.0);
+}
+
 TEST(Centralized, TwoStuckRobotsArePartedAndOnlyOneStepsAside) {
   // Two robots 0.2 m apart, each fetching the treasure behind the other, held still (the world
   // is not stepped): after deadlock_time_s the one without right of way escapes.

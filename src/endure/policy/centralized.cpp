@@ -133,7 +133,7 @@ void CentralizedPolicy::gather_team_state(const PolicyView& view) {
   t.alive_robots = 0;
   t.by_energy.clear();
   t.bound.assign(view.world.stations.size(), {});
-  t.owed_iterations.assign(view.world.stations.size(), 0.0);
+  t.hold_iterations.assign(view.world.stations.size(), 0.0);
   for (std::size_t k = 0; k < r.size(); ++k) {
     if (!r.alive[k]) continue;
     ++t.alive_robots;
@@ -146,9 +146,12 @@ void CentralizedPolicy::gather_team_state(const PolicyView& view) {
     const double net = pk.charge_pct - pk.static_drain_pct;
     if (!(net > 0.0)) continue;
     const std::size_t s = r.task[k].station.index();
+    // The schedule's yield rule caps how long a booking holds the pad, so a newcomer waits out
+    // the capped holds (booked_hold_iterations), not every charge owed in full.
     const double owed = std::max(0.0, r.task[k].charge_to_pct - r.energy_pct[k]) / net;
-    t.bound[s].emplace_back(k, owed);
-    t.owed_iterations[s] += owed;
+    const double hold = booked_hold_iterations(view.scenario, k, owed);
+    t.bound[s].emplace_back(k, hold);
+    t.hold_iterations[s] += hold;
   }
   std::sort(t.by_energy.begin(), t.by_energy.end());
   // Residents of each station, as energy-aware's home station counts them from records.
@@ -217,22 +220,22 @@ void CentralizedPolicy::give_way_en_route(const PolicyView& view, std::size_t i,
   ++turned_back_;
 }
 
-double CentralizedPolicy::owed_wait(std::size_t i, StationId s) const {
-  // By the true queues: the charging still owed to every other robot bound for the station,
-  // summed in robot order.
+double CentralizedPolicy::queue_wait(std::size_t i, StationId s) const {
+  // By the true queues: the pad holds of every other robot bound for the station, summed in
+  // robot order.
   const std::vector<std::pair<std::size_t, double>>& bound = team_.bound[s.index()];
   const bool mine =
       std::any_of(bound.begin(), bound.end(), [&](const auto& b) { return b.first == i; });
-  if (!mine) return team_.owed_iterations[s.index()];
-  double owed = 0.0;
+  if (!mine) return team_.hold_iterations[s.index()];
+  double wait = 0.0;
   for (const auto& [k, iterations] : bound)
-    if (k != i) owed += iterations;
-  return owed;
+    if (k != i) wait += iterations;
+  return wait;
 }
 
 StationChoice CentralizedPolicy::best_station(const PolicyView& view, std::size_t i) const {
   const Vec2 p = view.world.robots.pose[i].position();
-  const auto wait = [&](StationId s) { return owed_wait(i, s); };
+  const auto wait = [&](StationId s) { return queue_wait(i, s); };
   const auto usable = [&](StationId s) { return view.world.stations[s.index()].in_service; };
   // A station costs at least the energy to drive to it in a straight line, so only those within
   // reach of the nearest station's cost can beat it; they are tried in index order, as all are.

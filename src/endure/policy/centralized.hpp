@@ -62,15 +62,15 @@ class CentralizedPolicy final : public WholeWorldPolicy {
     std::int64_t free_stations = 0;  ///< in service and nobody bound to them
     /// Alive robots without a charge task, by (energy, index): Algorithm 1's ranking.
     std::vector<std::pair<double, std::size_t>> by_energy;
-    /// Per station, the robots bound to it (ascending) and the iterations of charging each is
-    /// owed; owed_iterations sums them in that order.
+    /// Per station, the robots bound to it (ascending) and the iterations each may hold the pad
+    /// under the station schedule (booked_hold_iterations); hold_iterations sums them in order.
     std::vector<std::vector<std::pair<std::size_t, double>>> bound;
-    std::vector<double> owed_iterations;
+    std::vector<double> hold_iterations;
     /// Per station, the alive robots bound to it or within kResidentRadiusM of its pad.
     std::vector<double> residents;
   };
   void gather_team_state(const PolicyView& view);
-  double owed_wait(std::size_t i, StationId s) const;
+  double queue_wait(std::size_t i, StationId s) const;
 
   TeamState team_;
   mutable std::vector<std::int32_t> near_stations_;  ///< scratch of best_station()
