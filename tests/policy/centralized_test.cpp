@@ -33,6 +33,9 @@ double total_utility(const Situation& s, const std::vector<Command>& commands) {
 ScenarioDef crafted_2x2() {
   ScenarioDef def =
       test::with_literal_rates(paper_with_robots({{-0.1, 0.15, 0.0}, {0.3, 0.15, 0.0}}));
+  // Batteries roomy enough that every pair is affordable: only the utilities decide.
+  def.robots.params.battery_capacity_pct = 200.0;
+  def.robots.params.initial_energy_pct = 200.0;
   def.sites.treasures = {def.sites.treasures[0], def.sites.treasures[4]};
   return def;
 }
@@ -106,6 +109,28 @@ TEST(Centralized, LongChargesBookedAheadLeaveTasksAffordable) {
   const auto commands = s.decide_and_apply(policy);
   EXPECT_EQ(commands[0].kind, Command::Kind::kFetch);
   EXPECT_EQ(policy.counters().at("forced_recharges"), 0.0);
+}
+
+TEST(Centralized, ATaskLeavesRoomForOneMoreBookingAhead) {
+  // One robot, one site: the trip must leave, beyond the way to a station and the arrival
+  // reserve, one capped pad hold of idle drain for a robot that may book ahead meanwhile.
+  ScenarioDef def = test::with_literal_rates(paper_with_robots({{0.0, 0.4, 0.0}}));
+  def.sites.treasures = {def.sites.treasures[0]};
+  for (const double spare : {0.5, 1.5}) {
+    Situation s(def);
+    const double headroom_pct =
+        booked_hold_iterations(s.scenario, 0, 1e300) * s.scenario.robot(0).static_drain_pct;
+    std::vector<TreasureOption> options;
+    evaluate_treasures(s.scenario, s.planner, 0, s.world.robots.pose[0].position(), 100.0, 0.0,
+                       options);
+    const TreasureOption& o = options[0];
+    s.world.robots.energy_pct[0] = o.tau_pct + o.carry_pct + o.reserve_pct +
+                                   def.policy.arrival_reserve_pct + spare * headroom_pct;
+    ASSERT_GT(s.world.robots.energy_pct[0], def.policy.min_energy_pct);
+    CentralizedPolicy policy(s.model);
+    const auto commands = s.decide_and_apply(policy);
+    EXPECT_EQ(commands[0].kind == Command::Kind::kFetch, spare > 1.0) << spare;
+  }
 }
 
 TEST(Centralized, TwoStuckRobotsArePartedAndOnlyOneStepsAside) {

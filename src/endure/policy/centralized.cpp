@@ -34,6 +34,18 @@
 
 namespace endure {
 
+namespace {
+
+// A task leaves room for one more robot to book ahead of it at the station while it works: one
+// capped pad hold at the robot's idle drain. Without it the schedule sent robots to charge
+// while they carried a load, and the load was dropped.
+double booking_headroom_pct(const Scenario& scenario, std::size_t i) {
+  return booked_hold_iterations(scenario, i, std::numeric_limits<double>::infinity()) *
+         scenario.robot(i).static_drain_pct;
+}
+
+}  // namespace
+
 CentralizedPolicy::CentralizedPolicy(const Model& model, std::uint64_t seed)
     : tracks_(model.scenario().robot_count()),
       near_(model.scenario().robot_count()),
@@ -378,7 +390,8 @@ void CentralizedPolicy::score_treasures(const PolicyView& view, std::size_t i,
   const RobotColumns& r = view.world.robots;
   const Vec2 p = r.pose[i].position();
   view.scenario.treasures_within(p, energy_reach_m(view.scenario, i, r.energy_pct[i]), near_[i]);
-  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], in.wait_pct, near_[i],
+  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i],
+                         in.wait_pct + booking_headroom_pct(view.scenario, i), near_[i],
                          options_[i]);
 }
 
@@ -393,7 +406,8 @@ void CentralizedPolicy::score_own_treasure(const PolicyView& view, std::size_t i
   const double reach_m = energy_reach_m(view.scenario, i, r.energy_pct[i]);
   near_[i].clear();
   if (d.x * d.x + d.y * d.y <= reach_m * reach_m) near_[i].push_back(static_cast<std::int32_t>(j));
-  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i], in.wait_pct, near_[i],
+  evaluate_treasure_list(view.scenario, view.planner, i, p, r.energy_pct[i],
+                         in.wait_pct + booking_headroom_pct(view.scenario, i), near_[i],
                          options_[i]);
 }
 
