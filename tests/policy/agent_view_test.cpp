@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "endure/energy/budget.hpp"
 #include "endure/motion/model.hpp"
 #include "endure/policy/agent_host.hpp"
 #include "endure/policy/cbaa.hpp"
@@ -58,6 +59,58 @@ TEST(AgentView, AnEnergyAwareAgentChargesAtAStationItKnowsToBeInService) {
   lone.in_service = {0, 0};  // every station out: it parks instead
   EnergyAwareAgent c = agent();
   EXPECT_EQ(first_command(c, lone.view(15.0)).kind, Command::Kind::kPark);
+}
+
+// Robot 0 of four in one another's range beside the paper's sites, one station, which can keep
+// only two of them working (duty_robots()): robot 0 takes a site only while it is among the two
+// fullest robots it hears.
+struct FourOnOneStation {
+  Model model{make_scenario([] {
+    ScenarioDef def =
+        paper_with_robots({{-0.3, 0.3, 0.0}, {0.3, 0.3, 0.0}, {-0.3, -0.3, 0.0}, {0.3, -0.3, 0.0}});
+    def.sites.stations.resize(1);
+    return def;
+  }())};
+  std::vector<std::uint8_t> in_service{1};
+  OwnRobot own;
+
+  // Robot 0's first command with `energy_pct`, having heard robots 1-3 at 90 %, 70 % and 80 %.
+  Command first(double energy_pct, std::int64_t work_robots) {
+    EnergyAwareAgent agent(
+        0, seed_estimates(model.scenario(), model.planner(), 0),
+        Rng(1, RngPurpose::kDeadlockNoise, 0), site_utility_bound(model.scenario()),
+        std::make_shared<const PointCounter>(station_counter(model.scenario())), work_robots);
+    std::vector<SentRecord> heard;
+    const std::vector<double> energy_pct_of = {0.0, 90.0, 70.0, 80.0};
+    for (std::int32_t k = 1; k < 4; ++k) {
+      RobotRecord rec;
+      rec.stamp = 9;
+      rec.version = 1;
+      rec.position_m = model.scenario().def().robots.initial_poses[k].position();
+      rec.energy_pct = energy_pct_of[static_cast<std::size_t>(k)];
+      heard.push_back({k, rec});
+    }
+    agent.receive(heard);
+    own.pose = model.scenario().def().robots.initial_poses[0];
+    own.energy_pct = energy_pct;
+    const std::vector<std::int32_t> neighbours = {1, 2, 3};
+    return first_command(
+        agent,
+        AgentView{0, 10, model.scenario(), model.planner(), own, {}, neighbours, in_service});
+  }
+};
+
+TEST(AgentView, WhereTheStationsCannotKeepTheTeamWorkingOnlyTheFullestRobotsTakeSites) {
+  FourOnOneStation four;
+  // 2 x 0.28 working + 2 x 0.2 idling fit one station's time; 3 x 0.28 + 0.2 do not.
+  const EnergyBudget budget = analyze_energy_budget(four.model.scenario(), four.model.planner());
+  ASSERT_TRUE(budget.feasible);
+  const std::int64_t duty = duty_robots(budget);
+  ASSERT_EQ(duty, 2);
+  EXPECT_EQ(four.first(85.0, duty).kind, Command::Kind::kFetch);  // second fullest
+  EXPECT_NE(four.first(75.0, duty).kind, Command::Kind::kFetch);  // third fullest: it rests
+  // Where the stations can keep everyone working there is no roster.
+  EXPECT_EQ(four.first(75.0, 4).kind, Command::Kind::kFetch);
 }
 
 TEST(AgentView, ACbaaAgentChargesAtTheNearestStationInService) {

@@ -298,4 +298,20 @@ EnergyBudget analyze_energy_budget(const Scenario& scenario, const PathPlanner& 
   return out;
 }
 
+std::int64_t duty_robots(const EnergyBudget& budget) {
+  const auto team = static_cast<std::int64_t>(budget.robots.size());
+  const std::int64_t kept = std::min(team, budget.sustainable_robots);
+  if (team == 0 || kept <= 0) return 0;
+  double work = 0.0, idle = 0.0;
+  for (const RobotBudget& r : budget.robots)
+    work += r.working_station_share, idle += r.idle_station_share;
+  work /= static_cast<double>(team);
+  idle /= static_cast<double>(team);
+  const auto stations = static_cast<double>(budget.stations);
+  std::int64_t k = kept;
+  while (k > 0 && static_cast<double>(k) * work + static_cast<double>(kept - k) * idle > stations)
+    --k;
+  return std::max<std::int64_t>(1, k);
+}
+
 }  // namespace endure

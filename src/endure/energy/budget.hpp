@@ -67,4 +67,10 @@ struct EnergyBudget {
 EnergyBudget analyze_energy_budget(const Scenario& scenario, const PathPlanner& planner,
                                    std::int64_t iterations = -1);
 
+/// How many robots may work at once so that the stations keep the team alive: the largest k
+/// (at most the sustainable team) such that k working robots and the rest of the sustainable
+/// team idling need no more than the stations' time, by the team's mean working and idle
+/// station shares (EnergyBudget). The whole team when it is feasible with everyone working.
+std::int64_t duty_robots(const EnergyBudget& budget);
+
 }  // namespace endure

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "endure/energy/budget.hpp"
 #include "endure/energy/energy.hpp"
 #include "endure/motion/path_planner.hpp"
 #include "endure/scenario/scenario.hpp"
@@ -90,22 +89,6 @@ std::span<const StationBooking> StationTimeline::at(std::size_t station) const {
 std::int64_t StationTimeline::earliest_start(std::size_t station, std::int64_t from,
                                              std::int64_t duration, std::int32_t self) const {
   return first_gap(at(station), from, duration, self);
-}
-
-std::int64_t duty_robots(const EnergyBudget& budget) {
-  const auto team = static_cast<std::int64_t>(budget.robots.size());
-  const std::int64_t kept = std::min(team, budget.sustainable_robots);
-  if (team == 0 || kept <= 0) return 0;
-  double work = 0.0, idle = 0.0;
-  for (const RobotBudget& r : budget.robots)
-    work += r.working_station_share, idle += r.idle_station_share;
-  work /= static_cast<double>(team);
-  idle /= static_cast<double>(team);
-  const auto stations = static_cast<double>(budget.stations);
-  std::int64_t k = kept;
-  while (k > 0 && static_cast<double>(k) * work + static_cast<double>(kept - k) * idle > stations)
-    --k;
-  return std::max<std::int64_t>(1, k);
 }
 
 std::int64_t charge_iterations(const Scenario& scenario, std::size_t robot, double from_pct) {

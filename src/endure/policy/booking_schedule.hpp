@@ -14,7 +14,6 @@ namespace endure {
 
 class Scenario;
 class PathPlanner;
-struct EnergyBudget;
 
 /// One robot's booked charge at a station, as its record tells it: the pad for iterations
 /// [start, end). `slack_pct` orders conflicts: energy it holds above the way to the station.
@@ -94,12 +93,6 @@ TaskChargePlan plan_charge_now(const Scenario& scenario, const PathPlanner& plan
                                std::size_t robot, Vec2 position, double energy_pct,
                                std::int64_t now, const StationTimeline& timeline,
                                std::span<const std::uint8_t> in_service);
-
-/// How many robots may work at once so that the stations keep the team alive: the largest k
-/// (at most the sustainable team) such that k working robots and the rest of the sustainable
-/// team idling need no more than the stations' time, by the team's mean working and idle
-/// station shares (EnergyBudget). The whole team when it is feasible with everyone working.
-std::int64_t duty_robots(const EnergyBudget& budget);
 
 /// Iterations a charge from `from_pct` to the robot's capacity takes at its net charge rate
 /// (at least 1; a large number if charging does not outpace the static drain).

@@ -39,10 +39,29 @@ bool EnergyAwareAgent::is_bidding(const AgentView& view) const {
   // robot that is cut off reconnects first (paper Sec. 2.4) and bids once it hears the others.
   if (view.own.carrying.valid()) return false;
   if (view.own.task.kind == Task::Kind::kTreasure) return true;
-  if (view.own.task.kind != Task::Kind::kNone || view.own.detour == Detour::kReconnect)
+  if (view.own.task.kind != Task::Kind::kNone || view.own.detour == Detour::kReconnect || !on_duty_)
     return false;
   return !view.scenario.def().policy.connectivity_maintenance ||
          reconnector_.closest_unheard(view, book_, self_) < 0;
+}
+
+bool EnergyAwareAgent::on_duty(const AgentView& view) const {
+  // The stations can keep only work_robots_ robots working (the rest idling): the fullest ones
+  // it hears work; the others rest beside a station and charge by Algorithm 1 as robots with no
+  // feasible task do. A robot holding a claim keeps it until it has fetched it.
+  if (work_robots_ >= static_cast<std::int64_t>(view.scenario.robot_count()) || claim_.valid() ||
+      view.own.task.kind == Task::Kind::kTreasure)
+    return true;
+  const std::int64_t now = view.iteration;
+  std::int64_t fuller = 0, heard = 1;
+  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
+    if (!is_fresh(rec, now) || !is_believed_alive(rec)) return;
+    ++heard;
+    if (rec.energy_pct > view.own.energy_pct ||
+        (rec.energy_pct == view.own.energy_pct && k < self_))
+      ++fuller;
+  });
+  return heard <= work_robots_ || fuller < work_robots_;
 }
 
 bool EnergyAwareAgent::auction_step(const AgentView& view) {

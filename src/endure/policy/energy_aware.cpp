@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "endure/comms/comm_graph.hpp"
+#include "endure/energy/budget.hpp"
 #include "endure/energy/energy.hpp"
 #include "endure/motion/model.hpp"
 #include "endure/motion/path_planner.hpp"
@@ -24,8 +25,10 @@ namespace endure {
 
 EnergyAwareAgent::EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates,
                                    Rng noise, const SiteUtilityBound& bound,
-                                   std::shared_ptr<const PointCounter> station_counter)
+                                   std::shared_ptr<const PointCounter> station_counter,
+                                   std::int64_t work_robots)
     : self_(self),
+      work_robots_(work_robots),
       book_(self),
       bound_(bound),
       station_counter_(std::move(station_counter)),
@@ -92,6 +95,7 @@ void EnergyAwareAgent::start_iteration(const AgentView& view) {
   tracker_.observe(view.own.task.kind, view.own.state, view.own.energy_pct, now);
 
   // Whether it takes part in this iteration's auction is settled at its start.
+  on_duty_ = on_duty(view);
   bidding_ = is_bidding(view);
   if (!bidding_) {
     claim_ = TreasureId{};
@@ -171,14 +175,27 @@ void EnergyAwareAgent::add_counters(PolicyCounters& total) const {
   total["turned_back"] += static_cast<double>(turned_back_);
 }
 
+namespace {
+
+// How many robots may take tasks at once: duty_robots() where the stations can keep the whole
+// team alive but not all of it working; else everyone (where the team cannot be kept alive,
+// resting robots die all the same and only the value they would have delivered is lost).
+std::int64_t roster_size(const EnergyBudget& budget) {
+  if (!budget.feasible) return std::numeric_limits<std::int64_t>::max();
+  return duty_robots(budget);
+}
+
+}  // namespace
+
 EnergyAwarePolicy::EnergyAwarePolicy(const Model& model, std::uint64_t seed)
     : AgentHost("energy-aware", model, seed,
                 [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
                  bound = site_utility_bound(model.scenario()),
                  stations = std::make_shared<const PointCounter>(station_counter(model.scenario())),
+                 work = roster_size(analyze_energy_budget(model.scenario(), model.planner())),
                  seed](std::size_t i) {
                   return EnergyAwareAgent(i, seeds[i], Rng(seed, RngPurpose::kDeadlockNoise, i),
-                                          bound, stations);
+                                          bound, stations, work);
                 }) {}
 
 void EnergyAwarePolicy::observe(const PolicyView& view, const std::vector<Command>&) {

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <vector>
@@ -42,11 +43,13 @@ class EnergyAwareAgent {
  public:
   using Item = SentRecord;
 
-  /// `bound` is site_utility_bound(scenario), for its nearest-first search, and
-  /// `station_counter` station_counter(scenario).
+  /// `bound` is site_utility_bound(scenario), for its nearest-first search, `station_counter`
+  /// station_counter(scenario), and `work_robots` how many robots the stations can keep working
+  /// at once (duty_robots(); the team or more: no roster).
   EnergyAwareAgent(std::size_t self, const EnergyEstimates& seed_estimates, Rng noise,
                    const SiteUtilityBound& bound,
-                   std::shared_ptr<const PointCounter> station_counter);
+                   std::shared_ptr<const PointCounter> station_counter,
+                   std::int64_t work_robots = std::numeric_limits<std::int64_t>::max());
 
   /// Estimates, the recharging planner and station yields, on last iteration's knowledge; then
   /// it broadcasts its record.
@@ -95,11 +98,16 @@ class EnergyAwareAgent {
   /// Starts this iteration's scoring of the treasure sites within its energy reach (sites_).
   void score_options(const AgentView& view);
   bool is_bidding(const AgentView& view) const;
+  /// Whether it may take new tasks: among the work_robots_ fullest robots it hears (ties: the
+  /// lower id), or holding a claim, or the stations can keep the whole team working.
+  bool on_duty(const AgentView& view) const;
   bool auction_step(const AgentView& view);
   /// Whether treasure j is within reach and feasible.
   bool feasible(TreasureId j) { return sites_.option(j) != nullptr; }
 
   std::size_t self_;
+  std::int64_t work_robots_;
+  bool on_duty_ = true;  ///< on_duty() at this iteration's start
   RecordBook book_;
   EstimateTracker tracker_;
   bool begun_charge_ = false;  ///< its command this iteration is a charge

@@ -212,7 +212,7 @@ void EnergyAwareAgent::maybe_recharge(const AgentView& view, Command& command) {
   RechargeInputs in = recharge_;  // gathered this iteration by start_iteration()
   const bool heading_to_treasure = view.own.task.kind == Task::Kind::kTreasure;
   in.any_feasible_task =
-      heading_to_treasure ? feasible(view.own.task.treasure) : sites_.any_feasible();
+      heading_to_treasure ? feasible(view.own.task.treasure) : on_duty_ && sites_.any_feasible();
 
   RechargeDecision d;
   if (def.policy.recharge_planner) {
