@@ -116,13 +116,14 @@ TEST(AgentView, WhereTheStationsCannotKeepTheTeamWorkingOnlyTheFullestRobotsTake
 TEST(AgentView, ACbaaAgentChargesAtTheNearestStationInService) {
   LoneRobot lone;
   const double low = lone.model.def().policy.cbaa_low_battery_pct - 1.0;
-  CbaaAgent a(0, site_utility_bound(lone.model.scenario()));
+  CbaaSendPlan plan;
+  CbaaAgent a(0, site_utility_bound(lone.model.scenario()), &plan);
   EXPECT_EQ(first_command(a, lone.view(low)).station, StationId{0});
   lone.in_service = {0, 1};
-  CbaaAgent b(0, site_utility_bound(lone.model.scenario()));
+  CbaaAgent b(0, site_utility_bound(lone.model.scenario()), &plan);
   EXPECT_EQ(first_command(b, lone.view(low)).station, StationId{1});
   lone.in_service = {0, 0};
-  CbaaAgent c(0, site_utility_bound(lone.model.scenario()));
+  CbaaAgent c(0, site_utility_bound(lone.model.scenario()), &plan);
   EXPECT_NE(first_command(c, lone.view(low)).kind, Command::Kind::kCharge);
 }
 

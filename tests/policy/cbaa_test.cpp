@@ -4,10 +4,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 #include "endure/metrics/run.hpp"
+#include "endure/sim/simulation.hpp"
 #include "support/scenes.hpp"
 
 namespace endure {
@@ -206,6 +208,147 @@ TEST(Cbaa, ADecideOnlyRunKeepsTheOutcomeOfTheDenseLists) {
   EXPECT_GT(out.pickups, 2);
   EXPECT_GT(out.deliveries, 0);
   EXPECT_GT(out.charge_starts, 0);
+}
+
+// A scaled paper scene of `robots` robots under cbaa sending `sends`, with random failures.
+struct SideBySide {
+  ScenarioDef def;
+  explicit SideBySide(std::int64_t robots) : def(scaled_paper_scenario_def(robots)) {
+    def.faults.robot_failure_rate_per_s = 0.05;
+  }
+  Simulation run(CbaaSends sends, std::uint64_t seed) const {
+    return Simulation(
+        make_scenario(def),
+        [sends](const PolicySetup& setup) {
+          return std::make_unique<CbaaPolicy>(setup.model, setup.seed, sends);
+        },
+        seed);
+  }
+};
+
+const CbaaPolicy& cbaa_of(const Simulation& sim) {
+  return dynamic_cast<const CbaaPolicy&>(sim.policy());
+}
+
+// Every agent's claim and list, entry by entry, equal in both runs.
+void expect_same_lists(const Simulation& whole, const Simulation& changes, std::int64_t t) {
+  const CbaaPolicy& a = cbaa_of(whole);
+  const CbaaPolicy& b = cbaa_of(changes);
+  for (std::size_t i = 0; i < whole.world().robots.size(); ++i) {
+    ASSERT_EQ(a.claim(i), b.claim(i)) << "robot " << i << ", iteration " << t;
+    const auto x = a.entries_of(i);
+    const auto y = b.entries_of(i);
+    ASSERT_EQ(x.size(), y.size()) << "robot " << i << ", iteration " << t;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const CbaaEntry& e = x[k].entry;
+      const CbaaEntry& f = y[k].entry;
+      ASSERT_TRUE(x[k].treasure == y[k].treasure && e.epoch == f.epoch && e.bid == f.bid &&
+                  e.stamp == f.stamp && e.winner == f.winner && e.hops == f.hops)
+          << "robot " << i << ", site " << x[k].treasure << ", iteration " << t << ": whole "
+          << e.epoch << "/" << e.bid << "/" << e.stamp << "/" << e.winner << "/" << e.hops
+          << ", changes " << f.epoch << "/" << f.bid << "/" << f.stamp << "/" << f.winner << "/"
+          << f.hops;
+    }
+  }
+}
+
+TEST(Cbaa, SendingOnlyTheChangesEndsInTheSameListsAsWholeLists) {
+  // Side by side on scaled scenes (robots moving, graphs changing, robots failing, sites
+  // auctioned again), with and without a record horizon, on sparse and dense graphs: every
+  // list the same after every iteration, and the world too; far fewer bytes on the wire.
+  struct Case {
+    std::int64_t robots;
+    std::int64_t horizon_hops;
+    double comm_range_m;
+    std::uint64_t seed;
+  };
+  for (const Case c :
+       {Case{120, 0, 0.0, 1}, Case{120, 12, 0.0, 2}, Case{90, 3, 0.35, 3}, Case{60, 0, 0.3, 4}}) {
+    SideBySide scene(c.robots);
+    scene.def.comms.record_horizon_hops = c.horizon_hops;
+    if (c.comm_range_m > 0.0) scene.def.comms.comm_range_m = c.comm_range_m;
+    Simulation whole = scene.run(CbaaSends::kWholeList, c.seed);
+    Simulation changes = scene.run(CbaaSends::kChanges, c.seed);
+    ASSERT_TRUE(cbaa_of(changes).send_plan().changes_only);
+    ASSERT_FALSE(cbaa_of(whole).send_plan().changes_only);
+    for (std::int64_t t = 0; t < 400; ++t) {
+      whole.step();
+      changes.step();
+      expect_same_lists(whole, changes, t);
+      if (testing::Test::HasFatalFailure()) return;
+    }
+    EXPECT_EQ(world_hash(whole.world()), world_hash(changes.world())) << c.robots;
+    const PolicyCounters w = whole.policy().counters();
+    const PolicyCounters d = changes.policy().counters();
+    EXPECT_LT(d.at("message_bytes"), 0.6 * w.at("message_bytes")) << c.robots;
+    const auto& alive = changes.world().robots.alive;
+    EXPECT_LT(std::count(alive.begin(), alive.end(), 1), c.robots) << "some robots failed";
+  }
+}
+
+TEST(Cbaa, ABidGoingStaleMakesItsNeighboursSendTheSiteAgain) {
+  // A chain A(0) - X(1) - R(2) - S(3) - B(4), horizon 2, the one treasure nearest A. X, R and S
+  // go to charge, so only A and B bid; R hears A's bid from 2 hops (and relays it no further)
+  // and B's from S, and keeps A's, the higher. A dies, then B: when A's bid goes stale at R,
+  // B's (confirmed later, still held) counts there again, though S's list has not changed
+  // since: S must send it again for R to take it, as with whole lists.
+  ScenarioDef def = one_treasure(
+      {{0.1, 0.0, 0.0}, {0.4, 0.0, 0.0}, {0.7, 0.0, 0.0}, {1.0, 0.0, 0.0}, {1.3, 0.0, 0.0}});
+  def.comms.comm_range_m = 0.34;
+  def.comms.record_horizon_hops = 2;
+  def.safety.barrier = false;
+  Situation whole_scene(def);
+  Situation changes_scene(def);
+  for (Situation* s : {&whole_scene, &changes_scene})
+    for (std::size_t i = 1; i <= 3; ++i)
+      s->world.robots.energy_pct[i] = def.policy.cbaa_low_battery_pct - 5.0;
+  CbaaPolicy whole(whole_scene.model, 1, CbaaSends::kWholeList);
+  CbaaPolicy changes(changes_scene.model, 1, CbaaSends::kChanges);
+  std::int32_t winner_at_r = -1;
+  for (std::int64_t t = 0; t < 75; ++t) {
+    for (Situation* s : {&whole_scene, &changes_scene}) {
+      StepEvents events;
+      if (t == 10) kill_robot(s->world, 0, events);
+      if (t == 20) kill_robot(s->world, 4, events);
+    }
+    whole_scene.decide_and_apply(whole);
+    changes_scene.decide_and_apply(changes);
+    if (t == 5) {
+      ASSERT_EQ(whole.claim(0), TreasureId{0});
+      ASSERT_EQ(whole.claim(4), TreasureId{0});
+      ASSERT_EQ(whole.belief(2, 0).winner, 0);
+    }
+    for (std::size_t i = 0; i < 5; ++i) {
+      const CbaaEntry& e = whole.belief(i, 0);
+      const CbaaEntry& f = changes.belief(i, 0);
+      ASSERT_TRUE(e.winner == f.winner && e.stamp == f.stamp && e.hops == f.hops)
+          << "robot " << i << ", iteration " << t;
+    }
+    winner_at_r = whole.belief(2, 0).winner;
+    ++whole_scene.world.iteration;
+    ++changes_scene.world.iteration;
+  }
+  EXPECT_EQ(winner_at_r, 4);  // the path was taken: B's bid counted at R once A's went stale
+}
+
+TEST(Cbaa, LossOrDelaySendsWholeLists) {
+  // Sending only the changes needs every neighbour to have heard the earlier rounds: with loss
+  // or delay the agents send whole lists, so the runs are the same message for message.
+  for (const bool delayed : {false, true}) {
+    SideBySide scene(60);
+    scene.def.comms.drop_probability = delayed ? 0.0 : 0.2;
+    scene.def.comms.delay_rounds = delayed ? 1 : 0;
+    Simulation whole = scene.run(CbaaSends::kWholeList, 5);
+    Simulation changes = scene.run(CbaaSends::kChanges, 5);
+    EXPECT_FALSE(cbaa_of(changes).send_plan().changes_only);
+    for (std::int64_t t = 0; t < 200; ++t) {
+      whole.step();
+      changes.step();
+    }
+    expect_same_lists(whole, changes, 200);
+    EXPECT_EQ(whole.policy().counters(), changes.policy().counters());
+    EXPECT_EQ(world_hash(whole.world()), world_hash(changes.world()));
+  }
 }
 
 }  // namespace

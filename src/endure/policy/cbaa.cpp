@@ -16,6 +16,24 @@
 // delay, horizon), comms.rounds_per_iteration rounds per iteration: every agent sends its
 // list to each neighbour in an iteration's first round, and in later rounds only if it changed.
 //
+// Changes only. An agent sends only the entries that changed since it last sent
+// (CbaaSends::kChanges), and the lists end the same as with whole ones. On a lossless, undelayed
+// network a neighbour has merged every entry the agent sent it before, and merging an entry e
+// again changes nothing as long as the receiver's own entry for that site only moved up the
+// merge's order since it merged e: a newer epoch, a fresher stamp of the same winner, a higher
+// held bid (or its own bid, which outbids). What breaks that, and what is then sent whole:
+//   - a new neighbour (or the agent's first iteration) never heard the list: the agent sends its
+//     whole list in the iteration's first round;
+//   - time: an entry that goes stale (or is forgotten, with a horizon) falls below bids it had
+//     beaten, so every agent sends its entry for that site in that iteration;
+//   - a winner whose entries carry two bids in one epoch (it bid again after being outbid, at
+//     its new utility): an entry between the two bids beats one version but not the other if the
+//     newer stamp has the lower bid or both have the same stamp, so every agent sends its entry
+//     for that site while the older bid can still be held (kCbaaStaleIterations);
+//   - loss or delay: whole lists always.
+// The agents share these per-site marks (CbaaSendPlan). tests/policy/cbaa_test.cpp runs both
+// ways side by side and compares every list after every iteration.
+//
 // Sparse lists. A site nobody has bid on has the default entry (epoch 0, no winner), and merging
 // a default entry never changes one, so an agent stores only the entries it has heard, sorted by
 // site, and sends only those: the same outcome as full lists. An agent scores only the sites
@@ -47,17 +65,17 @@ bool site_before(const CbaaHeldEntry& e, std::int32_t treasure) {
   return e.treasure < treasure;
 }
 
-// The entry of `list` for `treasure`, or null if it holds none.
-CbaaEntry* find_entry(std::vector<CbaaHeldEntry>& list, std::int32_t treasure) {
+// The held entry of `list` for `treasure`, or null if it holds none.
+CbaaHeldEntry* find_entry(std::vector<CbaaHeldEntry>& list, std::int32_t treasure) {
   const auto it = std::lower_bound(list.begin(), list.end(), treasure, site_before);
-  return it != list.end() && it->treasure == treasure ? &it->entry : nullptr;
+  return it != list.end() && it->treasure == treasure ? &*it : nullptr;
 }
 
-// The entry of `list` for `treasure`, inserted (the default entry) if missing.
-CbaaEntry& entry_for(std::vector<CbaaHeldEntry>& list, std::int32_t treasure) {
+// The held entry of `list` for `treasure`, inserted (the default entry) if missing.
+CbaaHeldEntry& entry_for(std::vector<CbaaHeldEntry>& list, std::int32_t treasure) {
   const auto it = std::lower_bound(list.begin(), list.end(), treasure, site_before);
-  if (it != list.end() && it->treasure == treasure) return it->entry;
-  return list.insert(it, CbaaHeldEntry{treasure, CbaaEntry{}})->entry;
+  if (it != list.end() && it->treasure == treasure) return *it;
+  return *list.insert(it, CbaaHeldEntry{treasure, 0, CbaaEntry{}});
 }
 
 std::int32_t site_of(TreasureId j) {
@@ -130,10 +148,20 @@ StationId nearest_in_service(const AgentView& view, Vec2 p) {
 
 }  // namespace
 
-CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed)
-    : AgentHost("cbaa", model, seed, [bound = site_utility_bound(model.scenario())](std::size_t i) {
-        return CbaaAgent(i, bound);
-      }) {}
+CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed, CbaaSends sends)
+    : CbaaPolicy(model, seed, std::make_unique<CbaaSendPlan>()) {
+  const CommsDef& comms = model.def().comms;
+  plan_->changes_only =
+      sends == CbaaSends::kChanges && comms.drop_probability == 0.0 && comms.delay_rounds == 0;
+  plan_->send_site_until.assign(model.def().sites.treasures.size(), -1);
+}
+
+CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed, std::unique_ptr<CbaaSendPlan> plan)
+    : AgentHost("cbaa", model, seed,
+                [bound = site_utility_bound(model.scenario()), shared = plan.get()](std::size_t i) {
+                  return CbaaAgent(i, bound, shared);
+                }),
+      plan_(std::move(plan)) {}
 
 const CbaaEntry& CbaaAgent::belief(std::size_t j) const {
   const auto treasure = static_cast<std::int32_t>(j);
@@ -143,9 +171,11 @@ const CbaaEntry& CbaaAgent::belief(std::size_t j) const {
 
 void CbaaAgent::give_up_claim(std::int64_t now) {
   if (!claim_.valid()) return;
-  CbaaEntry* e = find_entry(list_, site_of(claim_));
-  if (e != nullptr && e->winner == static_cast<std::int32_t>(self_)) {
-    *e = CbaaEntry{e->epoch + 1, 0.0, now, -1, 0};  // auction the site afresh
+  CbaaHeldEntry* held_entry = find_entry(list_, site_of(claim_));
+  if (held_entry != nullptr && held_entry->entry.winner == static_cast<std::int32_t>(self_)) {
+    CbaaEntry& e = held_entry->entry;
+    e = CbaaEntry{e.epoch + 1, 0.0, now, -1, 0};  // auction the site afresh
+    held_entry->unsent = 1;
     changed_ = true;
   }
   claim_ = TreasureId{};
@@ -158,9 +188,13 @@ Command CbaaAgent::begin(const AgentView& view) {
   const std::int64_t now = view.iteration;
   now_ = now;
   keep_shortest_ = def.comms.record_horizon_hops > 0;
+  plan_first_send(view);
   if (def.comms.record_horizon_hops > 0)
-    std::erase_if(
-        list_, [&](const CbaaHeldEntry& e) { return e.entry.stamp < now - kCbaaForgetIterations; });
+    std::erase_if(list_, [&](const CbaaHeldEntry& e) {
+      if (e.entry.stamp >= now - kCbaaForgetIterations) return false;
+      send_site(e.treasure, now);  // what its neighbours hold of the site may count again
+      return true;
+    });
   Command command;
   // Only the sites within energy reach can be feasible; they are scored nearest first, as far
   // as a question needs (NearestSites).
@@ -183,10 +217,13 @@ Command CbaaAgent::begin(const AgentView& view) {
     bidding_ = false;
     ++recharges_;
   } else if (bidding_ && claim_.valid()) {
-    CbaaEntry* e = find_entry(list_, site_of(claim_));
-    if (e != nullptr && e->winner == static_cast<std::int32_t>(self_)) {
-      e->stamp = now;  // confirm the bid, so others keep trusting it
+    CbaaHeldEntry* held_entry = find_entry(list_, site_of(claim_));
+    if (held_entry != nullptr && held_entry->entry.winner == static_cast<std::int32_t>(self_)) {
+      held_entry->entry.stamp = now;  // confirm the bid, so others keep trusting it
+      held_entry->unsent = 1;
       changed_ = true;
+      if (!own_bids_.empty() && own_bids_.back().site == site_of(claim_))
+        own_bids_.back().last_stamp = now;
     }
   }
   changed_ = true;  // each iteration opens with every list sent once
@@ -201,8 +238,8 @@ bool CbaaAgent::bundle_phase(std::int64_t now) {
   const auto id = static_cast<std::int32_t>(self_);
   const TreasureId before = claim_;
   if (claim_.valid()) {
-    const CbaaEntry* e = find_entry(list_, site_of(claim_));
-    if (e == nullptr || e->winner != id) {
+    const CbaaHeldEntry* e = find_entry(list_, site_of(claim_));
+    if (e == nullptr || e->entry.winner != id) {
       claim_ = TreasureId{};  // outbid: release and bid again
       ++claim_changes_;
     }
@@ -213,19 +250,66 @@ bool CbaaAgent::bundle_phase(std::int64_t now) {
     return outbids(o.utility, id, belief(o.treasure.index()), now);
   });
   if (best == nullptr) return claim_ != before;
-  CbaaEntry& e = entry_for(list_, site_of(best->treasure));
+  CbaaHeldEntry& held_entry = entry_for(list_, site_of(best->treasure));
+  CbaaEntry& e = held_entry.entry;
+  note_own_bid(held_entry.treasure, e.epoch, best->utility, now);
   e = CbaaEntry{e.epoch, best->utility, now, id, 0};
+  held_entry.unsent = 1;
   claim_ = best->treasure;
   changed_ = true;
   ++claim_changes_;
   return claim_ != before;
 }
 
+void CbaaAgent::note_own_bid(std::int32_t site, std::int64_t epoch, double bid, std::int64_t now) {
+  // Its older bids count as held by others while confirmed within kCbaaStaleIterations.
+  std::erase_if(own_bids_,
+                [&](const OwnBid& b) { return now - b.last_stamp > kCbaaStaleIterations; });
+  for (const OwnBid& b : own_bids_)
+    if (b.site == site && b.epoch == epoch &&
+        (b.bid > bid || (b.bid != bid && b.last_stamp == now)))
+      send_site(site, b.last_stamp + kCbaaStaleIterations);
+  own_bids_.push_back({site, epoch, bid, now});
+}
+
+void CbaaAgent::send_site(std::int32_t site, std::int64_t until) {
+  std::int64_t& mark = plan_->send_site_until[static_cast<std::size_t>(site)];
+  mark = std::max(mark, until);
+}
+
+void CbaaAgent::plan_first_send(const AgentView& view) {
+  const std::int64_t now = view.iteration;
+  if (!plan_->changes_only) return;
+  // A neighbour it did not have in the last iteration (or a gap) gets the whole list.
+  whole_list_next_ =
+      last_begin_ != now - 1 || !std::includes(neighbours_.begin(), neighbours_.end(),
+                                               view.neighbours.begin(), view.neighbours.end());
+  neighbours_.assign(view.neighbours.begin(), view.neighbours.end());
+  // A bid held in the last iteration and stale now may have hidden bids that count again.
+  for (const CbaaHeldEntry& e : list_)
+    if (e.entry.winner >= 0 && last_begin_ - e.entry.stamp <= kCbaaStaleIterations &&
+        now - e.entry.stamp > kCbaaStaleIterations)
+      send_site(e.treasure, now);
+  last_begin_ = now;
+}
+
 void CbaaAgent::collect(std::vector<CbaaHeldEntry>& out) {
   if (!changed_) return;
   changed_ = false;
   sent_claim_ = claim_;
-  out.insert(out.end(), list_.begin(), list_.end());
+  const bool whole = whole_list_next_ || !plan_->changes_only;
+  whole_list_next_ = false;
+  if (whole) {
+    for (CbaaHeldEntry& e : list_) e.unsent = 0;
+    out.insert(out.end(), list_.begin(), list_.end());
+    return;
+  }
+  const std::vector<std::int64_t>& send_until = plan_->send_site_until;
+  for (CbaaHeldEntry& e : list_)
+    if (e.unsent || send_until[static_cast<std::size_t>(e.treasure)] >= now_) {
+      e.unsent = 0;
+      out.push_back(e);
+    }
 }
 
 void CbaaAgent::receive(std::span<const CbaaHeldEntry> entries) {
@@ -237,10 +321,13 @@ void CbaaAgent::receive(std::span<const CbaaHeldEntry> entries) {
   for (const CbaaHeldEntry& theirs : entries) {
     while (mine != list_.end() && mine->treasure < theirs.treasure) ++mine;
     if (mine != list_.end() && mine->treasure == theirs.treasure) {
-      changed_ |= merge(mine->entry, theirs.entry, now_, keep_shortest_);
+      if (merge(mine->entry, theirs.entry, now_, keep_shortest_)) {
+        mine->unsent = 1;
+        changed_ = true;
+      }
       continue;
     }
-    CbaaHeldEntry added{theirs.treasure, CbaaEntry{}};
+    CbaaHeldEntry added{theirs.treasure, 1, CbaaEntry{}};
     if (merge(added.entry, theirs.entry, now_, keep_shortest_)) additions.push_back(added);
   }
   if (additions.empty()) return;

@@ -6,12 +6,15 @@
 // winner list z, and what reached it from its neighbours over the communication graph.
 //
 // The lists are sparse: an agent holds an entry only for the sites it has heard a bid or a
-// release of, sorted by site, and sends only those. With comms.record_horizon_hops = H > 0 an
+// release of, sorted by site, and sends only those. In an iteration's later rounds it sends only
+// the entries that changed since it last sent, where that reaches the same lists as sending them
+// all (cbaa.cpp says when). With comms.record_horizon_hops = H > 0 an
 // entry is relayed only within H hops of the bidder that wrote it and forgotten after
 // kCbaaForgetIterations without a refresh (docs/architecture.md, "Allocation at scale").
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -53,10 +56,28 @@ struct CbaaEntry {
 /// An entry of an agent's sparse list: its belief about treasure site `treasure`.
 struct CbaaHeldEntry {
   std::int32_t treasure = -1;
+  std::uint8_t unsent = 0;  ///< changed since its holder last sent its list (not on the wire)
   CbaaEntry entry;
 
   /// Bytes one entry takes on the wire (site 4, epoch 8, bid 8, stamp 8, winner 4, hops 4).
   static constexpr std::int64_t kWireBytes = 36;
+};
+
+/// What an agent sends in an exchange round.
+enum class CbaaSends {
+  kWholeList,  ///< its whole list whenever it changed: the plain protocol
+  kChanges,    ///< only what changed since it last sent, wherever that ends in the same lists
+};
+
+/// What the agents of one policy share that no agent knows alone: where sending only the
+/// changes ends in the same lists as sending whole ones (the simulator's shortcut, not a
+/// message; cbaa.cpp says why each case needs it).
+struct CbaaSendPlan {
+  bool changes_only = false;  ///< CbaaSends::kChanges on a lossless, undelayed network
+  /// Per site: through this iteration every agent sends its entry for the site whenever it
+  /// sends (a robot bid on it again at another value, or some agent's entry went stale or was
+  /// forgotten).
+  std::vector<std::int64_t> send_site_until;
 };
 
 /// One robot's CBAA agent: its lists y and z (sparse, by site), its claim, and what it scores.
@@ -65,11 +86,13 @@ class CbaaAgent {
   using Item = CbaaHeldEntry;
 
   /// `bound` is site_utility_bound(scenario), for its nearest-first search.
-  CbaaAgent(std::size_t self, const SiteUtilityBound& bound) : self_(self), bound_(bound) {}
+  /// `plan` is shared by every agent of the policy and outlives them.
+  CbaaAgent(std::size_t self, const SiteUtilityBound& bound, CbaaSendPlan* plan)
+      : self_(self), bound_(bound), plan_(plan) {}
 
   /// The fixed-threshold charge check, then the bundle phase on what it heard before.
   Command begin(const AgentView& view);
-  /// Its list, when it changed since it last sent it.
+  /// Its list (or only what changed in it, CbaaSends), when it changed since it last sent it.
   void collect(std::vector<CbaaHeldEntry>& out);
   /// Max-consensus with one neighbour's list.
   void receive(std::span<const CbaaHeldEntry> entries);
@@ -87,14 +110,30 @@ class CbaaAgent {
   TreasureId claim() const { return claim_; }
 
  private:
+  /// One of its own bids: on `site` in auction `epoch`, confirmed last at `last_stamp`.
+  struct OwnBid {
+    std::int32_t site;
+    std::int64_t epoch;
+    double bid;
+    std::int64_t last_stamp;
+  };
+
   bool bundle_phase(std::int64_t now);
   void give_up_claim(std::int64_t now);
+  void note_own_bid(std::int32_t site, std::int64_t epoch, double bid, std::int64_t now);
+  void plan_first_send(const AgentView& view);
+  void send_site(std::int32_t site, std::int64_t until);
 
   std::size_t self_;
   std::int64_t now_ = 0;             ///< the current iteration (set by begin)
   bool keep_shortest_ = false;       ///< a record horizon: keep the shortest hop count
   std::vector<CbaaHeldEntry> list_;  ///< y and z: the entries heard, by ascending site
   SiteUtilityBound bound_;
+  CbaaSendPlan* plan_;
+  std::vector<OwnBid> own_bids_;  ///< its bids that others may still hold (kCbaaStaleIterations)
+  std::vector<std::int32_t> neighbours_;  ///< its neighbours in the last iteration it ran
+  std::int64_t last_begin_ = -2;          ///< that iteration
+  bool whole_list_next_ = true;           ///< its next send is its whole list (a new neighbour)
   NearestSites sites_;     ///< this iteration's bids c_ij and feasibility, scored nearest first
   TreasureId claim_;       ///< the treasure it believes it won
   TreasureId sent_claim_;  ///< its claim when it last sent its list
@@ -113,7 +152,7 @@ inline std::int32_t& message_hops(CbaaHeldEntry& sent) {
 /// The CBAA policy: one CbaaAgent per robot over the message network.
 class CbaaPolicy final : public AgentHost<CbaaAgent> {
  public:
-  CbaaPolicy(const Model& model, std::uint64_t seed);
+  CbaaPolicy(const Model& model, std::uint64_t seed, CbaaSends sends = CbaaSends::kChanges);
 
   /// Robot i's belief about treasure j (a default entry if it holds none), for tests.
   const CbaaEntry& belief(std::size_t i, std::size_t j) const { return agent(i).belief(j); }
@@ -121,6 +160,13 @@ class CbaaPolicy final : public AgentHost<CbaaAgent> {
   std::span<const CbaaHeldEntry> entries_of(std::size_t i) const { return agent(i).entries(); }
   /// The treasure robot i's agent holds in the auction, or invalid.
   TreasureId claim(std::size_t i) const { return agent(i).claim(); }
+  /// When its agents send only their changes, for tests.
+  const CbaaSendPlan& send_plan() const { return *plan_; }
+
+ private:
+  CbaaPolicy(const Model& model, std::uint64_t seed, std::unique_ptr<CbaaSendPlan> plan);
+
+  std::unique_ptr<CbaaSendPlan> plan_;
 };
 
 }  // namespace endure
