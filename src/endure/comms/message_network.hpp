@@ -73,6 +73,24 @@ class MessageNetwork {
     outbox_begin_[n] = outbox_.size();
     // A quiet round (nobody sends anything) only delivers what was delayed.
     if (outbox_.empty()) return deliver_due(alive, deliver);
+    // Without loss or delay every message arrives this round: count them, then each receiver
+    // takes its neighbours' messages in one pass.
+    if (comms_.drop_probability <= 0.0 && comms_.delay_rounds == 0) {
+      for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t items = outbox_begin_[k + 1] - outbox_begin_[k];
+        if (items == 0) continue;
+        const auto sent = static_cast<std::int64_t>(graph.neighbors_of(k).size());
+        messages_sent_ += sent;
+        bytes_sent_ +=
+            sent * (kMessageHeaderBytes + static_cast<std::int64_t>(items) * Item::kWireBytes);
+      }
+      for (std::size_t to = 0; to < n; ++to)
+        for (std::int32_t from : graph.neighbors_of(to)) {
+          const std::span<const Item> message = message_of(static_cast<std::size_t>(from));
+          if (!message.empty()) deliver(to, message);
+        }
+      return deliver_due(alive, deliver);
+    }
     // Sending, sender by sender. A message delivered this round is marked on the receiver's
     // side of the edge, so each receiver then takes its messages in one pass.
     arrives_.assign(graph.neighbors.size(), 0);
