@@ -92,6 +92,12 @@ bool outbids(double bid, std::int32_t id, const CbaaEntry& e, std::int64_t now) 
   return !held(e, now) || bid > e.bid || (bid == e.bid && id < e.winner);
 }
 
+// True if an entry's change from `a` to `b` can change a bundle phase's outcome (which sites it
+// outbids, whether it still wins its claim): a stamp or hop count alone cannot.
+bool moves_bids(const CbaaEntry& a, const CbaaEntry& b, std::int64_t now) {
+  return a.winner != b.winner || a.bid != b.bid || held(a, now) != held(b, now);
+}
+
 // Max-consensus of one entry with a neighbour's (its hops already counting the edge to here):
 // returns true if `mine` changed. With `keep_shortest` (a record horizon) the same entry heard
 // by a shorter way takes that hop count, so it is relayed as far as the horizon allows.
@@ -229,6 +235,7 @@ Command CbaaAgent::begin(const AgentView& view) {
   changed_ = true;  // each iteration opens with every list sent once
   const TreasureId before = claim_;
   bundle_phase(now);
+  rescore_ = false;
   if (claim_ != before && view.neighbours.empty()) ++self_assignments_;
   return command;
 }
@@ -321,9 +328,11 @@ void CbaaAgent::receive(std::span<const CbaaHeldEntry> entries) {
   for (const CbaaHeldEntry& theirs : entries) {
     while (mine != list_.end() && mine->treasure < theirs.treasure) ++mine;
     if (mine != list_.end() && mine->treasure == theirs.treasure) {
+      const CbaaEntry before = mine->entry;
       if (merge(mine->entry, theirs.entry, now_, keep_shortest_)) {
         mine->unsent = 1;
         changed_ = true;
+        rescore_ = rescore_ || moves_bids(before, mine->entry, now_);
       }
       continue;
     }
@@ -332,6 +341,7 @@ void CbaaAgent::receive(std::span<const CbaaHeldEntry> entries) {
   }
   if (additions.empty()) return;
   changed_ = true;
+  rescore_ = true;
   merged.clear();
   std::merge(
       list_.begin(), list_.end(), additions.begin(), additions.end(), std::back_inserter(merged),

@@ -96,8 +96,13 @@ class CbaaAgent {
   void collect(std::vector<CbaaHeldEntry>& out);
   /// Max-consensus with one neighbour's list.
   void receive(std::span<const CbaaHeldEntry> entries);
-  /// The bundle phase again after a round; true if its claim changed.
-  bool rebid(const AgentView& view) { return bundle_phase(view.iteration); }
+  /// The bundle phase again after a round; true if its claim changed. Skipped when no entry
+  /// changed in a way that could change its outcome: it would do what it did last time.
+  bool rebid(const AgentView& view) {
+    if (!rescore_) return false;
+    rescore_ = false;
+    return bundle_phase(view.iteration);
+  }
   /// Acts on a claim only once its neighbours have been sent it.
   Command finish(const AgentView& view, Command begun);
   void add_counters(PolicyCounters& total) const;
@@ -139,6 +144,7 @@ class CbaaAgent {
   TreasureId sent_claim_;  ///< its claim when it last sent its list
   bool bidding_ = false;   ///< idle (or heading to its claim) and not charging
   bool changed_ = true;    ///< list changed since it last sent it
+  bool rescore_ = false;   ///< an entry changed since the last bundle phase (moves_bids)
   std::int64_t claim_changes_ = 0;
   std::int64_t self_assignments_ = 0;
   std::int64_t recharges_ = 0;
