@@ -287,11 +287,18 @@ void CbaaAgent::send_site(std::int32_t site, std::int64_t until) {
 void CbaaAgent::plan_first_send(const AgentView& view) {
   const std::int64_t now = view.iteration;
   if (!plan_->changes_only) return;
-  // A neighbour it did not have in the last iteration (or a gap) gets the whole list.
+  // A neighbour it did not have in the last iteration (or a gap, or more neighbours than it
+  // kept) gets the whole list.
+  const std::span<const std::int32_t> kept(neighbours_.data(),
+                                           static_cast<std::size_t>(std::max(neighbour_count_, 0)));
   whole_list_next_ =
-      last_begin_ != now - 1 || !std::includes(neighbours_.begin(), neighbours_.end(),
-                                               view.neighbours.begin(), view.neighbours.end());
-  neighbours_.assign(view.neighbours.begin(), view.neighbours.end());
+      last_begin_ != now - 1 || neighbour_count_ < 0 ||
+      !std::includes(kept.begin(), kept.end(), view.neighbours.begin(), view.neighbours.end());
+  neighbour_count_ = -1;
+  if (view.neighbours.size() <= neighbours_.size()) {
+    std::copy(view.neighbours.begin(), view.neighbours.end(), neighbours_.begin());
+    neighbour_count_ = static_cast<std::int32_t>(view.neighbours.size());
+  }
   // A bid held in the last iteration and stale now may have hidden bids that count again.
   for (const CbaaHeldEntry& e : list_)
     if (e.entry.winner >= 0 && last_begin_ - e.entry.stamp <= kCbaaStaleIterations &&

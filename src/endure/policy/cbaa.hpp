@@ -13,6 +13,7 @@
 // kCbaaForgetIterations without a refresh (docs/architecture.md, "Allocation at scale").
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -136,9 +137,12 @@ class CbaaAgent {
   SiteUtilityBound bound_;
   CbaaSendPlan* plan_;
   std::vector<OwnBid> own_bids_;  ///< its bids that others may still hold (kCbaaStaleIterations)
-  std::vector<std::int32_t> neighbours_;  ///< its neighbours in the last iteration it ran
-  std::int64_t last_begin_ = -2;          ///< that iteration
-  bool whole_list_next_ = true;           ///< its next send is its whole list (a new neighbour)
+  /// Its neighbours in the last iteration it ran (kept inline: one cache miss fewer per agent
+  /// and iteration), ascending; neighbour_count_ -1 if there were more than it keeps.
+  std::array<std::int32_t, 16> neighbours_{};
+  std::int32_t neighbour_count_ = -1;
+  std::int64_t last_begin_ = -2;  ///< that iteration
+  bool whole_list_next_ = true;   ///< its next send is its whole list (a new neighbour)
   NearestSites sites_;     ///< this iteration's bids c_ij and feasibility, scored nearest first
   TreasureId claim_;       ///< the treasure it believes it won
   TreasureId sent_claim_;  ///< its claim when it last sent its list
