@@ -91,6 +91,22 @@ TEST(Cbaa, ACutOffRobotAssignsItselfThenLosesItsClaimOnReconnection) {
   EXPECT_FALSE(policy.claim(1).valid());
 }
 
+TEST(Cbaa, AWinnerConfirmsItsBidEveryTenIterationsAndKeepsIt) {
+  // Robot 1 wins; it re-stamps its bid only when (iteration + 1) is a multiple of 10, and robot
+  // 0 keeps trusting it: the bid it holds is never more than 9 iterations old.
+  Situation s(one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}}));
+  CbaaPolicy policy(s.model, 1);
+  for (std::int64_t t = 0; t < 100; ++t) {
+    s.world.iteration = t;
+    s.decide_and_apply(policy);
+    ASSERT_EQ(policy.claim(1), TreasureId{0}) << t;
+    ASSERT_FALSE(policy.claim(0).valid()) << t;
+    const std::int64_t stamp = policy.belief(0, 0).stamp;
+    const std::int64_t last_confirm = t - (t + 1) % kCbaaConfirmEveryIterations;
+    EXPECT_EQ(stamp, t < 9 ? 0 : last_confirm) << t;
+  }
+}
+
 TEST(Cbaa, ADeadWinnerBlocksTheTreasureOnlyUntilItsBidGoesStale) {
   Situation s(one_treasure({{0.0, 0.5, 0.0}, {0.0, -0.2, 0.0}}));
   CbaaPolicy policy(s.model, 1);
@@ -197,13 +213,12 @@ Outcome decide_only_run(std::int64_t record_horizon_hops) {
   return out;
 }
 
-TEST(Cbaa, ADecideOnlyRunKeepsTheOutcomeOfTheDenseLists) {
-  // Pinned to the outcome of the dense lists (every agent held an entry for every site and
-  // scored every site): the sparse lists and the scoring within energy reach change nothing
-  // (message_bytes aside: a message carries only the entries its sender holds). Lists travel
-  // over the one message network: loss stream i for sender i, and no message without an entry.
+TEST(Cbaa, ADecideOnlyRunKeepsItsPinnedOutcome) {
+  // Pinned, so any change to what cbaa decides on lossy, delayed lists shows here (message_bytes
+  // aside: what a message carries may change without changing a decision). Lists travel over
+  // the one message network: loss stream i for sender i, and no message without an entry.
   const Outcome out = decide_only_run(0);
-  EXPECT_EQ(fmt::format("{:016x}", out.hash), "903b8b31e188e7be");
+  EXPECT_EQ(fmt::format("{:016x}", out.hash), "ceaea6754264e85d");
   // The run reaches every path: epochs (pick-ups), deliveries and recharges.
   EXPECT_GT(out.pickups, 2);
   EXPECT_GT(out.deliveries, 0);

@@ -8,8 +8,11 @@
 //   - an epoch: when the winner picks its treasure up (or gives it up to go charge) it writes an
 //     empty entry with epoch + 1, and a higher epoch always wins the merge, so the site is
 //     auctioned afresh; within one epoch the highest fresh bid wins (ties: lower id);
-//   - a confirmation stamp: the winner re-stamps its bid every iteration; a bid unconfirmed for
-//     kCbaaStaleIterations counts as no bid, so a dead or cut-off winner does not block a site.
+//   - a confirmation stamp: the winner re-stamps its bid every kCbaaConfirmEveryIterations
+//     (10) iterations, robots staggered; a bid unconfirmed for kCbaaStaleIterations (30) counts
+//     as no bid, so a dead or cut-off winner does not block a site. (Re-stamping every iteration
+//     made every list change in every round; every 10 keeps a live winner's bid at most 9
+//     iterations plus its hops old, and the suite's results within noise: docs/performance.md.)
 //     A cut-off robot therefore assigns itself; on reconnection the merge keeps one winner and
 //     the loser re-bids.
 // Lists travel over the message network (comms/message_network.hpp: one hop per round, loss,
@@ -222,7 +225,8 @@ Command CbaaAgent::begin(const AgentView& view) {
     command = Command::charge(s, def.policy.cbaa_charge_target_pct);
     bidding_ = false;
     ++recharges_;
-  } else if (bidding_ && claim_.valid()) {
+  } else if (bidding_ && claim_.valid() &&
+             (now + static_cast<std::int64_t>(self_)) % kCbaaConfirmEveryIterations == 0) {
     CbaaHeldEntry* held_entry = find_entry(list_, site_of(claim_));
     if (held_entry != nullptr && held_entry->entry.winner == static_cast<std::int32_t>(self_)) {
       held_entry->entry.stamp = now;  // confirm the bid, so others keep trusting it

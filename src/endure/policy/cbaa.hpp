@@ -32,6 +32,11 @@ namespace endure {
 /// it (dead, or cut off), so others may bid on the treasure again.
 inline constexpr std::int64_t kCbaaStaleIterations = 30;
 
+/// A winner confirms its bid every this many iterations (robot i when (iteration + i) is a
+/// multiple), not every iteration: a confirmation is what most rounds carry, and a bid stays held
+/// for kCbaaStaleIterations after it.
+inline constexpr std::int64_t kCbaaConfirmEveryIterations = 10;
+
 /// With a record horizon (comms.record_horizon_hops > 0), an entry stamped more than this many
 /// iterations ago is forgotten, so an agent holds the bids of the last 2 s near it, not of every
 /// site it ever heard of. A forgotten entry had stopped counting as a bid 30 iterations before
