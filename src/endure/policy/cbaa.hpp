@@ -94,7 +94,7 @@ class CbaaAgent {
   /// `bound` is site_utility_bound(scenario), for its nearest-first search.
   /// `plan` is shared by every agent of the policy and outlives them.
   CbaaAgent(std::size_t self, const SiteUtilityBound& bound, CbaaSendPlan* plan)
-      : self_(self), bound_(bound), plan_(plan) {}
+      : plan_(plan), self_(self), bound_(bound) {}
 
   /// The fixed-threshold charge check, then the bundle phase on what it heard before.
   Command begin(const AgentView& view);
@@ -135,25 +135,26 @@ class CbaaAgent {
   void plan_first_send(const AgentView& view);
   void send_site(std::int32_t site, std::int64_t until);
 
-  std::size_t self_;
-  std::int64_t now_ = 0;             ///< the current iteration (set by begin)
-  bool keep_shortest_ = false;       ///< a record horizon: keep the shortest hop count
-  std::vector<CbaaHeldEntry> list_;  ///< y and z: the entries heard, by ascending site
-  SiteUtilityBound bound_;
+  // What every exchange round reads first, together (one cache line per agent and visit).
+  bool changed_ = true;          ///< list changed since it last sent it
+  bool rescore_ = false;         ///< an entry changed since the last bundle phase (moves_bids)
+  bool bidding_ = false;         ///< idle (or heading to its claim) and not charging
+  bool whole_list_next_ = true;  ///< its next send is its whole list (a new neighbour)
+  bool keep_shortest_ = false;   ///< a record horizon: keep the shortest hop count
+  TreasureId claim_;             ///< the treasure it believes it won
+  TreasureId sent_claim_;        ///< its claim when it last sent its list
+  std::int64_t now_ = 0;         ///< the current iteration (set by begin)
   CbaaSendPlan* plan_;
+  std::vector<CbaaHeldEntry> list_;  ///< y and z: the entries heard, by ascending site
+  std::size_t self_;
+  SiteUtilityBound bound_;
   std::vector<OwnBid> own_bids_;  ///< its bids that others may still hold (kCbaaStaleIterations)
   /// Its neighbours in the last iteration it ran (kept inline: one cache miss fewer per agent
   /// and iteration), ascending; neighbour_count_ -1 if there were more than it keeps.
   std::array<std::int32_t, 16> neighbours_{};
   std::int32_t neighbour_count_ = -1;
   std::int64_t last_begin_ = -2;  ///< that iteration
-  bool whole_list_next_ = true;   ///< its next send is its whole list (a new neighbour)
-  NearestSites sites_;     ///< this iteration's bids c_ij and feasibility, scored nearest first
-  TreasureId claim_;       ///< the treasure it believes it won
-  TreasureId sent_claim_;  ///< its claim when it last sent its list
-  bool bidding_ = false;   ///< idle (or heading to its claim) and not charging
-  bool changed_ = true;    ///< list changed since it last sent it
-  bool rescore_ = false;   ///< an entry changed since the last bundle phase (moves_bids)
+  NearestSites sites_;  ///< this iteration's bids c_ij and feasibility, scored nearest first
   std::int64_t claim_changes_ = 0;
   std::int64_t self_assignments_ = 0;
   std::int64_t recharges_ = 0;
