@@ -116,7 +116,7 @@ TEST(AgentView, WhereTheStationsCannotKeepTheTeamWorkingOnlyTheFullestRobotsTake
 TEST(AgentView, ACbaaAgentChargesAtTheNearestStationInService) {
   LoneRobot lone;
   const double low = lone.model.def().policy.cbaa_low_battery_pct - 1.0;
-  CbaaSendPlan plan;
+  CbaaSendPlan plan(1, lone.model.def().sites.treasures.size(), false);
   CbaaAgent a(0, site_utility_bound(lone.model.scenario()), &plan);
   EXPECT_EQ(first_command(a, lone.view(low)).station, StationId{0});
   lone.in_service = {0, 1};

@@ -75,13 +75,17 @@ class AgentHost : public Policy {
     for (std::size_t i = 0; i < agents_.size(); ++i)
       if (r.alive[i]) commands[i] = agents_[i].begin(agent_view(view, i));
     for (std::int64_t round = 0; round < rounds_per_iteration_; ++round) {
+      const std::span<const std::uint8_t> busy = busy_agents();
+      const auto may_act = [&](std::size_t i) { return busy.empty() || busy[i] != 0; };
       network_.exchange_round(
           view.graph, r.alive,
-          [&](std::size_t k, std::vector<typename A::Item>& out) { agents_[k].collect(out); },
+          [&](std::size_t k, std::vector<typename A::Item>& out) {
+            if (may_act(k)) agents_[k].collect(out);
+          },
           [&](std::size_t to, std::span<const typename A::Item> m) { agents_[to].receive(m); });
       bool changed = false;
       for (std::size_t i = 0; i < agents_.size(); ++i)
-        if (r.alive[i]) changed = agents_[i].rebid(agent_view(view, i)) || changed;
+        if (r.alive[i] && may_act(i)) changed = agents_[i].rebid(agent_view(view, i)) || changed;
       if (changed) ++auction_rounds_;
     }
     for (std::size_t i = 0; i < agents_.size(); ++i)
@@ -107,6 +111,9 @@ class AgentHost : public Policy {
   /// After the agents decided: a policy's world-side bookkeeping (metrics only).
   virtual void observe(const PolicyView& /*view*/, const std::vector<Command>& /*commands*/) {}
   virtual void add_world_counters(PolicyCounters& /*total*/) const {}
+  /// Per robot, 0 where its agent would neither send nor re-bid in the coming round (so the host
+  /// need not visit it: one dense array instead of every agent's memory), or empty for all.
+  virtual std::span<const std::uint8_t> busy_agents() const { return {}; }
 
  private:
   AgentView agent_view(const PolicyView& view, std::size_t i) const {

@@ -158,12 +158,11 @@ StationId nearest_in_service(const AgentView& view, Vec2 p) {
 }  // namespace
 
 CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed, CbaaSends sends)
-    : CbaaPolicy(model, seed, std::make_unique<CbaaSendPlan>()) {
-  const CommsDef& comms = model.def().comms;
-  plan_->changes_only =
-      sends == CbaaSends::kChanges && comms.drop_probability == 0.0 && comms.delay_rounds == 0;
-  plan_->send_site_until.assign(model.def().sites.treasures.size(), -1);
-}
+    : CbaaPolicy(model, seed,
+                 std::make_unique<CbaaSendPlan>(
+                     model.scenario().robot_count(), model.def().sites.treasures.size(),
+                     sends == CbaaSends::kChanges && model.def().comms.drop_probability == 0.0 &&
+                         model.def().comms.delay_rounds == 0)) {}
 
 CbaaPolicy::CbaaPolicy(const Model& model, std::uint64_t seed, std::unique_ptr<CbaaSendPlan> plan)
     : AgentHost("cbaa", model, seed,
@@ -240,6 +239,7 @@ Command CbaaAgent::begin(const AgentView& view) {
   const TreasureId before = claim_;
   bundle_phase(now);
   rescore_ = false;
+  mark_busy();
   if (claim_ != before && view.neighbours.empty()) ++self_assignments_;
   return command;
 }
@@ -314,6 +314,7 @@ void CbaaAgent::plan_first_send(const AgentView& view) {
 void CbaaAgent::collect(std::vector<CbaaHeldEntry>& out) {
   if (!changed_) return;
   changed_ = false;
+  mark_busy();
   sent_claim_ = claim_;
   const bool whole = whole_list_next_ || !plan_->changes_only;
   whole_list_next_ = false;
@@ -350,9 +351,10 @@ void CbaaAgent::receive(std::span<const CbaaHeldEntry> entries) {
     CbaaHeldEntry added{theirs.treasure, 1, CbaaEntry{}};
     if (merge(added.entry, theirs.entry, now_, keep_shortest_)) additions.push_back(added);
   }
-  if (additions.empty()) return;
+  if (additions.empty()) return mark_busy();
   changed_ = true;
   rescore_ = true;
+  mark_busy();
   merged.clear();
   std::merge(
       list_.begin(), list_.end(), additions.begin(), additions.end(), std::back_inserter(merged),

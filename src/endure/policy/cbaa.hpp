@@ -79,11 +79,17 @@ enum class CbaaSends {
 /// changes ends in the same lists as sending whole ones (the simulator's shortcut, not a
 /// message; cbaa.cpp says why each case needs it).
 struct CbaaSendPlan {
+  /// For `robots` agents bidding on `sites` sites.
+  CbaaSendPlan(std::size_t robots, std::size_t sites, bool changes)
+      : changes_only(changes), send_site_until(sites, -1), busy(robots, 1) {}
+
   bool changes_only = false;  ///< CbaaSends::kChanges on a lossless, undelayed network
   /// Per site: through this iteration every agent sends its entry for the site whenever it
   /// sends (a robot bid on it again at another value, or some agent's entry went stale or was
   /// forgotten).
   std::vector<std::int64_t> send_site_until;
+  /// Per robot: its agent has something to send or to re-bid on (CbaaAgent::mark_busy).
+  std::vector<std::uint8_t> busy;
 };
 
 /// One robot's CBAA agent: its lists y and z (sparse, by site), its claim, and what it scores.
@@ -107,7 +113,9 @@ class CbaaAgent {
   bool rebid(const AgentView& view) {
     if (!rescore_) return false;
     rescore_ = false;
-    return bundle_phase(view.iteration);
+    const bool moved = bundle_phase(view.iteration);
+    mark_busy();
+    return moved;
   }
   /// Acts on a claim only once its neighbours have been sent it.
   Command finish(const AgentView& view, Command begun);
@@ -134,6 +142,8 @@ class CbaaAgent {
   void note_own_bid(std::int32_t site, std::int64_t epoch, double bid, std::int64_t now);
   void plan_first_send(const AgentView& view);
   void send_site(std::int32_t site, std::int64_t until);
+  /// Tells the host whether the next round's collect or rebid could do anything.
+  void mark_busy() { plan_->busy[self_] = changed_ || rescore_ ? 1 : 0; }
 
   // What every exchange round reads first, together (one cache line per agent and visit).
   bool changed_ = true;          ///< list changed since it last sent it
@@ -178,6 +188,9 @@ class CbaaPolicy final : public AgentHost<CbaaAgent> {
   TreasureId claim(std::size_t i) const { return agent(i).claim(); }
   /// When its agents send only their changes, for tests.
   const CbaaSendPlan& send_plan() const { return *plan_; }
+
+ protected:
+  std::span<const std::uint8_t> busy_agents() const override { return plan_->busy; }
 
  private:
   CbaaPolicy(const Model& model, std::uint64_t seed, std::unique_ptr<CbaaSendPlan> plan);
