@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <vector>
 
 #include "endure/comms/comm_graph.hpp"
@@ -94,6 +95,43 @@ TEST(MessageNetwork, CountsMessagesAndBytesAndSendsNothingEmpty) {
   relay.unsent.assign(3, {});
   relay.round(net, graph);  // nobody has anything: no message
   EXPECT_EQ(net.messages_sent(), 2);
+}
+
+TEST(MessageNetwork, ALosslessRoundDeliversAsTheMarkedEdgesDo) {
+  // Without loss or delay a round skips marking each edge; with a loss that never happens it
+  // takes the marked way. On a random graph both deliver the same messages in the same order
+  // and count the same.
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(0.0, 3.0);
+  std::vector<Pose> poses;
+  for (int i = 0; i < 40; ++i) poses.push_back(Pose{coordinate(random), coordinate(random), 0.0});
+  const std::vector<std::uint8_t> alive(poses.size(), 1);
+  const CommGraph graph = comm_graph_reference(poses, alive, 0.6);
+  CommsDef never_lost;
+  never_lost.drop_probability = 1e-300;
+  MessageNetwork<Token> fast(poses.size(), CommsDef{}, 1);
+  MessageNetwork<Token> marked(poses.size(), never_lost, 1);
+  Relay a(poses.size());
+  Relay b(poses.size());
+  for (std::size_t i = 0; i < poses.size(); i += 3) {
+    a.unsent[i].push_back({static_cast<std::int32_t>(i), 0});
+    b.unsent[i].push_back({static_cast<std::int32_t>(i), 0});
+  }
+  for (int round = 0; round < 6; ++round) {
+    a.round(fast, graph);
+    b.round(marked, graph);
+  }
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    ASSERT_EQ(a.received[i].size(), b.received[i].size()) << i;
+    for (std::size_t m = 0; m < a.received[i].size(); ++m) {
+      EXPECT_EQ(a.received[i][m].writer, b.received[i][m].writer) << i;
+      EXPECT_EQ(a.received[i][m].hops, b.received[i][m].hops) << i;
+    }
+  }
+  EXPECT_GT(fast.messages_sent(), 40);
+  EXPECT_EQ(fast.messages_sent(), marked.messages_sent());
+  EXPECT_EQ(fast.bytes_sent(), marked.bytes_sent());
+  EXPECT_EQ(marked.messages_dropped(), 0);
 }
 
 TEST(MessageNetwork, TheHorizonHoldsBackItemsThatTravelledIt) {
