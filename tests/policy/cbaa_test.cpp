@@ -269,16 +269,17 @@ void expect_same_lists(const Simulation& whole, const Simulation& changes, std::
 
 TEST(Cbaa, SendingOnlyTheChangesEndsInTheSameListsAsWholeLists) {
   // Side by side on scaled scenes (robots moving, graphs changing, robots failing, sites
-  // auctioned again), with and without a record horizon, on sparse and dense graphs: every
-  // list the same after every iteration, and the world too; far fewer bytes on the wire.
+  // auctioned again), with and without a record horizon (horizon 1 forgets entries its
+  // neighbours still hold), on sparse and dense graphs: every list the same after every
+  // iteration, and the world too; far fewer bytes on the wire.
   struct Case {
     std::int64_t robots;
     std::int64_t horizon_hops;
     double comm_range_m;
     std::uint64_t seed;
   };
-  for (const Case c :
-       {Case{120, 0, 0.0, 1}, Case{120, 12, 0.0, 2}, Case{90, 3, 0.35, 3}, Case{60, 0, 0.3, 4}}) {
+  for (const Case c : {Case{120, 0, 0.0, 1}, Case{120, 12, 0.0, 2}, Case{90, 3, 0.35, 3},
+                       Case{60, 0, 0.3, 4}, Case{120, 1, 0.0, 1}}) {
     SideBySide scene(c.robots);
     scene.def.comms.record_horizon_hops = c.horizon_hops;
     if (c.comm_range_m > 0.0) scene.def.comms.comm_range_m = c.comm_range_m;
