@@ -199,6 +199,35 @@ TEST(RobotRecords, RecordsAreHeldInRobotOrder) {
   for (std::size_t k = 0; k < 3; ++k) EXPECT_EQ(held[k].about, static_cast<std::int32_t>(k));
 }
 
+// A message that skips some of the robots a book holds, and tells of some it does not, is learnt
+// record by record: each fresher one taken, new robots inserted in order, the others kept.
+TEST(RobotRecords, LearnMergesAMessageWithGapsOnBothSides) {
+  RecordBook book(0);
+  const auto sent = [](std::int32_t about, std::int64_t version, double x) {
+    SentRecord s{about, record_at(version, x)};
+    s.record.version = version;
+    return s;
+  };
+  const std::vector<SentRecord> first = {sent(2, 1, 2.0), sent(5, 1, 5.0), sent(6, 1, 6.0),
+                                         sent(9, 1, 9.0)};
+  book.learn(first);
+  // Skips 2 and 6, tells of 0 (itself), 1, 3, 4, 7 and 10 anew, 5 fresher, 9 older.
+  const std::vector<SentRecord> second = {sent(0, 7, 0.5), sent(1, 2, 1.0),  sent(3, 2, 3.0),
+                                          sent(4, 2, 4.0), sent(5, 3, 5.5),  sent(7, 2, 7.0),
+                                          sent(9, 0, 9.5), sent(10, 2, 10.0)};
+  book.learn(second);
+  const std::vector<std::int32_t> about = {1, 2, 3, 4, 5, 6, 7, 9, 10};
+  const std::span<const HeardRecord> held = book.records();
+  ASSERT_EQ(held.size(), about.size());
+  for (std::size_t n = 0; n < about.size(); ++n) EXPECT_EQ(held[n].about, about[n]);
+  EXPECT_EQ(book.known(0).stamp, -1);  // its own record is never learnt from others
+  EXPECT_EQ(book.known(2).position_m.x, 2.0);
+  EXPECT_EQ(book.known(5).position_m.x, 5.5);
+  EXPECT_EQ(book.known(9).position_m.x, 9.0);
+  EXPECT_EQ(book.known(10).position_m.x, 10.0);
+  EXPECT_EQ(book.known(8).stamp, -1);
+}
+
 TEST(RobotRecords, ForgetBeforeDropsOldRecordsOfOthersButNotOwnRecord) {
   const CommGraph graph = line_graph({0.0, 0.5}, 0.6);
   Team gossip(2, CommsDef{}, 1);

@@ -92,9 +92,13 @@ void RecordBook::learn(std::span<const SentRecord> message) {
   for (const SentRecord& s : message) {
     if (s.about == self_) continue;
     const auto about = static_cast<std::size_t>(s.about);
-    at = static_cast<std::size_t>(std::lower_bound(held_.begin() + static_cast<std::ptrdiff_t>(at),
-                                                   held_.end(), about, entry_before) -
-                                  held_.begin());
+    // Books mostly hold the very robots a message tells of, so the entry is usually the next one.
+    if (at < held_.size() && held_[at].about < s.about) ++at;
+    if (at < held_.size() && held_[at].about < s.about)
+      at =
+          static_cast<std::size_t>(std::lower_bound(held_.begin() + static_cast<std::ptrdiff_t>(at),
+                                                    held_.end(), about, entry_before) -
+                                   held_.begin());
     if (at == held_.size() || held_[at].about != s.about)
       held_.insert(held_.begin() + static_cast<std::ptrdiff_t>(at),
                    HeardRecord{s.about, false, RobotRecord{}});
