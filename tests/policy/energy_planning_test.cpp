@@ -362,6 +362,10 @@ TEST(CheapestStationNearestFirst, PicksAsTheScanOnASwarmScene) {
   expect_nearest_station_matches_plain(scaled_paper_scenario_def(500), 5);
 }
 
+TEST(CheapestStationNearestFirst, PicksAsTheScanOnThePaperScene) {
+  expect_nearest_station_matches_plain(paper_scenario_def(), 8);
+}
+
 TEST(CheapestStationNearestFirst, PicksAsTheScanOnAStationGridWithTies) {
   // Stations on a regular grid: a robot on a grid line is equally far from two.
   ScenarioDef def = paper_scenario_def();

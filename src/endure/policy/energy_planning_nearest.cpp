@@ -218,6 +218,13 @@ PointCounter station_counter(const Scenario& scenario) {
   return PointCounter(points, std::max(1e-3, 2.0 * spacing_m));
 }
 
+namespace {
+
+// At most this many stations, cheapest_station_nearest_first() takes all within reach at once.
+constexpr std::size_t kFewStations = 8;
+
+}  // namespace
+
 StationChoice cheapest_station_nearest_first(
     const Scenario& scenario, const PathPlanner& planner, std::size_t robot, Vec2 position,
     const std::function<double(StationId)>& wait_iterations,
@@ -242,7 +249,8 @@ StationChoice cheapest_station_nearest_first(
                                          static_cast<double>(std::max<std::size_t>(1, count)));
   while (seen < count && inner_m < within_m) {
     double radius_m = inner_m < 0.0 ? first_m : 2.0 * inner_m;
-    if (!bounded || !(radius_m < within_m)) radius_m = within_m;
+    // A few stations are scored outright: the rings' searches would cost more than they save.
+    if (!bounded || !(radius_m < within_m) || count <= kFewStations) radius_m = within_m;
     if (std::isinf(radius_m)) {
       ring.resize(count);
       for (std::size_t s = 0; s < count; ++s) ring[s] = static_cast<std::int32_t>(s);
