@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "endure/metrics/run.hpp"
+#include "endure/motion/robotarium_profile.hpp"
 #include "endure/sim/simulation.hpp"
 #include "support/scenes.hpp"
 
@@ -69,6 +70,24 @@ TEST(Energy, HeterogeneousRobotsUseTheirOwnCoefficients) {
   apply_energy(s.scenario, s.world, s.world.robots.pose, distance_m, events);
   EXPECT_NEAR(s.world.robots.energy_pct[0], 99.99, 1e-12);
   EXPECT_NEAR(s.world.robots.energy_pct[1], 49.7, 1e-12);
+}
+
+// The cruise speed is the profile's velocity limit capped by each robot's own max speed, per
+// robot where some robot has overrides, for both profiles.
+TEST(Energy, CruiseSpeedIsTheProfileLimitCappedByTheRobotsMaxSpeed) {
+  for (const char* name : {"v1", "v2"}) {
+    ScenarioDef def = paper_with_robots({{0.0, 0.5, 0.0}, {0.5, 0.5, 0.0}});
+    def.robotarium_profile = name;
+    def.robots.params.max_speed_mps = 0.2;
+    RobotOverrideDef o;
+    o.robot = 1;
+    o.max_speed_mps = 0.05;
+    def.robots.overrides.push_back(o);
+    const Scenario scenario = make_scenario(def);
+    const double limit_mps = robotarium_profile(name).si_velocity_limit_mps;
+    EXPECT_EQ(cruise_speed_mps(scenario, 0), std::min(limit_mps, 0.2)) << name;
+    EXPECT_EQ(cruise_speed_mps(scenario, 1), 0.05) << name;
+  }
 }
 
 // Over a whole run, the energy every robot lost equals what the model charges for the

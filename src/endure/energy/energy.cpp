@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "endure/motion/robotarium_profile.hpp"
 #include "endure/scenario/scenario.hpp"
 #include "endure/world/transitions.hpp"
 #include "endure/world/world_state.hpp"
@@ -27,11 +26,7 @@ void apply_energy(const Scenario& scenario, WorldState& world, std::span<const P
 }
 
 double cruise_speed_mps(const Scenario& scenario, std::size_t robot) {
-  // Built once: this runs for every prediction a policy makes.
-  static const RobotariumProfile kV1 = robotarium_v1();
-  static const RobotariumProfile kV2 = robotarium_v2();
-  const RobotariumProfile& profile = scenario.def().robotarium_profile == "v2" ? kV2 : kV1;
-  return std::min(profile.si_velocity_limit_mps, scenario.robot(robot).max_speed_mps);
+  return scenario.cruise_speed_mps(robot);
 }
 
 double travel_iterations(double distance_m, double cruise_speed_mps, double dt_s) {

@@ -218,8 +218,12 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   }
   scenario.hash_ = scenario_def_hash(def);
   scenario.def_ = std::move(def);
-  for (const RobotParamsDef& p : scenario.robot_params_)
+  const double limit_mps =
+      robotarium_profile(scenario.def_.robotarium_profile).si_velocity_limit_mps;
+  for (const RobotParamsDef& p : scenario.robot_params_) {
     scenario.value_weight_pct_.push_back(value_weight_pct(scenario, p));
+    scenario.cruise_speed_mps_.push_back(std::min(limit_mps, p.max_speed_mps));
+  }
   return scenario;
 }
 

@@ -25,6 +25,11 @@ class Scenario {
     return robot_params_[robot_params_.size() == 1 ? 0 : i];
   }
   std::size_t robot_count() const { return robot_count_; }
+  /// Robot i's cruise speed (m/s): its max_speed_mps capped by the Robotarium profile's
+  /// velocity limit (energy/energy.hpp cruise_speed_mps()).
+  double cruise_speed_mps(std::size_t i) const {
+    return cruise_speed_mps_[cruise_speed_mps_.size() == 1 ? 0 : i];
+  }
   /// The bin nearest to treasure site j (where a robot picking up there delivers).
   BinId treasure_bin(std::size_t j) const { return treasure_bin_[j]; }
   /// Straight-line length (m) of treasure site j's carry leg, to treasure_bin(j).
@@ -69,6 +74,7 @@ class Scenario {
   std::vector<double> treasure_carry_m_;
   std::vector<double> bin_to_station_m_;
   std::vector<double> value_weight_pct_;  ///< indexed as robot_params_
+  std::vector<double> cruise_speed_mps_;  ///< indexed as robot_params_
   bool has_respawn_delays_ = false;
   SpatialGrid bin_grid_{1.0};
   SpatialGrid station_grid_{1.0};
