@@ -196,8 +196,8 @@ TEST(BookingPolicy, KeepsTheOneStationTeamAliveAndBooksItsCharges) {
 TEST(BookingPolicy, ARobotOnDutyKeepsTheSiteItWonUntilItFetchesIt) {
   // Sixteen robots on the paper scenario, more than the two stations keep working: only the
   // fullest few are on duty. The ranking moves as energies do; a robot that dropped the site
-  // it had won between winning and fetching it delivered about half as much (17 treasures
-  // over these two seeds against 32).
+  // it had won between winning and fetching it delivered about half as much (26 treasures
+  // over these two seeds against 43).
   ScenarioDef def = paper_scenario_def();
   def.robots.count = 16;
   std::int64_t delivered = 0;
@@ -206,19 +206,21 @@ TEST(BookingPolicy, ARobotOnDutyKeepsTheSiteItWonUntilItFetchesIt) {
     for (int t = 0; t < 3000; ++t) sim.step();
     delivered += sim.world().treasures_delivered;
   }
-  EXPECT_GE(delivered, 26);
+  EXPECT_GE(delivered, 36);
 }
 
 TEST(BookingPolicy, AtTheStartOnlyTheRosterTakesSites) {
-  // Sixteen robots on the paper scenario: the stations keep only a few working. In the first
-  // iteration no record has been exchanged; ranked as if alone, every robot took a site then
-  // and, holding it, stayed on duty.
+  // Nine robots on the paper scenario: the stations keep them all alive but not all working.
+  // In the first iteration no record has been exchanged; ranked as if alone, every robot took
+  // a site then and, holding it, stayed on duty.
   ScenarioDef def = paper_scenario_def();
-  def.robots.count = 16;
+  def.robots.count = 9;
   const Scenario scenario = make_scenario(def);
   const PathPlanner planner(scenario.def().arena, scenario.def().obstacles);
-  const std::int64_t roster = duty_robots(analyze_energy_budget(scenario, planner));
-  ASSERT_LT(roster, 16);
+  const EnergyBudget budget = analyze_energy_budget(scenario, planner);
+  ASSERT_TRUE(budget.feasible);
+  const std::int64_t roster = duty_robots(budget);
+  ASSERT_LT(roster, 9);
   Simulation sim(scenario, "booking", 1);
   for (int t = 0; t < 30; ++t) sim.step();
   std::int64_t fetching = 0;

@@ -127,11 +127,12 @@ const TaskChargePlan* BookingOptions::plan(TreasureId j) {
 }
 
 BookingAgent::BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
-                           double avg_task_pct, std::int64_t work_robots,
+                           double avg_task_pct, std::int64_t work_robots, bool roster_from_start,
                            std::shared_ptr<const std::vector<StationId>> bin_station)
     : self_(self),
       avg_task_pct_(avg_task_pct),
       work_robots_(work_robots),
+      roster_from_start_(roster_from_start),
       book_(self),
       deadlocks_(noise),
       options_(max_value, min_carry_m, std::move(bin_station)) {}
@@ -301,9 +302,10 @@ bool BookingAgent::on_duty(const AgentView& view) const {
     return true;
   const std::int64_t now = view.iteration;
   std::int64_t fuller = 0, heard = 1;
-  if (now == 0) {
+  if (now == 0 && roster_from_start_) {
     // No record has been exchanged yet: it ranks by the scenario's starting energies, else every
-    // robot heard nobody, took a site at once and, holding it, stayed on duty.
+    // robot heard nobody, took a site at once and, holding it, stayed on duty. Where the team
+    // cannot be kept alive anyway, all set out (the value of that first burst is not lost).
     const std::size_t team = view.scenario.robot_count();
     for (std::size_t k = 0; k < team; ++k) {
       const double e = view.scenario.robot(k).initial_energy_pct;
@@ -531,11 +533,12 @@ BookingPolicy::BookingPolicy(const Model& model, std::uint64_t seed)
           "booking", model, seed,
           [seeds = seed_estimates_for_team(model.scenario(), model.planner()),
            bounds = site_bounds(model.scenario()),
-           work = duty_robots(analyze_energy_budget(model.scenario(), model.planner())),
+           budget = analyze_energy_budget(model.scenario(), model.planner()),
            bins = std::make_shared<const std::vector<StationId>>(bin_stations(model.scenario())),
            seed](std::size_t i) {
             return BookingAgent(i, Rng(seed, RngPurpose::kDeadlockNoise, i), bounds.first,
-                                bounds.second, seeds[i].avg_task_energy_pct, work, bins);
+                                bounds.second, seeds[i].avg_task_energy_pct, duty_robots(budget),
+                                budget.feasible, bins);
           }) {}
 
 void BookingPolicy::observe(const PolicyView& view, const std::vector<Command>&) {

@@ -119,8 +119,10 @@ class BookingAgent {
   /// carry leg (BookingOptions); `avg_task_pct` the robot's seed_estimates() task energy.
   /// `work_robots`: how many robots the stations let work without pause (EnergyBudget::
   /// full_work_robots); when it hears more, only that many (the fullest) take new tasks.
+  /// `roster_from_start`: the roster holds from the first iteration (where the stations can keep
+  /// the team alive), ranked there by the scenario's starting energies.
   BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
-               double avg_task_pct, std::int64_t work_robots,
+               double avg_task_pct, std::int64_t work_robots, bool roster_from_start,
                std::shared_ptr<const std::vector<StationId>> bin_station);
 
   Command begin(const AgentView& view);
@@ -160,6 +162,7 @@ class BookingAgent {
   std::size_t self_;
   double avg_task_pct_;
   std::int64_t work_robots_;
+  bool roster_from_start_;
   RecordBook book_;
   DeadlockWatch deadlocks_;
   Reconnector reconnector_;
