@@ -30,6 +30,26 @@ bool gather_claims(const RecordBook& book, std::size_t self, std::int64_t now,
   return heard_anyone;
 }
 
+bool among_fullest(const AgentView& view, const RecordBook& book, std::size_t self,
+                   std::int64_t work_robots, bool rank_at_start) {
+  const double own = view.own.energy_pct;
+  const auto fuller_than_self = [&](std::size_t k, double energy_pct) {
+    return energy_pct > own || (energy_pct == own && k < self);
+  };
+  std::int64_t fuller = 0, heard = 1;
+  if (view.iteration == 0 && rank_at_start) {
+    for (std::size_t k = 0; k < view.scenario.robot_count(); ++k)
+      if (k != self && fuller_than_self(k, view.scenario.robot(k).initial_energy_pct)) ++fuller;
+    return fuller < work_robots;
+  }
+  for_each_other(book, self, [&](std::size_t k, const RobotRecord& rec) {
+    if (!is_fresh(rec, view.iteration) || !is_believed_alive(rec)) return;
+    ++heard;
+    if (fuller_than_self(k, rec.energy_pct)) ++fuller;
+  });
+  return heard <= work_robots || fuller < work_robots;
+}
+
 double finish_delivery_pct(const AgentView& view, std::size_t self) {
   const ScenarioDef& def = view.scenario.def();
   const RobotParamsDef& params = view.scenario.robot(self);

@@ -46,6 +46,14 @@ bool gather_claims(const RecordBook& book, std::size_t self, std::int64_t now,
 /// The claims on `site` among `claims` (sorted by site).
 std::span<const HeardClaim> claims_on(std::span<const HeardClaim> claims, std::int32_t site);
 
+/// The duty roster's ranking (energy-aware, booking): whether robot `self` is among the
+/// `work_robots` fullest robots it hears fresh and believes alive, itself included (ties: lower
+/// id), or hears no more than `work_robots` robots. In iteration 0 no record has been exchanged
+/// yet, so with `rank_at_start` it ranks by the scenario's starting energies instead: else every
+/// robot hears nobody and counts itself on duty.
+bool among_fullest(const AgentView& view, const RecordBook& book, std::size_t self,
+                   std::int64_t work_robots, bool rank_at_start);
+
 /// Energy (pct) robot `self`, loaded, needs to carry its load to its bin, then drive to the
 /// station nearest that bin and arrive with policy.arrival_reserve_pct.
 double finish_delivery_pct(const AgentView& view, std::size_t self);

@@ -300,28 +300,7 @@ bool BookingAgent::on_duty(const AgentView& view) const {
   // winning and fetching delivers nothing.
   if (work_robots_ >= static_cast<std::int64_t>(view.scenario.robot_count()) || claim_.valid())
     return true;
-  const std::int64_t now = view.iteration;
-  std::int64_t fuller = 0, heard = 1;
-  if (now == 0 && roster_from_start_) {
-    // No record has been exchanged yet: it ranks by the scenario's starting energies, else every
-    // robot heard nobody, took a site at once and, holding it, stayed on duty. Where the team
-    // cannot be kept alive anyway, all set out (the value of that first burst is not lost).
-    const std::size_t team = view.scenario.robot_count();
-    for (std::size_t k = 0; k < team; ++k) {
-      const double e = view.scenario.robot(k).initial_energy_pct;
-      if (k != self_ && (e > view.own.energy_pct || (e == view.own.energy_pct && k < self_)))
-        ++fuller;
-    }
-    return fuller < work_robots_;
-  }
-  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
-    if (!is_fresh(rec, now) || !is_believed_alive(rec)) return;
-    ++heard;
-    if (rec.energy_pct > view.own.energy_pct ||
-        (rec.energy_pct == view.own.energy_pct && k < self_))
-      ++fuller;
-  });
-  return heard <= work_robots_ || fuller < work_robots_;
+  return among_fullest(view, book_, self_, work_robots_, roster_from_start_);
 }
 
 bool BookingAgent::should_top_up(const AgentView& view, bool resting) const {

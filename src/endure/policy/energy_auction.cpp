@@ -52,16 +52,9 @@ bool EnergyAwareAgent::on_duty(const AgentView& view) const {
   if (work_robots_ >= static_cast<std::int64_t>(view.scenario.robot_count()) || claim_.valid() ||
       view.own.task.kind == Task::Kind::kTreasure)
     return true;
-  const std::int64_t now = view.iteration;
-  std::int64_t fuller = 0, heard = 1;
-  for_each_other(book_, self_, [&](std::size_t k, const RobotRecord& rec) {
-    if (!is_fresh(rec, now) || !is_believed_alive(rec)) return;
-    ++heard;
-    if (rec.energy_pct > view.own.energy_pct ||
-        (rec.energy_pct == view.own.energy_pct && k < self_))
-      ++fuller;
-  });
-  return heard <= work_robots_ || fuller < work_robots_;
+  // Ranked by what it hears from the first iteration on: ranking iteration 0 by the starting
+  // energies, as booking does, cost energy-aware value and robots on the suite.
+  return among_fullest(view, book_, self_, work_robots_, false);
 }
 
 bool EnergyAwareAgent::auction_step(const AgentView& view) {
