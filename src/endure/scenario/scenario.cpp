@@ -150,15 +150,13 @@ double cheapest_cycle_pct(const Scenario& scenario, const RobotParamsDef& p, dou
   return std::isfinite(best) ? std::max(0.0, best) : 0.0;
 }
 
-// Scenario::value_weight_pct() for robots with `p`.
-double value_weight_pct(const Scenario& scenario, const RobotParamsDef& p) {
+// Scenario::value_weight_pct() for robots with `p`, driving at `cruise_mps`.
+double value_weight_pct(const Scenario& scenario, const RobotParamsDef& p, double cruise_mps) {
   const ScenarioDef& def = scenario.def();
   double value_sum = 0.0;
   for (const TreasureDef& t : def.sites.treasures) value_sum += t.value;
   if (!(value_sum > 0.0)) return 0.0;
   const double mean_value = value_sum / static_cast<double>(def.sites.treasures.size());
-  const double cruise_mps =
-      std::min(robotarium_profile(def.robotarium_profile).si_velocity_limit_mps, p.max_speed_mps);
   return def.policy.value_weight * cheapest_cycle_pct(scenario, p, cruise_mps) / mean_value;
 }
 
@@ -221,8 +219,9 @@ Scenario make_scenario(ScenarioDef def, const std::string& file) {
   const double limit_mps =
       robotarium_profile(scenario.def_.robotarium_profile).si_velocity_limit_mps;
   for (const RobotParamsDef& p : scenario.robot_params_) {
-    scenario.value_weight_pct_.push_back(value_weight_pct(scenario, p));
     scenario.cruise_speed_mps_.push_back(std::min(limit_mps, p.max_speed_mps));
+    scenario.value_weight_pct_.push_back(
+        value_weight_pct(scenario, p, scenario.cruise_speed_mps_.back()));
   }
   return scenario;
 }
