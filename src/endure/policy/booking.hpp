@@ -117,8 +117,8 @@ class BookingAgent {
 
   /// `max_value` and `min_carry_m`: the scenario's highest site value and shortest straight
   /// carry leg (BookingOptions); `avg_task_pct` the robot's seed_estimates() task energy.
-  /// `work_robots`: how many robots the stations let work without pause (EnergyBudget::
-  /// full_work_robots); when it hears more, only that many (the fullest) take new tasks.
+  /// `work_robots`: how many robots the stations let work at once (duty_robots() of the
+  /// scenario's budget); when it hears more, only that many (the fullest) take new tasks.
   /// `roster_from_start`: the roster holds from the first iteration (where the stations can keep
   /// the team alive), ranked there by the scenario's starting energies.
   BookingAgent(std::size_t self, Rng noise, double max_value, double min_carry_m,
